@@ -1,0 +1,58 @@
+"""The incremental (linearised about the prestretch) theory: kernel limits and the Biot point.
+
+This module stays light (no Numba at import) so that quick predictions can use ``g_inf`` and
+``biot_stretch``; the profile quadrature imports the compiled kernels only when called.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["g_inf", "biot_stretch", "BIOT_STRETCH"]
+
+
+def g_inf(lam):
+    """Half-space limit of the kernel, g_inf(lam) = lim_{x->inf} g(x, lam).
+
+    Implements the paper's expression below eq. (solution):
+    ``g_inf = (lam^9 + lam^6 + 3 lam^3 - 1) / (2 (lam^7 + lam^4))``.
+
+    Parameters
+    ----------
+    lam : float or array_like
+        Equibiaxial prestretch (> 0).
+
+    Returns
+    -------
+    float or ndarray
+        Dimensionless effective stiffness; 1 at lam = 1, 0 at the Biot point.
+    """
+    lam = np.asarray(lam, dtype=float)
+    k = lam**3
+    out = (k**3 + k**2 + 3.0 * k - 1.0) / (2.0 * lam**4 * (k + 1.0))
+    return float(out) if out.ndim == 0 else out
+
+
+def _biot_cube() -> float:
+    """Real root k of k^3 + k^2 + 3k - 1 = 0 (k = lam^3), by Newton from a bracketing start."""
+    k = 0.3
+    for _ in range(60):
+        f = ((k + 1.0) * k + 3.0) * k - 1.0
+        step = f / ((3.0 * k + 2.0) * k + 3.0)
+        k -= step
+        if abs(step) <= 1e-17:
+            break
+    return k
+
+
+BIOT_STRETCH = _biot_cube() ** (1.0 / 3.0)
+
+
+def biot_stretch() -> float:
+    """The Biot stretch 0.66614..., where g_inf vanishes.
+
+    Root of lam^9 + lam^6 + 3 lam^3 - 1 (numerator of g_inf, paper below eq. (solution)): below it the
+    equibiaxially compressed half-space has no stable flat state (Biot surface instability).
+    """
+    return BIOT_STRETCH
+
