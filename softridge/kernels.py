@@ -1,0 +1,228 @@
+"""Numba kernels of the incremental theory: the finite-thickness kernel g(x, lam) of eq. (solution).
+
+What g is
+---------
+The incremental ridge profile, eq. (solution), has the elastic stiffness ``2 mu g(h s, lam)`` in its
+denominator, with ``x = h s`` (prestretched thickness times wavenumber) and ``lam`` the equibiaxial
+prestretch.  The paper's appendix gives, with ``k = lam^3``,
+
+    g = [-(k^4 + 6k^2 + 1) sinh x sinh kx + k (k^4 + 2k^2 + 5) cosh x cosh kx - 4 (k^3 + k)]
+        / [2 lam^4 (k^2 - 1) (k sinh x cosh kx - cosh x sinh kx)].
+
+Evaluated as written in double precision it is useless in three corners: it is 0/0 at lam = 1 (both
+sides vanish like (k - 1)^2), it cancels catastrophically for small x (g ~ 3 / (2 lam^4 x^3)), and
+sinh/cosh overflow past x ~ 710 (g -> g_inf(lam)).
+
+How it is evaluated
+-------------------
+With ``eps = k - 1``, ``a = k + 1`` and product-to-sum identities, numerator and denominator share the
+exact factor eps^2, which cancels analytically:
+
+    g = [P1 cosh(a x) + P2 + (Q/2) x^2 shc(eps x / 2)^2] / [2 lam^4 a D(x)],
+    D(x) = sinh(a x) - a x shc(eps x),        shc(z) = sinh(z) / z,
+    P1 = k^3 + k^2 + 3k - 1,  P2 = k^3 + 3k^2 - k + 1,  Q = k^5 + k^4 + 2k^3 + 6k^2 + 5k + 1.
+
+(Checked against the appendix formula with 200-digit mpmath in ``tests/test_kernel_g.py``.)  All
+numerator terms are positive for lam above the Biot point, so the numerator never cancels.  With
+``s = min(1, k)``, ``c = max(1, k)``, ``b = |eps| = c - s`` the denominator is rewritten as
+
+    D = 2 cosh(c x) sinh(s x) - 2 s x shc(b x),
+
+whose two terms only cancel when ``c x`` is small; there (``c x < SERIES_CX``) the all-positive series
+``D = a x^3 sum_{n>=1} d_n x^(2n-2) / (2n+1)!`` with ``d_n = a^(2n) - b^(2n)`` (recurrence
+``d_1 = 4k``, ``d_{n+1} = a^2 d_n + 4k b^(2n)``, no subtraction) is summed instead.  Numerator and
+denominator are multiplied by exp(-a x) and every exponential is formed from the two factors
+``exp(-b x)`` and ``exp(-s x)`` (through ``expm1`` when the argument is small), so nothing overflows and ``shc`` costs no cancellation at small
+``b x``.  ``P1`` vanishes at the Biot point; it is computed as
+``(lam - lam_B)(lam^2 + lam lam_B + lam_B^2)(k^2 + (k_B + 1) k + k_B^2 + k_B + 3)`` with ``lam_B`` as
+a double-double, so g_inf keeps full relative accuracy arbitrarily close to the Biot point.
+
+Accuracy
+--------
+Measured by ``benchmarks/kernel_g.py`` against the appendix formula at 200 digits (mpmath) on 2680
+points covering x in [1e-8, 1e8], lam in [0.6662, 3] (lam = 1 exactly, |lam - 1| from 1e-12 to 1e-3,
+lam a few ulp above the Biot point): worst relative error 1.3e-15 (about 6 ulp), see that script
+for the location.  The tests assert <= 1e-12.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .incremental import BIOT_STRETCH
+
+__all__ = ["g", "g_scalar", "g_inf_scalar", "g_array", "LAM_MAX", "SERIES_CX"]
+
+# The Biot stretch as a double-double: root of lam^9 + lam^6 + 3 lam^3 - 1, from
+#   mpmath.mp.dps = 60; lb = mpmath.cbrt(mpmath.findroot(lambda k: k**3 + k**2 + 3*k - 1, 0.3))
+#   _LB_HI = float(lb); _LB_LO = float(lb - _LB_HI)
+_LB_HI = 0.666142339064968
+_LB_LO = 5.0537541630705594e-17
+_LB = _LB_HI + _LB_LO
+_KB = _LB * _LB * _LB
+_KB_C1 = _KB + 1.0
+_KB_C0 = _KB * _KB + _KB + 3.0
+
+# Largest stretch accepted by ``g`` (far beyond any physical stretch; keeps every polynomial finite).
+LAM_MAX = 1.0e6
+# Below c x = SERIES_CX (c = max(1, lam^3)) the denominator is summed as a positive series.
+SERIES_CX = 1.0
+
+# 1 / (2n+1)! for n = 0..40 (the series stops long before)
+_INV_ODD_FACT = np.array([1.0 / math.factorial(2 * n + 1) for n in range(41)])
+
+
+@njit(cache=True, error_model="numpy")
+def _p1(lam, lam2, k):
+    """P1 = k^3 + k^2 + 3k - 1 (k = lam^3), factored through the Biot root: no cancellation near it."""
+    dl = (lam - _LB_HI) - _LB_LO
+    return dl * (lam2 + lam * _LB + _LB * _LB) * ((k + _KB_C1) * k + _KB_C0)
+
+
+@njit(cache=True, error_model="numpy")
+def g_inf_scalar(lam):
+    """g_inf(lam) = (lam^9 + lam^6 + 3 lam^3 - 1) / (2 (lam^7 + lam^4)), accurate up to the Biot point.
+
+    The half-space limit of the appendix kernel (paper, below eq. (solution)); ``lam`` > Biot stretch.
+    """
+    lam2 = lam * lam
+    k = lam2 * lam
+    return _p1(lam, lam2, k) / (2.0 * lam2 * lam2 * (k + 1.0))
+
+
+@njit(cache=True, error_model="numpy")
+def g_scalar(x, lam):
+    """The appendix kernel g(x, lam) of eq. (solution) for one x > 0 (or +inf) and lam > Biot stretch.
+
+    No input validation (callers validate once): for x in (0, inf], Biot < lam <= LAM_MAX the result is
+    finite and positive, except that it overflows to +inf below x ~ 1e-103 (g ~ 3/(2 lam^4 x^3)).
+    Relative error ~1e-15 (see the module docstring).
+    """
+    lam2 = lam * lam
+    lam4 = lam2 * lam2
+    k = lam2 * lam
+    if x == math.inf:
+        return _p1(lam, lam2, k) / (2.0 * lam4 * (k + 1.0))
+    eps = (lam - 1.0) * (lam2 + lam + 1.0)  # k - 1 without cancellation
+    a = k + 1.0
+    if k < 1.0:
+        s = k
+        c = 1.0
+        b = -eps
+    else:
+        s = 1.0
+        c = k
+        b = eps
+    p1 = _p1(lam, lam2, k)
+    p2 = ((k + 3.0) * k - 1.0) * k + 1.0
+    q = ((((k + 1.0) * k + 2.0) * k + 6.0) * k + 5.0) * k + 1.0
+
+    # t = e^{-z} - 1 and e = e^{-z} for z = b x and z = s x, each to full relative accuracy
+    bx = b * x
+    if bx < 0.5:
+        t1 = math.expm1(-bx)
+        eb = 1.0 + t1
+    else:
+        eb = math.exp(-bx)
+        t1 = eb - 1.0
+    sx = s * x
+    if sx < 0.5:
+        t2 = math.expm1(-sx)
+        es = 1.0 + t2
+    else:
+        es = math.exp(-sx)
+        t2 = es - 1.0
+    ec = eb * es  # e^{-c x}
+    ea = ec * es  # e^{-a x}
+    if bx > 0.0:
+        shc_b = -t1 / bx  # shc(b x / 2) e^{-b x / 2}
+    else:
+        shc_b = 1.0
+    xs = x * es * shc_b
+    # numerator times e^{-a x}
+    num = 0.5 * p1 * (1.0 + ea * ea) + p2 * ea + 0.5 * q * (xs * xs)
+
+    if c * x < SERIES_CX:
+        # D = a x^3 T,  T = sum_{n>=1} d_n x^(2n-2) / (2n+1)!
+        x2 = x * x
+        a2 = a * a
+        b2 = b * b
+        k4 = 4.0 * k
+        d = k4
+        b2n = b2
+        x2n = 1.0
+        tsum = d * _INV_ODD_FACT[1]
+        for n in range(2, 40):
+            d = a2 * d + k4 * b2n
+            b2n *= b2
+            x2n *= x2
+            term = d * x2n * _INV_ODD_FACT[n]
+            tsum += term
+            if term < 1e-17 * tsum:
+                break
+        ix = 1.0 / x
+        return ((num / (2.0 * lam4 * a * a * tsum * ea)) * ix) * ix * ix
+    # D e^{-a x} = (1 + e^{-2cx}) (1 - e^{-2sx}) / 2 - 2 s x shc(b x) e^{-b x} e^{-2 s x}
+    shc2 = shc_b * (2.0 + t1) * 0.5  # shc(b x) e^{-b x}
+    den = 0.5 * (1.0 + ec * ec) * (-t2 * (2.0 + t2)) - 2.0 * s * (x * es) * es * shc2
+    return num / (2.0 * lam4 * a * den)
+
+
+@njit(cache=True, error_model="numpy")
+def g_array(x, lam, out):
+    """out[i] = g_scalar(x[i], lam[i]) over flat, validated float64 arrays of equal length."""
+    for i in range(x.size):
+        out[i] = g_scalar(x[i], lam[i])
+    return out
+
+
+def _first_bad(values, bad):
+    return values[bad].flat[0]
+
+
+def g(x, lam):
+    """The finite-thickness kernel g(x, lam) of the paper's appendix (eq. (solution): g(h s, lam)).
+
+    Vectorised with numpy broadcasting; evaluated without cancellation or overflow (see module docs).
+
+    Parameters
+    ----------
+    x : float or array_like
+        Dimensionless wavenumber x = h s > 0 (``inf`` gives g_inf(lam)).
+    lam : float or array_like
+        Equibiaxial prestretch, Biot stretch (0.66614...) < lam <= LAM_MAX.
+
+    Returns
+    -------
+    float or ndarray
+        g(x, lam) > 0; a Python float when both inputs are scalars, else an array of the broadcast shape.
+
+    Raises
+    ------
+    ValueError
+        If x is NaN, <= 0 or -inf, if lam is not a finite number in (Biot stretch, LAM_MAX], or if
+        x is so small (below ~1e-103) that g ~ 3 / (2 lam^4 x^3) overflows float64.
+    """
+    xa = np.asarray(x, dtype=float)
+    la = np.asarray(lam, dtype=float)
+    bad = ~(xa > 0.0)  # catches NaN too
+    if bad.any():
+        raise ValueError(f"x must be > 0 (or +inf), got {_first_bad(xa, bad)!r}")
+    bad = ~((la > BIOT_STRETCH) & (la <= LAM_MAX))
+    if bad.any():
+        raise ValueError(f"lam must be in ({BIOT_STRETCH!r}, {LAM_MAX:g}] (above the Biot surface "
+                         f"instability), got {_first_bad(la, bad)!r}")
+    xb, lb = np.broadcast_arrays(xa, la)
+    shape = xb.shape
+    xf = np.ascontiguousarray(xb).reshape(-1)
+    lf = np.ascontiguousarray(lb).reshape(-1)
+    out = g_array(xf, lf, np.empty(xf.size))
+    if not np.isfinite(out).all():
+        i = int(np.flatnonzero(~np.isfinite(out))[0])
+        raise ValueError(f"x = {xf[i]!r} is too small: g(x, lam={lf[i]!r}) ~ 3/(2 lam^4 x^3) overflows float64")
+    if len(shape) == 0:
+        return float(out[0])
+    return out.reshape(shape)
