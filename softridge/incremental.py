@@ -29,8 +29,22 @@ def g_inf(lam):
     """
     lam = np.asarray(lam, dtype=float)
     k = lam**3
-    out = (k**3 + k**2 + 3.0 * k - 1.0) / (2.0 * lam**4 * (k + 1.0))
+    # The numerator vanishes at the Biot point; factored through the root (kept as a double-double) it
+    # keeps full relative accuracy up to it (the plain polynomial loses all digits within ~1e-16).
+    dl = (lam - _BIOT_HI) - _BIOT_LO
+    kb = _BIOT**3
+    near = dl * (lam * lam + lam * _BIOT + _BIOT**2) * ((k + kb + 1.0) * k + (kb * kb + kb + 3.0))
+    num = np.where(lam > 0.9, ((k + 1.0) * k + 3.0) * k - 1.0, near)
+    out = num / (2.0 * lam**4 * (k + 1.0))
     return float(out) if out.ndim == 0 else out
+
+
+# The Biot stretch as a double-double (root of lam^9 + lam^6 + 3 lam^3 - 1), from
+#   mpmath.mp.dps = 60; lb = mpmath.cbrt(mpmath.findroot(lambda k: k**3 + k**2 + 3*k - 1, 0.3))
+#   _BIOT_HI = float(lb); _BIOT_LO = float(lb - _BIOT_HI)
+_BIOT_HI = 0.666142339064968
+_BIOT_LO = 5.0537541630705594e-17
+_BIOT = _BIOT_HI + _BIOT_LO
 
 
 def _biot_cube() -> float:

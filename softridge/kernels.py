@@ -52,15 +52,13 @@ import math
 import numpy as np
 from numba import njit
 
-from .incremental import BIOT_STRETCH
+from .incremental import _BIOT_HI, _BIOT_LO, BIOT_STRETCH
 
 __all__ = ["g", "g_scalar", "g_inf_scalar", "g_array", "LAM_MAX", "SERIES_CX"]
 
-# The Biot stretch as a double-double: root of lam^9 + lam^6 + 3 lam^3 - 1, from
-#   mpmath.mp.dps = 60; lb = mpmath.cbrt(mpmath.findroot(lambda k: k**3 + k**2 + 3*k - 1, 0.3))
-#   _LB_HI = float(lb); _LB_LO = float(lb - _LB_HI)
-_LB_HI = 0.666142339064968
-_LB_LO = 5.0537541630705594e-17
+# The Biot stretch as a double-double (root of lam^9 + lam^6 + 3 lam^3 - 1; see softridge.incremental)
+_LB_HI = _BIOT_HI
+_LB_LO = _BIOT_LO
 _LB = _LB_HI + _LB_LO
 _KB = _LB * _LB * _LB
 _KB_C1 = _KB + 1.0
@@ -78,6 +76,8 @@ _INV_ODD_FACT = np.array([1.0 / math.factorial(2 * n + 1) for n in range(41)])
 @njit(cache=True, error_model="numpy")
 def _p1(lam, lam2, k):
     """P1 = k^3 + k^2 + 3k - 1 (k = lam^3), factored through the Biot root: no cancellation near it."""
+    if lam > 0.9:  # far from the root: plain Horner (exact at lam = 1)
+        return ((k + 1.0) * k + 3.0) * k - 1.0
     dl = (lam - _LB_HI) - _LB_LO
     return dl * (lam2 + lam * _LB + _LB * _LB) * ((k + _KB_C1) * k + _KB_C0)
 
@@ -180,7 +180,7 @@ def g_array(x, lam, out):
 
 
 def _first_bad(values, bad):
-    return values[bad].flat[0]
+    return float(values[bad].flat[0])
 
 
 def g(x, lam):
@@ -213,8 +213,8 @@ def g(x, lam):
         raise ValueError(f"x must be > 0 (or +inf), got {_first_bad(xa, bad)!r}")
     bad = ~((la > BIOT_STRETCH) & (la <= LAM_MAX))
     if bad.any():
-        raise ValueError(f"lam must be in ({BIOT_STRETCH!r}, {LAM_MAX:g}] (above the Biot surface "
-                         f"instability), got {_first_bad(la, bad)!r}")
+        raise ValueError(f"lam must be > {BIOT_STRETCH!r} (the Biot stretch: surface instability) and "
+                         f"<= {LAM_MAX:g}, got {_first_bad(la, bad)!r}")
     xb, lb = np.broadcast_arrays(xa, la)
     shape = xb.shape
     xf = np.ascontiguousarray(xb).reshape(-1)
@@ -222,7 +222,7 @@ def g(x, lam):
     out = g_array(xf, lf, np.empty(xf.size))
     if not np.isfinite(out).all():
         i = int(np.flatnonzero(~np.isfinite(out))[0])
-        raise ValueError(f"x = {xf[i]!r} is too small: g(x, lam={lf[i]!r}) ~ 3/(2 lam^4 x^3) overflows float64")
+        raise ValueError(f"x = {float(xf[i])!r} is too small: g(x, lam={float(lf[i])!r}) ~ 3/(2 lam^4 x^3) overflows float64")
     if len(shape) == 0:
         return float(out[0])
     return out.reshape(shape)
