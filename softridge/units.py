@@ -53,6 +53,8 @@ def parse_quantity(text: str | float, kind: str, name: str = "value") -> float:
         raise ValueError(f"{name}: cannot read {text!r} as a number with a unit "
                          f"(accepted units: {', '.join(u for u in units if u) or 'none'})")
     number, unit = match.group(1), _normalise(match.group(2))
+    if unit == "":  # a bare number is SI (module docstring)
+        return float(number)
     if unit not in units:
         accepted = ", ".join(u for u in units if u) or "none (a pure number)"
         raise ValueError(f"{name}: unknown unit {match.group(2)!r} in {text!r} (accepted: {accepted})")
