@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
@@ -62,7 +63,7 @@ class Scene:
     def __post_init__(self):
         for name in FIELD_KINDS:
             value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
+            if isinstance(value, bool) or not isinstance(value, numbers.Real):  # numpy scalars are Real
                 raise ValueError(f"{name} must be a real number, got {value!r}")
             value = float(value)
             object.__setattr__(self, name, value)
@@ -105,6 +106,9 @@ class Scene:
 
         V = (pi/3) R^3 (1 - cos a)^2 (2 + cos a) with sphere radius R = rho / sin a.
         """
+        for name, value in (("volume", volume), ("contact_angle", contact_angle)):
+            if isinstance(value, bool) or not isinstance(value, numbers.Real):
+                raise ValueError(f"{name} must be a real number, got {value!r}")
         if not (math.isfinite(volume) and volume > 0.0):
             raise ValueError(f"volume must be finite and > 0, got {volume!r}")
         if not 0.0 < contact_angle < math.pi:

@@ -45,6 +45,8 @@ def parse_quantity(text: str | float, kind: str, name: str = "value") -> float:
     ValueError
         One line naming ``name``, the text and the accepted units.
     """
+    if isinstance(text, bool):  # a TOML ``true`` is not a quantity
+        raise ValueError(f"{name}: expected a number, got {text!r}")
     if isinstance(text, (int, float)):
         return float(text)
     units = UNITS[kind]
