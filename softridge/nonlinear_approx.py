@@ -84,9 +84,10 @@ def prestress(scene: Scene) -> float:
 def peach_koehler_ratio(lam):
     """(lam^9 + lam^6 - lam^3 - 1)/(lam^9 + lam^6 + 3 lam^3 - 1), the lam-dependence of eq. (apparentsurfacetension).
 
-    Evaluated in the factored form (k - 1)(k + 1)^2 / (k^3 + k^2 + 3k - 1), k = lam^3, with k - 1 computed as
-    (lam - 1)(lam^2 + lam + 1) so that it is accurate near lam = 1 (~ 3 (lam - 1)).  Vectorised; equals
-    (lam^2 - lam^-4)/(2 g_inf(lam)).  Zero at lam = 1, -> -inf at the Biot point, -> 1 as lam -> inf.
+    Evaluated as (lam^2 - lam^-4)/(2 g_inf(lam)) = (k - 1)(k + 1) / (lam^4 2 g_inf), k = lam^3, with k - 1
+    computed as (lam - 1)(lam^2 + lam + 1) (accurate near lam = 1, where it is ~ 3 (lam - 1)) and
+    ``softridge.incremental.g_inf``, which is factored through the Biot root (accurate up to it).  Vectorised.
+    Zero at lam = 1, -> -inf at the Biot point, -> 1 as lam -> inf.
 
     Parameters
     ----------
@@ -96,7 +97,7 @@ def peach_koehler_ratio(lam):
     lam = np.asarray(lam, dtype=float)
     k = lam**3
     km1 = (lam - 1.0) * (lam * lam + lam + 1.0)
-    out = km1 * (k + 1.0) ** 2 / (((k + 1.0) * k + 3.0) * k - 1.0)
+    out = km1 * (k + 1.0) / (2.0 * lam**4 * g_inf(lam))
     return float(out) if out.ndim == 0 else out
 
 
