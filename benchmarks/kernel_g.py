@@ -65,6 +65,9 @@ def accuracy(n_x: int, n_random: int) -> None:
     print(f"accuracy vs 200-digit mpmath of the appendix formula: {X.size} points "
           f"({len(lams)} lam x {n_x} x + {n_random} random), {dt:.1f} s")
     print(f"  worst relative error {err[i]:.3e} at x = {float(X[i])!r}, lam = {float(L[i])!r}")
+    inside = (L >= 0.67) & (L <= 3.0)
+    j = int(np.flatnonzero(inside)[err[inside].argmax()])
+    print(f"  worst for lam in [0.67, 3]: {err[j]:.3e} at x = {float(X[j])!r}, lam = {float(L[j])!r}")
     print(f"  median {np.median(err):.2e}, 99th percentile {np.percentile(err, 99):.2e}")
     print(f"  {'lam':>22} {'max rel err':>12} {'at x':>10}")
     for j, lam in enumerate(lams):

@@ -32,17 +32,20 @@ whose two terms only cancel when ``c x`` is small; there (``c x < SERIES_CX``) t
 ``D = a x^3 sum_{n>=1} d_n x^(2n-2) / (2n+1)!`` with ``d_n = a^(2n) - b^(2n)`` (recurrence
 ``d_1 = 4k``, ``d_{n+1} = a^2 d_n + 4k b^(2n)``, no subtraction) is summed instead.  Numerator and
 denominator are multiplied by exp(-a x) and every exponential is formed from the two factors
-``exp(-b x)`` and ``exp(-s x)`` (through ``expm1`` when the argument is small), so nothing overflows and ``shc`` costs no cancellation at small
-``b x``.  ``P1`` vanishes at the Biot point; it is computed as
+``exp(-b x)`` and ``exp(-s x)`` (through ``expm1`` when the argument is small), so nothing overflows
+and ``shc`` costs no cancellation at small ``b x``.  ``P1`` vanishes at the Biot point; it is computed as
 ``(lam - lam_B)(lam^2 + lam lam_B + lam_B^2)(k^2 + (k_B + 1) k + k_B^2 + k_B + 3)`` with ``lam_B`` as
 a double-double, so g_inf keeps full relative accuracy arbitrarily close to the Biot point.
 
 Accuracy
 --------
-Measured by ``benchmarks/kernel_g.py`` against the appendix formula at 200 digits (mpmath) on 2680
-points covering x in [1e-8, 1e8], lam in [0.6662, 3] (lam = 1 exactly, |lam - 1| from 1e-12 to 1e-3,
-lam a few ulp above the Biot point): worst relative error 1.3e-15 (about 6 ulp), see that script
-for the location.  The tests assert <= 1e-12.
+Measured by ``benchmarks/kernel_g.py`` against the appendix formula at 200 digits (mpmath, inputs
+converted exactly) on 5426 points: 201 log-spaced x in [1e-8, 1e8] times 26 stretches (lam = 1 exactly,
+|lam - 1| from 1e-12 to 1e-3, 0.67 ... 3, and lam down to one ulp above the Biot point) plus 200 random
+points.  Worst relative error 3.4e-15, at x = 39.8, lam = Biot + 1e-12 (there g is dominated by
+x^2 exp(-2 lam^3 x), which amplifies the rounding of lam^3); for lam in [0.67, 3] it is below 1e-15.
+The tests assert <= 1e-12.  Cost: ~40 ns per element (about 2.4x faster than the naive formula in
+numpy, which is non-finite on 38% of the benchmark's points and off by up to 300% on others).
 """
 
 from __future__ import annotations
@@ -66,8 +69,10 @@ _KB_C0 = _KB * _KB + _KB + 3.0
 
 # Largest stretch accepted by ``g`` (far beyond any physical stretch; keeps every polynomial finite).
 LAM_MAX = 1.0e6
-# Below c x = SERIES_CX (c = max(1, lam^3)) the denominator is summed as a positive series.
-SERIES_CX = 1.0
+# Below c x = SERIES_CX (c = max(1, lam^3)) the denominator is summed as a positive series (<= 17 terms;
+# thresholds 0.5, 1, 1.5, 2, 3 measured: worst error near the switch 3.9e-15, 1.8e-15, 1.3e-15, 1.3e-15, 1.3e-15
+# at equal cost).
+SERIES_CX = 2.0
 
 # 1 / (2n+1)! for n = 0..40 (the series stops long before)
 _INV_ODD_FACT = np.array([1.0 / math.factorial(2 * n + 1) for n in range(41)])
