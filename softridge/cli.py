@@ -41,7 +41,6 @@ import io
 import json as _json
 import math
 import re
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Callable, List, Optional, Sequence
@@ -50,7 +49,7 @@ import typer
 from typer.core import TyperCommand, TyperGroup
 
 from . import nonlinear_approx as na
-from .inverse import ANGLE_MODELS, get_angle_model, surface_energy_from_angle
+from .inverse import ANGLE_MODELS, surface_energy_from_angle
 from .scene import PAPER_SCENE, Scene
 from .units import parse_quantity
 
@@ -61,6 +60,7 @@ __all__ = [
     "build_scene", "describe_scene", "parse_stretches", "parse_models", "OutputColumn", "emit",
     "output_format", "ThetaColumn", "THETA_COLUMNS", "register_theta_column", "DEFAULT_STRETCHES",
 ]
+
 
 class _SoftridgeGroup(TyperGroup):
     """The top-level group, with the plain coercion of its own options (see variadic_command)."""
@@ -557,7 +557,6 @@ def invert(
         scene.replace(stretch=lam)  # validate every stretch first (Biot)
 
     def compute(name, lam):
-        get_angle_model(name)
         gs = surface_energy_from_angle(theta_rad, scene.gamma_l, lam, scene.contact_angle, model=name,
                                        scene=scene)
         return gs * 1e3

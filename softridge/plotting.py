@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import Mapping, Sequence
 
@@ -57,5 +56,3 @@ def plot_theta(path: str | Path, stretches: Sequence[float], series: Mapping[str
         plt.close(fig)
     return path
 
-
-_ = math  # keep the import list stable for others' additions
