@@ -211,8 +211,14 @@ def g(x, lam):
         If x is NaN, <= 0 or -inf, if lam is not a finite number in (Biot stretch, LAM_MAX], or if
         x is so small (below ~1e-103) that g ~ 3 / (2 lam^4 x^3) overflows float64.
     """
-    xa = np.asarray(x, dtype=float)
-    la = np.asarray(lam, dtype=float)
+    try:
+        xa = np.asarray(x, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"x must be a real number or array, got {x!r}") from None
+    try:
+        la = np.asarray(lam, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"lam must be a real number or array, got {lam!r}") from None
     bad = ~(xa > 0.0)  # catches NaN too
     if bad.any():
         raise ValueError(f"x must be > 0 (or +inf), got {_first_bad(xa, bad)!r}")

@@ -221,6 +221,15 @@ def test_bad_x_raises(x):
         g(np.array([1.0, x]), 1.0)
 
 
+def test_non_numbers_raise():
+    with pytest.raises(ValueError, match=r"^x must be a real"):
+        g("abc", 1.0)
+    with pytest.raises(ValueError, match=r"^lam must be a real"):
+        g(1.0, None)
+    with pytest.raises(ValueError, match=r"^lam must be a real"):
+        g(1.0, [1.0, "x"])
+
+
 def test_x_so_small_that_g_overflows_raises():
     with pytest.raises(ValueError, match=re.escape("overflows float64")):
         g(1e-110, 1.0)
