@@ -478,6 +478,8 @@ def theta(
     angle, Peach-Koehler), linear, neumann (n/a where gamma_l > 2 gamma_s unless asked for with --model).
     """
     fmt = output_format(json, csv)
+    if plot is not None and not plot.resolve().parent.is_dir():
+        raise ValueError(f"--plot: directory {plot.resolve().parent} does not exist")
     scene = build_scene(scene_file, gamma_l=gamma_l, gamma_s=gamma_s, mu=mu, thickness=thickness,
                         radius=radius, volume=volume, contact_angle=contact_angle)
     default = DEFAULT_STRETCHES

@@ -46,7 +46,9 @@ def plot_theta(path: str | Path, stretches: Sequence[float], series: Mapping[str
     ax.set_xlabel(r"prestretch $\lambda$")
     ax.set_ylabel(rf"opening angle $\theta$ [{unit}]")
     if title:
-        ax.set_title(title, fontsize=8)
+        import textwrap
+
+        ax.set_title(textwrap.fill(title, 80), fontsize=8)
     ax.grid(True, alpha=0.3)
     ax.legend()
     path = Path(path)
