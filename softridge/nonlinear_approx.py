@@ -17,8 +17,8 @@ With ``k = lam^3``, ``lam^2 - lam^-4 = (k^2 - 1)/lam^4`` and ``g_inf = (k^3 + k^
       = 4 a gamma_l sin(alpha) (lam^9 + lam^6 - lam^3 - 1) / (lam^9 + lam^6 + 3 lam^3 - 1),
 
 because ``(k - 1)(k + 1)^2 = k^3 + k^2 - k - 1``.  With a = 1/4 this is exactly the paper's
-eq. (apparentsurfacetension), ``Upsilon = gamma_s + E``: **the algebra of the paper holds** (checked here
-symbolically and numerically in ``tests/test_nonlinear_approx.py``).  Near lam = 1, N(k)/D(k) ~ (k - 1)
+eq. (apparentsurfacetension), ``Upsilon = gamma_s + E``: **the algebra of the paper holds** (by hand as above;
+checked numerically at 50 digits with mpmath, from the literal formulas, in ``tests/test_nonlinear_approx.py``).  Near lam = 1, N(k)/D(k) ~ (k - 1)
 ~ 3 (lam - 1), which gives the paper's small-strain form ``gamma_s (1 + 3 (gamma_l sin(alpha)/gamma_s)(lam - 1))``
 (the paper says "at small lambda"; it means lam - 1 small).
 
