@@ -1,0 +1,292 @@
+"""The incremental ridge profile zeta(r') of eq. (solution): Python API (validation, result object).
+
+``profile(scene, r)`` evaluates the paper's eq. (solution) for the normal part of the drop's load (ring
+force gamma_l sin(alpha) at r' = rho and Laplace pressure 2 gamma_l sin(alpha)/rho under the drop) on a
+prestretched layer of thickness h = H/lam^2 (or a half-space), in the prestretched coordinates r'.
+The quadrature (Numba, cached) is in ``softridge.profile_kernels``; its module docstring explains the
+method and the error estimate.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from types import MappingProxyType
+
+import numpy as np
+
+from .incremental import g_inf
+from .scene import Scene
+
+__all__ = ["profile", "ridge_height", "ProfileResult", "NEGLECTED"]
+
+RTOL_MIN = 1e-14
+RTOL_MAX = 1e-2
+
+NEGLECTED = (
+    "tangential ring force gamma_l cos(alpha) (eq. solution keeps only the normal load gamma_l sin(alpha); "
+    "nonzero for alpha != pi/2)",
+    "nonlinearity: eq. (solution) is linearised about the prestretched state, valid for small "
+    "gamma_l/(2 gamma_s) (the paper's Fig. 2 shows departures already at 0.02 for lam = 1.5)",
+)
+
+
+@dataclass(frozen=True)
+class ProfileResult:
+    """The incremental profile, eq. (solution), at prestretched radii ``r`` (all SI).
+
+    Attributes
+    ----------
+    r : ndarray
+        Prestretched radii r' (m), as given (shape kept; read-only).
+    zeta : ndarray
+        Vertical surface displacement zeta(r') (m); zeta -> 0 as r' -> inf.
+    error : ndarray
+        Estimated absolute error of ``zeta`` at each point (m), an upper estimate.
+    height, height_error : float
+        Ridge height zeta(rho) - zeta(inf) = zeta(rho) (m) and its error.
+    slope_inner, slope_outer : float
+        d zeta / dr' at r' = rho- and rho+ (dimensionless); ``slope_error`` bounds both.
+    theta : float
+        Linear opening angle pi - (slope_inner - slope_outer) (rad), computed from the slopes; the
+        theory says pi - gamma_l sin(alpha)/gamma_s (``theta_expected``).
+    scene : Scene
+    rtol : float
+    half_space : bool
+        True if g_inf (half-space) was used.
+    neglected : tuple of str
+        What eq. (solution) leaves out for this scene.
+    metadata : mapping
+        Method, internal parameters (C = rho/l_s*g_inf, U0, node count), equation label.
+    """
+
+    r: np.ndarray
+    zeta: np.ndarray
+    error: np.ndarray
+    height: float
+    height_error: float
+    slope_inner: float
+    slope_outer: float
+    slope_error: float
+    theta: float
+    theta_expected: float
+    scene: Scene
+    rtol: float
+    half_space: bool
+    neglected: tuple
+    metadata: MappingProxyType = field(repr=False)
+
+    @property
+    def max_error(self) -> float:
+        """Largest estimated absolute error over the points (m)."""
+        return float(np.max(self.error)) if self.error.size else 0.0
+
+
+def _validate(scene, rtol):
+    if not isinstance(scene, Scene):
+        raise ValueError(f"scene must be a softridge.Scene, got {type(scene).__name__}")
+    if isinstance(rtol, bool) or not isinstance(rtol, (int, float, np.floating)):
+        raise ValueError(f"rtol must be a real number in [{RTOL_MIN:g}, {RTOL_MAX:g}], got {rtol!r}")
+    rtol = float(rtol)
+    if not (RTOL_MIN <= rtol <= RTOL_MAX):
+        raise ValueError(f"rtol must be in [{RTOL_MIN:g}, {RTOL_MAX:g}], got {rtol!r}")
+    return rtol
+
+
+def _validate_r(r):
+    try:
+        ra = np.array(r, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"r must be a real number or an array of them (m), got {r!r}") from None
+    flat = ra.reshape(-1)
+    bad = ~(np.isfinite(flat) & (flat >= 0.0))
+    if bad.any():
+        raise ValueError(f"r must be finite and >= 0 (m), got {float(flat[bad][0])!r}")
+    return ra
+
+
+def _gauss(n):
+    x, w = np.polynomial.legendre.leggauss(n)
+    return np.ascontiguousarray(x), np.ascontiguousarray(w)
+
+
+_RULES = {}
+
+
+def _rules(level):
+    """(real-axis rule, tail rule, tail check rule) at refinement level 0, 1."""
+    if level not in _RULES:
+        n_real, n_tail, n_check = ((20, 12, 8), (28, 18, 12))[level]
+        _RULES[level] = (_gauss(n_real), _gauss(n_tail), _gauss(n_check))
+    return _RULES[level]
+
+
+class _Problem:
+    """Dimensionless parameters of one scene (module docstring of profile_kernels)."""
+
+    def __init__(self, scene: Scene, half_space: bool):
+        from . import kernels
+
+        self.scene = scene
+        self.rho = scene.drop_radius
+        lam = scene.stretch
+        self.lam = lam
+        self.half = bool(half_space or scene.half_space)
+        ginf = kernels.g_inf_scalar(lam)
+        self.gfac = 2.0 * scene.shear_modulus * self.rho / scene.gamma_s
+        self.cc = self.gfac * ginf
+        self.pref = scene.gamma_l * math.sin(scene.contact_angle) * self.rho / scene.gamma_s
+        if self.half:
+            self.eta = math.inf
+            self.u0 = max(30.0, 1.0)
+            self.etrunc = 0.0
+            self.xh = math.inf
+        else:
+            self.eta = scene.prestretched_thickness / self.rho
+            m = min(1.0, lam**3)
+            # smallest x = h s beyond which g(x) = g_inf to rounding (g - g_inf ~ x^2 exp(-2 m x))
+            x = 1.0
+            while True:
+                if abs(kernels.g_scalar(x, lam) - ginf) <= 2e-16 * ginf and \
+                        abs(kernels.g_scalar(1.25 * x, lam) - ginf) <= 2e-16 * ginf:
+                    break
+                x *= 1.05
+                if x > 1e4:  # pragma: no cover - g_scalar always converges far earlier
+                    raise RuntimeError("g(x, lam) did not reach g_inf")
+            self.xh = x
+            self.u0 = max(30.0, x / self.eta)
+            gdiff = abs(self.gfac * kernels.g_scalar(self.eta * self.u0, lam) - self.cc)
+            self.etrunc = math.sqrt(2.0 / math.pi) * gdiff * self.u0**-2.5 / (2.0 * m * self.eta) + 1e-300
+
+    def nodes(self, xmax, level):
+        from . import profile_kernels as pk
+
+        (gx, gw), _, _ = _rules(level)
+        eta = self.eta if not self.half else 1.0
+        return pk.real_nodes(self.u0, xmax, self.cc, self.gfac, eta, self.lam, self.half, gx, gw)
+
+
+def _compute(prob: _Problem, x: np.ndarray, level: int):
+    from . import profile_kernels as pk
+
+    _, (tx, tw), (cx, cw) = _rules(level)
+    z = np.empty(x.size)
+    err = np.empty(x.size)
+    nnodes = 0
+    # frequency classes: nodes built for x_max = 1, 3, 9, 27, ...
+    edges = [1.0]
+    xm = float(x.max()) if x.size else 0.0
+    while edges[-1] < xm:
+        edges.append(edges[-1] * 3.0)
+    lo = -1.0
+    for hi in edges:
+        sel = np.flatnonzero((x > lo) & (x <= hi))
+        lo = hi
+        if sel.size == 0:
+            continue
+        u, f, egl, fabs, fabs_u = prob.nodes(hi, level)
+        nnodes = max(nnodes, u.size)
+        zz = np.empty(sel.size)
+        ee = np.empty(sel.size)
+        pk.profile_z(np.ascontiguousarray(x[sel]), u, f, egl, fabs, fabs_u, prob.u0, prob.cc, prob.etrunc,
+                     tx, tw, cx, cw, zz, ee)
+        z[sel] = zz
+        err[sel] = ee
+    return z, err, nnodes
+
+
+def _tip(prob: _Problem, level: int):
+    from . import profile_kernels as pk
+
+    _, (tx, tw), (cx, cw) = _rules(level)
+    u, f, egl, fabs, fabs_u = prob.nodes(1.0, level)
+    zt = np.empty(1)
+    et = np.empty(1)
+    pk.profile_z(np.array([1.0]), u, f, egl, fabs, fabs_u, prob.u0, prob.cc, prob.etrunc, tx, tw, cx, cw, zt, et)
+    si, so, ei, eo = pk.tip_slopes_z(u, f, egl * prob.u0, prob.u0, prob.cc, tx, tw, cx, cw)
+    return zt[0], et[0], si, so, max(ei, eo)
+
+
+def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> ProfileResult:
+    """Incremental ridge profile zeta(r'), eq. (solution), with a per-point error estimate.
+
+    Parameters
+    ----------
+    scene : Scene
+        The drop and layer (SI).  ``scene.thickness = inf`` means a half-space.
+    r : float or array_like
+        Prestretched radii r' >= 0 (m), any shape.
+    rtol : float
+        Target accuracy relative to max |zeta| (over the points and the tip), in [1e-14, 1e-2].  The
+        quadrature is built to reach ~1e-12 or better; if the error estimate exceeds the target it is
+        refined once, and if it still does a RuntimeError is raised.
+    half_space : bool
+        Use the half-space kernel g_inf(lam) whatever the thickness.
+
+    Returns
+    -------
+    ProfileResult
+        ``zeta`` (m) and ``error`` (m) at every r, the ridge height, tip slopes and linear opening angle.
+
+    Raises
+    ------
+    ValueError
+        Bad scene, r (must be finite and >= 0) or rtol.
+    RuntimeError
+        If the estimated error stays above rtol * max|zeta| (e.g. gamma_s so small that the ridge's
+        logarithmic tip singularity is not resolved in double precision).
+    """
+    rtol = _validate(scene, rtol)
+    ra = _validate_r(r)
+    prob = _Problem(scene, half_space)
+    x = ra.reshape(-1) / prob.rho
+    for level in (0, 1):
+        zt, et, si, so, es = _tip(prob, level)
+        z, ez, nnodes = _compute(prob, x, level)
+        scale = max(abs(zt), float(np.max(np.abs(z))) if z.size else 0.0)
+        worst = max(et, float(np.max(ez)) if z.size else 0.0)
+        if worst <= rtol * scale:
+            break
+    else:
+        raise RuntimeError(
+            f"profile: estimated error {worst * prob.pref:.3e} m exceeds rtol * max|zeta| = "
+            f"{rtol * scale * prob.pref:.3e} m after refinement (C = rho g_inf / l_s = {prob.cc:.4g}, "
+            f"U0 = {prob.u0:.4g}); the scene is outside what double precision resolves")
+    pref = prob.pref
+    zeta = (-pref * z).reshape(ra.shape)
+    error = (pref * ez).reshape(ra.shape)
+    zeta.flags.writeable = False
+    error.flags.writeable = False
+    rr = ra.copy()
+    rr.flags.writeable = False
+    slope_fac = -scene.gamma_l * math.sin(scene.contact_angle) / scene.gamma_s  # d zeta/dr' = fac * dZ/dx
+    slope_in = slope_fac * si
+    slope_out = slope_fac * so
+    theta = math.pi - (slope_in - slope_out)
+    neglected = NEGLECTED + (("finite thickness: the half-space kernel g_inf was used",) if prob.half
+                             and not scene.half_space else ())
+    meta = MappingProxyType({
+        "equation": "eq. (solution), normal load only",
+        "method": "Weber-Schafheitlin closed forms for the 1/s and 1/s^2 parts; Gauss-Legendre on the "
+                  "real axis up to U0; rotated (complex) contour for the half-space tail",
+        "C": prob.cc, "U0": prob.u0, "eta": prob.eta, "x_h": prob.xh, "real_nodes": nnodes,
+        "refinement_level": level, "g_inf": g_inf(scene.stretch), "angle_scale": "linear theory: at the tip",
+        "tangential_load_neglected": scene.gamma_l * math.cos(scene.contact_angle),
+    })
+    return ProfileResult(
+        r=rr, zeta=zeta, error=error, height=-pref * zt, height_error=pref * et,
+        slope_inner=slope_in, slope_outer=slope_out, slope_error=abs(slope_fac) * es, theta=theta,
+        theta_expected=math.pi - scene.gamma_l * math.sin(scene.contact_angle) / scene.gamma_s,
+        scene=scene, rtol=rtol, half_space=prob.half, neglected=neglected, metadata=meta)
+
+
+def ridge_height(scene: Scene, rtol: float = 1e-9, half_space: bool = False) -> float:
+    """Ridge height zeta(rho) - zeta(inf) = zeta(rho) of eq. (solution) (m), one tip evaluation."""
+    rtol = _validate(scene, rtol)
+    prob = _Problem(scene, half_space)
+    for level in (0, 1):
+        zt, et, _, _, _ = _tip(prob, level)
+        if et <= rtol * abs(zt):
+            return -prob.pref * zt
+    raise RuntimeError(f"ridge_height: estimated error {et * prob.pref:.3e} m exceeds rtol * height "
+                       f"{rtol * abs(zt) * prob.pref:.3e} m")

@@ -1,0 +1,330 @@
+"""Numba quadrature for the incremental ridge profile, eq. (solution) of the paper.
+
+The integral and what is done with it
+-------------------------------------
+With u = s rho, x = r'/rho, C = 2 mu g_inf rho / gamma_s (= rho / l_s at lam = 1), eta = h / rho and
+G(u) = (2 mu rho / gamma_s) g(eta u, lam), eq. (solution) reads (rho J0 - 2 J1/s = -rho J2)
+
+    zeta(r') = -(gamma_l sin(alpha) rho / gamma_s) Z(x),     Z(x) = int_0^inf J0(u x) J2(u) k(u) du,
+    k(u) = 1 / (u + G(u)) = 1/u - C/u^2 + Rh(u),
+    Rh(u) = C^2 / (u^2 (u + C)) + (C - G) / ((u + G)(u + C))      (no cancellation in either term).
+
+The first two terms are Weber-Schafheitlin integrals in closed form (checked against mpmath in
+tests/test_profile.py):
+
+    w1(x) = int J0(ux) J2(u) / u du   = (1 - x^2)/2 for x < 1, 0 for x >= 1          (the corner)
+    w2(x) = int J0(ux) J2(u) / u^2 du = (1/3) 2F1(1/2, -3/2; 1; x^2)
+                                      = (2 / 9pi) [2 (2 - m) E(m) - (1 - m) K(m)],  m = x^2   (x <= 1)
+                                      = (1/8x) 2F1(1/2, 1/2; 3; 1/x^2)
+                                      = (2 / (9 pi x m^2)) [(4m - 2) E(m) + (1 - m)(2 - 3m) K(m)],
+                                        m = 1/x^2                                        (x > 1)
+
+(both 4/(9 pi) at x = 1, log-singular curvature; K, E by the AGM with 1 - m formed as (1-x)(1+x), so
+they stay accurate as m -> 1; the 2F1 series replaces the elliptic form for m < 1/2, where that form
+cancels).  Z = w1 - C w2 + int J0(ux) J2(u) Rh(u) du, and the remainder integral is split at U0:
+
+* [0, U0] on the real axis: composite Gauss-Legendre, panels graded geometrically from
+  min(C, 1/eta)/2 near u = 0 and then of fixed length (PANEL_PERIODS periods of the fastest beat,
+  frequency 1 + x_max).  The nodes do not depend on x, so w_j J2(u_j) Rh(u_j) is computed once per
+  profile and each point costs one J0(u_j x) per node.
+* [U0, inf): U0 is beyond the point where g(eta u) = g_inf to rounding (g - g_inf ~ exp(-2 eta u
+  min(1, lam^3))) and >= 30, so there Rh = C^2 / (u^2 (u + C)) is a rational function.  The integrand
+  is Re[J0(ux) H2^(1)(u) Rh(u)] (x <= 1) or Re[H0^(1)(ux) J2(u) Rh(u)] (x > 1); both are analytic and
+  decay in Im u > 0, so the ray is rotated to the vertical line u = U0 + i t, where they decay like
+  exp(-|1 - x| t) (the beat) and exp(-(1 + x) t): no oscillation, no extrapolation, and at the tip
+  (x = 1, where nothing decays exponentially) an algebraic t^-4 decay handled by a last panel mapped
+  to t = T/v.  Gauss-Legendre on geometrically growing panels in t; the products of Hankel
+  expansions are combined analytically so exp(+t x) exp(-t) never overflows.
+
+Why this and not the alternatives (measured on the paper's scene, rtol 1e-9)
+--------------------------------------------------------------------------
+* The finite-thickness part cannot be rotated: K(s) has poles in Re s > 0 near Re(h s) ~ log|h s|
+  (the zeros of the numerator of g), so only the half-space rational tail goes to the complex line.
+* Naive real-axis quadrature to where the s^-3 tail of Rh is below 1e-9 needs u ~ 1e4 (thousands of
+  oscillations per point); with the rotation the real axis stops at U0 ~ 20 rho/h and the tail costs
+  ~100 smooth evaluations.
+* Sidi's mW on Lucas's J J +- Y Y splitting needs Y0, Y1 and an extrapolation whose error is hard to
+  bound, and the beat part at x -> 1 has intervals of length pi/|1-x| -> inf; the rotated contour
+  has neither problem and its error is estimated by comparing two Gauss rules per panel.
+
+Error estimate (per point, absolute, on Z): |I_12 - I_8| on every contour panel (the 12-point value
+is used, so this over-estimates), the Gauss-Legendre error for exp(i sigma t) at the largest panel
+frequency times the panel envelope of J2 Rh on the real axis, 4e-16 times the sum of |terms|
+(rounding, including the cancellation between -C w2 and the remainder) and the Bessel-function
+accuracy, and a bound on the neglected g - g_inf beyond U0.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from .bessel import X_ASYM, _hankel_sums, j0, j012, jn_complex
+from .kernels import g_scalar
+
+PANEL_PERIODS = 3.0  # real-axis panel length, in periods of the fastest oscillation
+U_MIN = 30.0  # smallest U0 (keeps |u| >= 30 on the rotated line: Hankel expansions exact to 1e-20)
+_TWO_9PI = 2.0 / (9.0 * math.pi)
+_FOUR_9PI = 4.0 / (9.0 * math.pi)
+
+
+# ---- closed forms ----------------------------------------------------------------------------------
+@njit(cache=True)
+def ellip_ke(m, m1):
+    """Complete elliptic integrals (K(m), E(m)) by the AGM; m1 = 1 - m must be given accurately (> 0)."""
+    a = 1.0
+    b = math.sqrt(m1)
+    pow2 = 0.5
+    csum = 0.5 * m  # sum_n 2^(n-1) c_n^2, c_0^2 = m
+    for _ in range(60):
+        cn = 0.5 * (a - b)
+        an = 0.5 * (a + b)
+        b = math.sqrt(a * b)
+        a = an
+        pow2 *= 2.0
+        csum += pow2 * cn * cn
+        if abs(cn) <= 1e-17 * a:
+            break
+    k = 0.5 * math.pi / a
+    return k, k * (1.0 - csum)
+
+
+@njit(cache=True)
+def w1(x):
+    """int_0^inf J0(ux) J2(u) / u du = (1 - x^2)/2 (x < 1), 0 (x >= 1)."""
+    if x < 1.0:
+        return 0.5 * (1.0 - x) * (1.0 + x)
+    return 0.0
+
+
+@njit(cache=True)
+def w2(x):
+    """int_0^inf J0(ux) J2(u) / u^2 du (Weber-Schafheitlin, elliptic form; see module docstring)."""
+    if x < 1.0:
+        m = x * x
+        m1 = (1.0 - x) * (1.0 + x)
+        k, e = ellip_ke(m, m1)
+        return _TWO_9PI * (2.0 * (1.0 + m1) * e - m1 * k)
+    if x == 1.0:
+        return _FOUR_9PI
+    m = 1.0 / (x * x)
+    if m < 0.5:  # 2F1(1/2, 1/2; 3; m) by its series
+        term = 1.0
+        acc = 1.0
+        for n in range(200):
+            term *= (n + 0.5) * (n + 0.5) / ((n + 3.0) * (n + 1.0)) * m
+            acc += term
+            if term < 1e-17 * acc:
+                break
+        return acc / (8.0 * x)
+    m1 = (x - 1.0) * (x + 1.0) * m
+    k, e = ellip_ke(m, m1)
+    return _TWO_9PI / (x * m * m) * ((4.0 * m - 2.0) * e + m1 * (3.0 * m1 - 1.0) * k)
+
+
+@njit(cache=True)
+def w2_tip_slope():
+    """d w2 / dx at x = 1 (same from both sides): -2 / (3 pi)."""
+    return -2.0 / (3.0 * math.pi)
+
+
+# ---- the remainder kernel on the real axis ---------------------------------------------------------
+@njit(cache=True)
+def rhat(u, cc, gfac, eta, lam, half):
+    """Rh(u) = k(u) - 1/u + C/u^2 (module docstring), u > 0."""
+    base = cc * cc / (u * u * (u + cc))
+    if half:
+        return base
+    gg = gfac * g_scalar(eta * u, lam)
+    return base + (cc - gg) / ((u + gg) * (u + cc))
+
+
+@njit(cache=True)
+def _gl_exp_error(sigma, gx, gw):
+    """|int_-1^1 exp(i sigma t) dt - GL| (the imaginary parts vanish by symmetry)."""
+    acc = 0.0
+    for k in range(gx.size):
+        acc += gw[k] * math.cos(sigma * gx[k])
+    exact = 2.0 if sigma == 0.0 else 2.0 * math.sin(sigma) / sigma
+    return abs(exact - acc)
+
+
+@njit(cache=True)
+def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw):
+    """Nodes u_j, weights F_j = w_j J2(u_j) Rh(u_j) on [0, u0]; also the GL error estimate and sums.
+
+    Returns (u, F, egl, sum|F|, sum|F| sqrt(u)).
+    """
+    lmax = PANEL_PERIODS * 2.0 * math.pi / (1.0 + xmax)
+    ell = lmax
+    if 0.5 * cc < ell:
+        ell = 0.5 * cc
+    if not half and 0.5 / eta < ell:
+        ell = 0.5 / eta
+    # breakpoints
+    nb = 1
+    b = 0.0
+    while b < u0:
+        width = lmax if b > lmax else (b if b > ell else ell)
+        b = b + width
+        nb += 1
+    bps = np.empty(nb)
+    bps[0] = 0.0
+    b = 0.0
+    i = 1
+    while b < u0:
+        width = lmax if b > lmax else (b if b > ell else ell)
+        b = min(b + width, u0)
+        bps[i] = b
+        i += 1
+    npan = i - 1
+    n = gx.size
+    u = np.empty(npan * n)
+    f = np.empty(npan * n)
+    egl = 0.0
+    sabs = 0.0
+    sabs_u = 0.0
+    for p in range(npan):
+        a = bps[p]
+        bb = bps[p + 1]
+        half_w = 0.5 * (bb - a)
+        mid = 0.5 * (a + bb)
+        amp = 0.0
+        for k in range(n):
+            uk = mid + half_w * gx[k]
+            _, _, jj2 = j012(uk)
+            rr = rhat(uk, cc, gfac, eta, lam, half)
+            v = gw[k] * half_w * jj2 * rr
+            u[p * n + k] = uk
+            f[p * n + k] = v
+            sabs += abs(v)
+            sabs_u += abs(v) * math.sqrt(uk)
+            env = abs(rr) * min(0.125 * uk * uk, math.sqrt(2.0 / (math.pi * uk)))  # |J2(u)| bound
+            if env > amp:
+                amp = env
+        sigma = (1.0 + xmax) * half_w
+        egl += half_w * amp * 2.0 * _gl_exp_error(sigma, gx, gw)
+    return u[: npan * n], f[: npan * n], egl, sabs, sabs_u
+
+
+# ---- the rotated tail ------------------------------------------------------------------------------
+@njit(cache=True)
+def _pair(z, x, na, form):
+    """form 0: J_na(z x) H_2^(1)(z);  form 1: H_na^(1)(z x) J_2(z).  Re z >= 30, Im z >= 0, x >= 0."""
+    zx = z * x
+    if form == 0 and abs(zx) < X_ASYM:
+        s1b, _ = _hankel_sums(2, z)
+        h2 = np.sqrt(2.0 / (math.pi * z)) * np.exp(1j * (z - 1.25 * math.pi)) * s1b
+        return jn_complex(na, zx) * h2
+    s1a, s2a = _hankel_sums(na, zx)
+    s1b, s2b = _hankel_sums(2, z)
+    pa = zx - (0.5 * na + 0.25) * math.pi
+    pb = z - 1.25 * math.pi
+    pref = (2.0 / math.pi) / (z * math.sqrt(x))
+    if form == 0:
+        return 0.5 * pref * s1b * (np.exp(1j * (pa + pb)) * s1a + np.exp(1j * (pb - pa)) * s2a)
+    return 0.5 * pref * s1a * (np.exp(1j * (pa + pb)) * s1b + np.exp(1j * (pa - pb)) * s2b)
+
+
+@njit(cache=True)
+def _phi(t, x, u0, cc, deriv, form):
+    """Integrand of the tail in t (real part taken): Re[i P(z) Rh_inf(z)], z = u0 + i t."""
+    z = u0 + 1j * t
+    rinf = cc * cc / (z * z * (z + cc))
+    if deriv:
+        p = -z * _pair(z, x, 1, form)
+    else:
+        p = _pair(z, x, 0, form)
+    return (1j * p * rinf).real
+
+
+@njit(cache=True)
+def _panel(a, b, x, u0, cc, deriv, form, gx, gw):
+    hw = 0.5 * (b - a)
+    mid = 0.5 * (a + b)
+    acc = 0.0
+    for k in range(gx.size):
+        acc += gw[k] * _phi(mid + hw * gx[k], x, u0, cc, deriv, form)
+    return acc * hw
+
+
+@njit(cache=True)
+def _panel_inf(t0, x, u0, cc, deriv, form, gx, gw):
+    """int_t0^inf phi dt with t = t0 / v, v in (0, 1]."""
+    acc = 0.0
+    for k in range(gx.size):
+        v = 0.5 * (1.0 + gx[k])
+        acc += gw[k] * _phi(t0 / v, x, u0, cc, deriv, form) * t0 / (v * v)
+    return 0.5 * acc
+
+
+@njit(cache=True)
+def tail(x, u0, cc, deriv, form, gx, gw, gx2, gw2):
+    """int_u0^inf (J0(ux) or d/dx J0(ux)) J2(u) C^2/(u^2(u+C)) du on the rotated line; (value, error)."""
+    slow = abs(1.0 - x)
+    tstop = 45.0 / slow if slow > 0.0 else math.inf
+    tinf = 8.0 * max(u0, cc)
+    tend = min(tstop, tinf)
+    a = 0.0
+    b = 1.0 / (1.0 + x)
+    val = 0.0
+    err = 0.0
+    while a < tend:
+        if b > tend:
+            b = tend
+        v1 = _panel(a, b, x, u0, cc, deriv, form, gx, gw)
+        v2 = _panel(a, b, x, u0, cc, deriv, form, gx2, gw2)
+        val += v1
+        err += abs(v1 - v2)
+        a = b
+        b = 2.0 * b
+    if tstop > tinf:
+        v1 = _panel_inf(tinf, x, u0, cc, deriv, form, gx, gw)
+        v2 = _panel_inf(tinf, x, u0, cc, deriv, form, gx2, gw2)
+        val += v1
+        err += abs(v1 - v2)
+    return val, err
+
+
+# ---- the profile -----------------------------------------------------------------------------------
+@njit(cache=True, parallel=True)
+def profile_z(x, u, f, egl, fabs, fabs_u, u0, cc, etrunc, gx, gw, gx2, gw2, out_z, out_err):
+    """Z(x_i) and its absolute error estimate for every x_i (nodes u, f from ``real_nodes``)."""
+    n = u.size
+    for i in prange(x.size):
+        xi = x[i]
+        s = 0.0
+        sa = 0.0
+        for j in range(n):
+            v = f[j] * j0(u[j] * xi)
+            s += v
+            sa += abs(v)
+        form = 0 if xi <= 1.0 else 1
+        tv, te = tail(xi, u0, cc, False, form, gx, gw, gx2, gw2)
+        a1 = w1(xi)
+        a2 = cc * w2(xi)
+        out_z[i] = a1 - a2 + s + tv
+        rnd = 4e-16 * (sa + abs(a1) + abs(a2) + abs(tv)) + 1e-15 * fabs + 2e-16 * math.sqrt(xi) * fabs_u
+        out_err[i] = te + egl + rnd + etrunc
+
+
+@njit(cache=True)
+def tip_slopes_z(u, f, egl_d, u0, cc, gx, gw, gx2, gw2):
+    """dZ/dx at x = 1- and 1+ (w1' = -1 | 0, w2' = -2/(3 pi), remainder derivative from both tail forms).
+
+    Returns (inner, outer, err_inner, err_outer).
+    """
+    s = 0.0
+    sa = 0.0
+    for j in range(u.size):
+        _, jj1, _ = j012(u[j])
+        v = -f[j] * u[j] * jj1
+        s += v
+        sa += abs(v)
+    t_in, e_in = tail(1.0, u0, cc, True, 0, gx, gw, gx2, gw2)
+    t_out, e_out = tail(1.0, u0, cc, True, 1, gx, gw, gx2, gw2)
+    d2 = cc * w2_tip_slope()
+    rnd = 4e-16 * (sa + abs(d2) + 1.0)
+    return -1.0 - d2 + s + t_in, -d2 + s + t_out, e_in + egl_d + rnd, e_out + egl_d + rnd
