@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["g_inf", "biot_stretch", "BIOT_STRETCH"]
+__all__ = ["g_inf", "biot_stretch", "BIOT_STRETCH", "profile", "ridge_height"]
 
 
 def g_inf(lam):
@@ -70,3 +70,21 @@ def biot_stretch() -> float:
     """
     return BIOT_STRETCH
 
+
+
+def profile(scene, r, rtol=1e-9, half_space=False):
+    """Incremental ridge profile zeta(r') of eq. (solution), with per-point error estimates.
+
+    Thin wrapper (imports the Numba quadrature only when called); see ``softridge.profile.profile``
+    for the parameters and the returned ``ProfileResult``.
+    """
+    from .profile import profile as _profile
+
+    return _profile(scene, r, rtol=rtol, half_space=half_space)
+
+
+def ridge_height(scene, rtol=1e-9, half_space=False):
+    """Ridge height zeta(rho) of eq. (solution) (m); see ``softridge.profile.ridge_height``."""
+    from .profile import ridge_height as _ridge_height
+
+    return _ridge_height(scene, rtol=rtol, half_space=half_space)
