@@ -1,0 +1,212 @@
+"""Vectorised assembly of the axisymmetric u-P system into scipy.sparse (numpy einsum over all elements).
+
+Unknown vector ``x`` (length ``ndof``): displacement dofs first, node-major (``2*node`` = u_r,
+``2*node + 1`` = u_z, m), then one pressure dof per vertex (``2*n_nodes + vertex``, Pa).
+
+The residual is R(x) = f_int(x) - gamma_l * f_unit, where f_int is the gradient of the elastic +
+pressure + surface energy (eq. 1) and f_unit the dead-load vector per unit gamma_l.
+
+Tip model ``tip="sliding"`` (default): the surface-energy force on the horizontal dof of the tip node is
+removed from the residual (and its row from the tangent, which becomes non-symmetric): the contact line
+transmits no net horizontal capillary force (kink force) to the material, because the horizontal
+balance at the contact line is configurational (eq. BCTL2: the line slides over the material).  The
+ring's own horizontal component -gamma_l cos(alpha) stays applied to the material (zero for alpha = pi/2).
+``tip="material"``: plain stationarity of eq. (1), the kink force acts on the tip node.
+
+The tangent is assembled directly into the CSR matrix of the free dofs (Dirichlet dofs removed), through
+a scatter map computed once.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import scipy.sparse as sp
+
+from .forms_axi import TRI_QUAD, bulk_density, p1_shape, p2_shape, ring_and_laplace_loads, \
+    surface_energy_terms
+from .mesh import AXIS, BASE, FAR, Mesh
+
+__all__ = ["Assembler", "TIP_MODELS"]
+
+TIP_MODELS = ("sliding", "material")
+
+
+class Assembler:
+    """Residual and consistent tangent of the discrete axisymmetric problem.
+
+    Parameters
+    ----------
+    mesh : Mesh
+    mu, lam, gamma_s, contact_angle : float
+        Shear modulus (Pa), prestretch, solid surface energy (N/m), drop contact angle (rad).
+    tip : {"sliding", "material"}
+        Tip model, see the module docstring.
+    laplace_pressure : bool
+        Apply the Laplace pressure under the drop (True for the physical problem).
+    """
+
+    def __init__(self, mesh: Mesh, mu, lam, gamma_s, contact_angle, *, tip="sliding",
+                 laplace_pressure=True):
+        if tip not in TIP_MODELS:
+            raise ValueError(f"tip must be one of {TIP_MODELS}, got {tip!r}")
+        self.mesh, self.mu, self.lam, self.gamma_s = mesh, float(mu), float(lam), float(gamma_s)
+        self.tip_model = tip
+        nn, nv = mesh.n_nodes, mesh.n_vertices
+        self.n_u = 2 * nn
+        self.ndof = 2 * nn + nv
+        self.p_ref = self.mu / self.lam**4  # base-state pressure P* = mu / lam^4
+        tri = mesh.triangles
+        ne = len(tri)
+
+        # ---- element geometry (straight-sided triangles: affine map) ----------------------------
+        xi, wq = TRI_QUAD
+        N, dNr = p2_shape(xi)
+        self.N, self.Np = N, p1_shape(xi)
+        X = mesh.nodes[tri]  # (ne, 6, 2)
+        Jm = np.stack([X[:, 1] - X[:, 0], X[:, 2] - X[:, 0]], axis=2)  # columns d x / d xi_k
+        det = Jm[:, 0, 0] * Jm[:, 1, 1] - Jm[:, 0, 1] * Jm[:, 1, 0]
+        if np.any(det <= 0):
+            raise RuntimeError("mesh triangles must be counter-clockwise and non-degenerate")
+        inv = np.empty_like(Jm)
+        inv[:, 0, 0], inv[:, 1, 1] = Jm[:, 1, 1] / det, Jm[:, 0, 0] / det
+        inv[:, 0, 1], inv[:, 1, 0] = -Jm[:, 0, 1] / det, -Jm[:, 1, 0] / det
+        self.dNdx = np.einsum("qak,ekj->eqaj", dNr, inv)  # (ne, nq, 6, 2)
+        self.rq = np.einsum("qa,ea->eq", N, X[..., 0])  # r' at quadrature points (> 0)
+        self.wt = wq[None, :] * det[:, None] * 2.0 * math.pi * self.rq
+        nq = len(wq)
+        B = np.zeros((ne, nq, 5, 12))
+        for i in range(2):
+            for j in range(2):
+                B[:, :, 2 * i + j, i::2] = self.dNdx[:, :, :, j]
+        B[:, :, 4, 0::2] = N[None, :, :] / self.rq[:, :, None]
+        self.B = B
+        self._Bt = np.ascontiguousarray(B.transpose(0, 1, 3, 2))
+        # lumped volume of each pressure node (to normalise the constraint residual)
+        self.p_volume = np.bincount(tri[:, :3].ravel(), weights=np.einsum("eq,qa->ea", self.wt, self.Np).ravel(),
+                                    minlength=nv)
+
+        # ---- dof maps -------------------------------------------------------------------------
+        udofs = (2 * tri[:, :, None] + np.arange(2)).reshape(ne, 12)
+        self.edofs = np.concatenate([udofs, 2 * nn + tri[:, :3]], axis=1)  # (ne, 15)
+        self.udofs = udofs
+        te = mesh.top_edges
+        self.sdofs = (2 * te[:, :, None] + np.arange(2)).reshape(len(te), 6)
+
+        fixed = np.zeros(self.ndof, dtype=bool)
+        tags = mesh.tags
+        fixed[2 * np.nonzero(tags & BASE)[0]] = True
+        fixed[2 * np.nonzero(tags & BASE)[0] + 1] = True
+        fixed[2 * np.nonzero(tags & (AXIS | FAR))[0]] = True
+        self.fixed = fixed
+        self.free = np.nonzero(~fixed)[0]
+        gidx = -np.ones(self.ndof, dtype=np.int64)
+        gidx[self.free] = np.arange(len(self.free))
+        self.gidx = gidx
+        self.nfree = len(self.free)
+        self.tip_rdof = 2 * mesh.tip
+
+        # ---- sparsity and scatter map -------------------------------------------------------------
+        rows = np.concatenate([np.broadcast_to(self.edofs[:, :, None], (ne, 15, 15)).ravel(),
+                               np.broadcast_to(self.sdofs[:, :, None], (len(te), 6, 6)).ravel()])
+        cols = np.concatenate([np.broadcast_to(self.edofs[:, None, :], (ne, 15, 15)).ravel(),
+                               np.broadcast_to(self.sdofs[:, None, :], (len(te), 6, 6)).ravel()])
+        self._n_bulk_entries = ne * 225
+        keep = (gidx[rows] >= 0) & (gidx[cols] >= 0)
+        # surface entries in the tip's horizontal row are dropped for the sliding tip
+        self._surf_row_weight = np.ones(len(te) * 36)
+        if tip == "sliding":
+            self._surf_row_weight[rows[self._n_bulk_entries:] == self.tip_rdof] = 0.0
+        self._keep = np.nonzero(keep)[0]
+        keys = gidx[rows[self._keep]] * self.nfree + gidx[cols[self._keep]]
+        ukeys, self._scatter = np.unique(keys, return_inverse=True)
+        self._scatter = self._scatter.ravel()
+        r_ = ukeys // self.nfree
+        self._indices = (ukeys % self.nfree).astype(np.int32)
+        self._indptr = np.concatenate([[0], np.cumsum(np.bincount(r_, minlength=self.nfree))]).astype(np.int32)
+        self._nnz = len(ukeys)
+
+        self.f_unit = np.zeros(self.ndof)
+        self.f_unit[: self.n_u] = ring_and_laplace_loads(mesh, contact_angle, laplace_pressure=laplace_pressure)
+        self.timings = {"assembly": 0.0, "n_assembly": 0}
+
+    # ---------------------------------------------------------------------------------------------
+    def base_state(self) -> np.ndarray:
+        """u = 0, P = mu / lam^4: the prestretched equilibrium without the drop."""
+        x = np.zeros(self.ndof)
+        x[self.n_u:] = self.p_ref
+        return x
+
+    def _fields(self, x):
+        u = x[: self.n_u].reshape(-1, 2)
+        Ue = u[self.mesh.triangles]  # (ne, 6, 2)
+        Pe = x[self.n_u:][self.mesh.triangles[:, :3]]
+        G = np.einsum("eai,eqaj->eqij", Ue, self.dNdx)
+        A = G + np.eye(2)
+        w = np.einsum("qa,ea->eq", self.N, Ue[..., 0]) / self.rq
+        P = Pe @ self.Np.T
+        return u, A, w, P
+
+    def admissible(self, x) -> bool:
+        """det F > 0 (and det A > 0, 1 + u_r/r' > 0) at every quadrature point."""
+        _, A, w, _ = self._fields(x)
+        detA = A[..., 0, 0] * A[..., 1, 1] - A[..., 0, 1] * A[..., 1, 0]
+        return bool(np.all(detA > 0) and np.all(1.0 + w > 0))
+
+    def min_detF(self, x) -> float:
+        _, A, w, _ = self._fields(x)
+        detA = A[..., 0, 0] * A[..., 1, 1] - A[..., 0, 1] * A[..., 1, 0]
+        return float(np.min(detA * (1 + w)))
+
+    def energy(self, x, load) -> float:
+        """Value of the functional of eq. (1) at x, with the drop loads scaled by ``load`` = gamma_l."""
+        u, A, w, P = self._fields(x)
+        d = bulk_density(A, w, P, self.mu, self.lam, hessian=False)
+        te = self.mesh.top_edges
+        Es, _, _ = surface_energy_terms(self.mesh.nodes[te], u[te], self.gamma_s, hessian=False)
+        return float((self.wt * d["W"]).sum() + Es.sum() - load * self.f_unit @ x)
+
+    def evaluate(self, x, load, *, tangent=True):
+        """Residual (full length ``ndof``) and, if ``tangent``, the free-dof tangent (CSR).
+
+        Returns ``R, K, parts`` with ``parts`` = dict of ``f_int`` (full internal-force vector, bulk +
+        surface, before the sliding-tip correction) and ``f_surf_tip`` (surface force on the tip node,
+        (r, z), N).
+        """
+        t0 = time.perf_counter()
+        u, A, w, P = self._fields(x)
+        d = bulk_density(A, w, P, self.mu, self.lam, hessian=tangent)
+        wt = self.wt
+        Ru = np.matmul((d["dW"] * wt[..., None])[:, :, None, :], self.B)[:, :, 0, :].sum(axis=1)
+        Rp = np.einsum("eq,eq,qa->ea", wt, d["c"], self.Np)
+        R = np.bincount(self.edofs.ravel(), weights=np.concatenate([Ru, Rp], axis=1).ravel(),
+                        minlength=self.ndof)
+        te = self.mesh.top_edges
+        _, gs, Ks = surface_energy_terms(self.mesh.nodes[te], u[te], self.gamma_s, hessian=tangent)
+        Rs = np.bincount(self.sdofs.ravel(), weights=gs.reshape(-1), minlength=self.n_u)
+        f_surf_tip = Rs[2 * self.mesh.tip: 2 * self.mesh.tip + 2].copy()
+        R[: self.n_u] += Rs
+        f_int = R.copy()
+        if self.tip_model == "sliding":
+            R[self.tip_rdof] -= Rs[self.tip_rdof]
+        R -= load * self.f_unit
+        K = None
+        if tangent:
+            Bt = self._Bt
+            HB = np.matmul(d["H"] * wt[..., None, None], self.B)  # (ne, nq, 5, 12)
+            Kuu = np.matmul(Bt, HB).sum(axis=1)  # (ne, 12, 12)
+            BhP = np.matmul(Bt, (d["hP"] * wt[..., None])[..., None])[..., 0]  # (ne, nq, 12)
+            Kup = np.matmul(BhP.transpose(0, 2, 1), self.Np)  # (ne, 12, 3)
+            ne = len(Kuu)
+            Ke = np.zeros((ne, 15, 15))
+            Ke[:, :12, :12] = Kuu
+            Ke[:, :12, 12:] = Kup
+            Ke[:, 12:, :12] = Kup.transpose(0, 2, 1)
+            vals = np.concatenate([Ke.ravel(), Ks.ravel() * self._surf_row_weight])
+            data = np.bincount(self._scatter, weights=vals[self._keep], minlength=self._nnz)
+            K = sp.csr_matrix((data, self._indices, self._indptr), shape=(self.nfree, self.nfree))
+        self.timings["assembly"] += time.perf_counter() - t0
+        self.timings["n_assembly"] += 1
+        return R, K, {"f_int": f_int, "f_surf_tip": f_surf_tip, "J": d["J"]}

@@ -1,0 +1,332 @@
+"""Graded P2 triangle mesh of the prestretched layer [0, L] x [0, h], refined toward the contact line.
+
+Construction (no mesh generator, every boundary tag set by construction, never from coordinates):
+
+* the contact line ("tip") T = (rho, h) is a node;
+* around it, nested half-squares in the L-infinity distance ("rings") of radius R_k, centred on T, each
+  meeting the top surface z' = h at its two ends.  The innermost ring has radius ``h_min`` and 4
+  divisions (a fan of 4 right-isosceles triangles around the tip); divisions double ring by ring (a
+  transition strip of 3 triangles per coarse segment) up to ``n = 4 * 2**refinement``; after that all
+  rings have n divisions and radii growing geometrically by q ~ 1 + 4/n (self-similar: every element has
+  aspect ~ 1), the last ring having radius exactly h so that its bottom lies on the base z' = 0;
+* outside the last ring, two structured blocks of vertical columns (n/4 uniform rows over the thickness)
+  fill [0, rho - h] and [rho + h, L]; the column width grows geometrically away from the tip and is
+  capped at ``1.5 h * 4/n``.  Corner quads are split by the diagonal through the corner, so no triangle
+  has edges on two constrained sides.
+
+Node tags are bit masks (AXIS r'=0, BASE z'=0, FAR r'=L, TOP z'=h).  P2 mid-edge nodes carry the AND of
+their end tags, which is exact because every boundary edge joins two consecutive boundary vertices.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+__all__ = ["Mesh", "build_mesh", "AXIS", "BASE", "FAR", "TOP", "divisions_for"]
+
+AXIS, BASE, FAR, TOP = 1, 2, 4, 8
+
+
+@dataclass(frozen=True, eq=False)
+class Mesh:
+    """P2 (6-node) triangle mesh in the prestretched coordinates (r', z').
+
+    Attributes
+    ----------
+    nodes : ndarray (n_nodes, 2)
+        Prestretched coordinates (r', z'), m.  Vertices come first (indices < ``n_vertices``), then the
+        mid-edge nodes.
+    n_vertices : int
+        Number of vertices (the P1 pressure nodes are the vertices, same numbering).
+    triangles : ndarray (n_elements, 6) int
+        Counter-clockwise vertices v0, v1, v2, then the mid-edge nodes of edges (v0v1), (v1v2), (v2v0).
+    tags : ndarray (n_nodes,) int
+        Bit mask of AXIS, BASE, FAR, TOP.
+    top_edges : ndarray (n_top, 3) int
+        P2 edges of the free surface z' = h, as (left vertex, right vertex, mid node), sorted by r'.
+    tip : int
+        Node index of the contact line (rho, h).
+    tip_edge : int
+        Index in ``top_edges`` of the first edge to the right of the tip (edges ``< tip_edge`` are wet).
+    length, thickness, drop_radius : float
+        L, h, rho (m).
+    divisions : int
+        n, divisions per half-ring.
+    ring_radii : ndarray
+        Radii of all rings (m), innermost first.
+    """
+
+    nodes: np.ndarray
+    n_vertices: int
+    triangles: np.ndarray
+    tags: np.ndarray
+    top_edges: np.ndarray
+    tip: int
+    tip_edge: int
+    length: float
+    thickness: float
+    drop_radius: float
+    divisions: int
+    ring_radii: np.ndarray = field(repr=False)
+
+    @property
+    def n_nodes(self) -> int:
+        return len(self.nodes)
+
+    @property
+    def n_elements(self) -> int:
+        return len(self.triangles)
+
+    @property
+    def top_nodes(self) -> np.ndarray:
+        """Indices of all free-surface nodes (vertices and mid nodes) sorted by r'."""
+        e = self.top_edges
+        seq = np.empty(2 * len(e) + 1, dtype=np.int64)
+        seq[0:-1:2] = e[:, 0]
+        seq[1::2] = e[:, 2]
+        seq[-1] = e[-1, 1]
+        return seq
+
+    def edge_lengths(self) -> np.ndarray:
+        v = self.nodes[self.triangles[:, :3]]
+        return np.linalg.norm(v[:, [1, 2, 0]] - v, axis=2)
+
+    @property
+    def h_min(self) -> float:
+        """Shortest vertex-to-vertex edge, m."""
+        return float(self.edge_lengths().min())
+
+    @property
+    def min_angle_deg(self) -> float:
+        """Smallest interior angle over all triangles, degrees."""
+        return float(np.degrees(triangle_angles(self.nodes[self.triangles[:, :3]]).min()))
+
+
+def triangle_angles(v: np.ndarray) -> np.ndarray:
+    """Interior angles (rad) of triangles ``v`` (n, 3, 2)."""
+    out = np.empty(v.shape[:2])
+    for i in range(3):
+        a = v[:, (i + 1) % 3] - v[:, i]
+        b = v[:, (i + 2) % 3] - v[:, i]
+        cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+        out[:, i] = np.arctan2(np.abs(cross), np.einsum("ij,ij->i", a, b))
+    return out
+
+
+def divisions_for(refinement: int) -> int:
+    """Divisions per half-ring for a refinement level (>= 1): n = 4 * 2**refinement."""
+    if isinstance(refinement, bool) or not isinstance(refinement, (int, np.integer)) or refinement < 1:
+        raise ValueError(f"refinement must be an integer >= 1, got {refinement!r}")
+    if refinement > 6:
+        raise ValueError(f"refinement must be <= 6, got {refinement!r}")
+    return 4 * 2 ** int(refinement)
+
+
+class _Builder:
+    def __init__(self):
+        self.xy: list[tuple[float, float]] = []
+        self.tag: list[int] = []
+        self.tris: list[tuple[int, int, int]] = []
+
+    def add(self, x, z, tag=0) -> int:
+        self.xy.append((float(x), float(z)))
+        self.tag.append(int(tag))
+        return len(self.xy) - 1
+
+    def tri(self, a, b, c):
+        self.tris.append((a, b, c))
+
+    def quad(self, a, b, c, d, diagonal=None):
+        """Quad a-b-c-d (cyclic); split along a-c or b-d (shorter one unless ``diagonal`` is given)."""
+        if diagonal is None:
+            p = np.array([self.xy[i] for i in (a, b, c, d)])
+            diagonal = "ac" if np.linalg.norm(p[2] - p[0]) <= np.linalg.norm(p[3] - p[1]) else "bd"
+        if diagonal == "ac":
+            self.tri(a, b, c)
+            self.tri(a, c, d)
+        else:
+            self.tri(a, b, d)
+            self.tri(b, c, d)
+
+
+def _half_square(rho, h, radius, m):
+    """Points j = 0..m along the half-square of L-inf radius ``radius`` around (rho, h), from the top-left
+    end (rho - R, h) down, along the bottom, and up to the top-right end (rho + R, h)."""
+    s = np.arange(m + 1) * (4.0 / m)  # arc parameter in units of R, 0..4
+    x = np.where(s <= 1, -1.0, np.where(s <= 3, s - 2.0, 1.0))
+    z = np.where(s <= 1, -s, np.where(s <= 3, -1.0, s - 4.0))
+    return rho + radius * x, h + radius * z
+
+
+# radial gap of a transition strip (m -> 2m divisions), in units of the inner spacing 4R/m (tuned for the
+# minimum angle: >= 22 degrees for refinement 1..5)
+_TRANSITION_GAP = {4: 0.9, 8: 0.6}
+
+
+def build_mesh(drop_radius: float, thickness: float, length: float, *, refinement: int = 3,
+               h_min: float) -> Mesh:
+    """Build the graded mesh (see the module docstring).
+
+    Parameters
+    ----------
+    drop_radius : float
+        rho, position of the contact-line node on the top surface (prestretched), m.
+    thickness : float
+        h, prestretched layer thickness, m.
+    length : float
+        L, radial extent of the domain, m.
+    refinement : int
+        >= 1; n = 4 * 2**refinement divisions per half-ring, ring ratio ~ 1 + 4/n.
+    h_min : float
+        Length of the shortest edge (the core radius is scaled so), m.
+    """
+    first = _build(drop_radius, thickness, length, refinement, h_min)
+    # the shortest edge lies in the first rings, which scale with the core radius: rescale it once
+    return _build(drop_radius, thickness, length, refinement, h_min * h_min / first.h_min)
+
+
+def _build(drop_radius, thickness, length, refinement, h_min):
+    rho, h, L = float(drop_radius), float(thickness), float(length)
+    n = divisions_for(refinement)
+    for name, v in (("drop_radius", rho), ("thickness", h), ("length", L), ("h_min", h_min)):
+        if not (math.isfinite(v) and v > 0):
+            raise ValueError(f"{name} must be finite and > 0, got {v!r}")
+    if rho < 2.0 * h:
+        raise ValueError(f"drop_radius must be >= 2 prestretched thicknesses ({2 * h:.3g} m) for the FEM "
+                         f"mesh, got {rho!r}")
+    if L - rho < 2.0 * h:
+        raise ValueError(f"length must be >= drop_radius + 2 h ({rho + 2 * h:.3g} m), got {L!r}")
+
+    # ---- ring radii ------------------------------------------------------------------------------
+    divs = [4]
+    radii = [float(h_min)]
+    while divs[-1] < n:
+        m = divs[-1]
+        radii.append(radii[-1] * (1.0 + _TRANSITION_GAP.get(m, 0.4) * 4.0 / m))
+        divs.append(2 * m)
+    q_target = 1.0 + 4.0 / n
+    if radii[-1] * q_target > h:
+        raise ValueError(f"h_min must be <= {h / (radii[-1] / h_min * q_target):.3g} m for refinement "
+                         f"{refinement}, got {h_min!r}")
+    n_reg = max(1, math.ceil(math.log(h / radii[-1]) / math.log(q_target)))
+    q = (h / radii[-1]) ** (1.0 / n_reg)
+    for _ in range(n_reg):
+        radii.append(radii[-1] * q)
+        divs.append(n)
+    radii[-1] = h  # exact
+
+    b = _Builder()
+    tip = b.add(rho, h, TOP)
+    prev = None
+    for k, (R, m) in enumerate(zip(radii, divs)):
+        x, z = _half_square(rho, h, R, m)
+        last = k == len(radii) - 1
+        ids = []
+        for j in range(m + 1):
+            tag = TOP if j in (0, m) else 0
+            if last and m // 4 <= j <= 3 * m // 4:
+                tag |= BASE
+            ids.append(b.add(x[j], z[j], tag))
+        if prev is None:
+            for j in range(m):
+                b.tri(tip, ids[j], ids[j + 1])
+        elif len(prev) == len(ids):
+            for j in range(m):
+                b.quad(prev[j], ids[j], ids[j + 1], prev[j + 1])
+        else:  # transition: coarse inner ring (m/2 segments), fine outer ring (m segments)
+            for j in range(m // 2):
+                a0, a1 = prev[j], prev[j + 1]
+                A0, A1, A2 = ids[2 * j], ids[2 * j + 1], ids[2 * j + 2]
+                b.tri(a0, A0, A1)
+                b.tri(a0, A1, a1)
+                b.tri(a1, A1, A2)
+        prev = ids
+    ring = prev  # last ring: left side is ring[0..n/4] (top->base), right side ring[3n/4..n] (base->top)
+    rows = n // 4
+    dz = h / rows
+    cap = 1.5 * dz
+    w0 = h * (1.0 - 1.0 / q)
+
+    def column_offsets(span):
+        """Distances from the ring side to the column lines, last one = span exactly."""
+        d, w = [], w0
+        pos = 0.0
+        while True:
+            w = min(w * q, cap)
+            if pos + w >= span - 0.3 * w:
+                break
+            pos += w
+            d.append(pos)
+        d.append(span)
+        d = np.array(d)
+        return d
+
+    left_side = [ring[j] for j in range(rows + 1)]  # z from h down to 0
+    right_side = [ring[n - j] for j in range(rows + 1)]  # z from h down to 0
+
+    def block(side_ids, x_side, direction, span, outer_tag):
+        offs = column_offsets(span)
+        cols = [side_ids]
+        for ci, d in enumerate(offs):
+            x = x_side + direction * d
+            outer = ci == len(offs) - 1
+            col = []
+            for j in range(rows + 1):
+                tag = (TOP if j == 0 else 0) | (BASE if j == rows else 0) | (outer_tag if outer else 0)
+                col.append(b.add(x, h - j * dz, tag))
+            cols.append(col)
+        for ci in range(len(cols) - 1):
+            inner, outer = cols[ci], cols[ci + 1]
+            for j in range(rows):
+                # quad inner_top, inner_bot, outer_bot, outer_top; diagonal through (outer, base) corner
+                a, bb, c, d = inner[j], inner[j + 1], outer[j + 1], outer[j]
+                b.quad(a, bb, c, d, diagonal="ac")
+        return cols
+
+    block(left_side, rho - h, -1.0, rho - h, AXIS)
+    block(right_side, rho + h, +1.0, L - rho - h, FAR)
+
+    xy = np.array(b.xy)
+    tag = np.array(b.tag, dtype=np.int64)
+    tri = np.array(b.tris, dtype=np.int64)
+    # counter-clockwise orientation
+    v = xy[tri]
+    area2 = (v[:, 1, 0] - v[:, 0, 0]) * (v[:, 2, 1] - v[:, 0, 1]) - (v[:, 2, 0] - v[:, 0, 0]) * (v[:, 1, 1] - v[:, 0, 1])
+    if np.any(area2 == 0.0):
+        raise RuntimeError("degenerate triangle in the FEM mesh")
+    flip = area2 < 0
+    tri[flip] = tri[flip][:, [0, 2, 1]]
+
+    # ---- P2 mid-edge nodes -----------------------------------------------------------------------
+    nv = len(xy)
+    e = np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]])
+    e_sorted = np.sort(e, axis=1)
+    uniq, inv = np.unique(e_sorted, axis=0, return_inverse=True)
+    inv = inv.reshape(-1)
+    mid_xy = 0.5 * (xy[uniq[:, 0]] + xy[uniq[:, 1]])
+    mid_tag = tag[uniq[:, 0]] & tag[uniq[:, 1]]
+    ne = len(tri)
+    mids = nv + inv.reshape(3, ne).T
+    nodes = np.concatenate([xy, mid_xy])
+    tags = np.concatenate([tag, mid_tag])
+    triangles = np.concatenate([tri, mids], axis=1)
+
+    # ---- top edges, sorted by r' -------------------------------------------------------------------
+    top = (mid_tag & TOP) != 0
+    te = uniq[top]
+    tm = nv + np.nonzero(top)[0]
+    left_is_0 = xy[te[:, 0], 0] < xy[te[:, 1], 0]
+    lv = np.where(left_is_0, te[:, 0], te[:, 1])
+    rv = np.where(left_is_0, te[:, 1], te[:, 0])
+    order = np.argsort(xy[lv, 0])
+    top_edges = np.stack([lv[order], rv[order], tm[order]], axis=1)
+    # chain check (exact connectivity, not coordinates)
+    if not np.array_equal(top_edges[1:, 0], top_edges[:-1, 1]):
+        raise RuntimeError("top surface edges do not form a chain")
+    tip_edge = int(np.nonzero(top_edges[:, 0] == tip)[0][0])
+    return Mesh(nodes=nodes, n_vertices=nv, triangles=triangles, tags=tags, top_edges=top_edges, tip=tip,
+                tip_edge=tip_edge, length=L, thickness=h, drop_radius=rho, divisions=n,
+                ring_radii=np.array(radii))
