@@ -1,0 +1,105 @@
+"""The ridge-profile figure of ``softridge profile --plot`` (like Fig. 2 B-C of the paper).
+
+Main axes: zeta / (gamma_l / mu) against (r' - rho) / l_s over a window around the contact line (default
++-20 l_s), l_s = gamma_s / (2 mu).  Inset: the tip region over a total width of l_s at TRUE aspect ratio
+(both axes divided by l_s, equal scales), with the height measured from the tip.
+
+matplotlib (Agg) is imported only inside the functions.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["plot_points", "plot_profile"]
+
+
+def plot_points(scene, window: float = 20.0, inset_width: float = 1.0, n_main: int = 801,
+                n_inset: int = 241) -> np.ndarray:
+    """Sorted r' (m) for the figure: uniform over rho +- window l_s, denser over the inset, rho exactly.
+
+    Points below r' = 0 are dropped (a window wider than rho / l_s starts at the axis).
+    """
+    rho, ls = scene.drop_radius, scene.elastocapillary_length
+    main = rho + ls * np.linspace(-window, window, n_main)
+    inset = rho + ls * np.linspace(-0.6 * inset_width, 0.6 * inset_width, n_inset)
+    r = np.unique(np.concatenate([main, inset, [rho]]))
+    return r[r >= 0.0]
+
+
+def plot_profile(path: str | Path, r, zeta, scene, *, height: float | None = None, theta: float | None = None,
+                 window: float = 20.0, inset_width: float = 1.0, title: str = "") -> Path:
+    """Draw the incremental ridge profile and save it to ``path`` (format from the suffix, PNG expected).
+
+    Parameters
+    ----------
+    path : str or Path
+    r, zeta : array_like
+        r' (m, prestretched coordinates) and zeta(r') (m), e.g. from ``softridge.incremental.profile`` on
+        :func:`plot_points`; must include r' = rho for the inset's origin.
+    scene : softridge.Scene
+        Gives rho, l_s = gamma_s / (2 mu) and the height scale gamma_l / mu.
+    height, theta : float, optional
+        Ridge height (m) and opening angle (rad) to print in the legend.
+    window : float
+        Half-width of the main axes in units of l_s.
+    inset_width : float
+        Total width of the inset in units of l_s (the paper uses 1).
+    title : str
+    """
+    from .plotting import new_figure
+    import matplotlib.pyplot as plt
+
+    r = np.asarray(r, float)
+    zeta = np.asarray(zeta, float)
+    rho, ls = scene.drop_radius, scene.elastocapillary_length
+    scale = scene.gamma_l / scene.shear_modulus if scene.gamma_l > 0 else 1.0
+    x = (r - rho) / ls
+    tip = int(np.argmin(np.abs(r - rho)))
+
+    fig, ax = new_figure(figsize=(6.4, 4.4))
+    sel = np.abs(x) <= window
+    label = "incremental theory, eq. (solution)"
+    if height is not None:
+        label += f"\nheight d = {height * 1e6:.4g} um"
+    if theta is not None:
+        label += f", theta = {math.degrees(theta):.4g} deg"
+    ax.plot(x[sel], zeta[sel] / scale, color="C0", lw=1.6, label=label)
+    ax.axvline(0.0, color="0.6", lw=0.6, ls=":")
+    ax.set_xlim(-window, window)
+    ax.set_xlabel(r"$(r' - \rho)\,/\,\ell_s$")
+    ax.set_ylabel(r"$\zeta\,/\,(\gamma_\ell/\mu)$")
+    ax.grid(True, alpha=0.25)
+    ax.legend(loc="upper left", fontsize=8, frameon=False)
+    lam = scene.stretch
+    head = (f"$\\lambda$ = {lam:.4g}, H = {'inf' if scene.half_space else f'{scene.thickness * 1e6:.4g} um'}, "
+            f"$\\ell_s$ = {ls * 1e6:.3g} um, $\\gamma_\\ell/2\\gamma_s$ = {scene.gamma_l / (2 * scene.gamma_s):.3g}")
+    ax.set_title(title or head, fontsize=9)
+
+    # inset: true aspect ratio, both axes / l_s, over a total width inset_width l_s
+    half = 0.5 * inset_width
+    ins = ax.inset_axes([0.60, 0.50, 0.38, 0.46])
+    isel = np.abs(x) <= half * 1.001
+    yi = (zeta[isel] - zeta[tip]) / ls
+    ins.plot(x[isel], yi, color="C0", lw=1.4)
+    ins.plot([0.0], [0.0], "o", color="C3", ms=3)
+    lo, hi = (float(yi.min()), float(yi.max())) if yi.size else (-half, half)
+    pad = 0.08 * max(hi - lo, 0.05 * inset_width)
+    ins.set_xlim(-half, half)
+    ins.set_ylim(lo - pad, hi + pad)
+    ins.set_aspect("equal", adjustable="box")  # true aspect ratio: the box takes the data's shape
+    ins.set_xlabel(r"$(r'-\rho)/\ell_s$", fontsize=7, labelpad=1)
+    ins.set_ylabel(r"$(\zeta-\zeta(\rho))/\ell_s$", fontsize=7, labelpad=1)
+    ins.tick_params(labelsize=6, length=2, pad=1)
+    ins.set_title("tip, true aspect ratio", fontsize=7, pad=2)
+    ins.grid(True, alpha=0.25)
+
+    path = Path(path)
+    try:
+        fig.savefig(path, dpi=150)
+    finally:
+        plt.close(fig)
+    return path
