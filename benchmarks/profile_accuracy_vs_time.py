@@ -243,7 +243,7 @@ def crosscheck_mp(scene, r, S, panel, dps=30):
     from mpmath.calculus.quadrature import GaussLegendre
 
     mp.mp.dps = dps
-    nodes = GaussLegendre(mp).calc_nodes(4, mp.prec)  # 3 * 2^3 = 24 nodes on [-1, 1]
+    nodes = GaussLegendre(mp.mp).calc_nodes(4, mp.mp.prec)  # 3 * 2^3 = 24 nodes on [-1, 1]
     rho, r = mp.mpf(scene.drop_radius), mp.mpf(r)
     two_mu, b = 2 * mp.mpf(scene.shear_modulus), mp.mpf(scene.gamma_s)
     h, lam = mp.mpf(scene.prestretched_thickness), mp.mpf(scene.stretch)
@@ -254,7 +254,9 @@ def crosscheck_mp(scene, r, S, panel, dps=30):
         mid = (2 * p + 1) * half
         for x, w in nodes:
             s = mid + half * x
-            total += w * mp.besselj(0, s * r) * mp.besselj(2, s * rho) / (two_mu * g_mp(h * s, lam) + b * s)
+            with mp.workdps(dps + 15):  # the appendix formula cancels at small h s
+                gg = g_mp(h * s, lam)
+            total += w * mp.besselj(0, s * r) * mp.besselj(2, s * rho) / (two_mu * gg + b * s)
     total *= half
     A = 2 * mp.mpf(scene.shear_modulus) * g_inf_mp(scene.stretch)
     total += tail_mp(r, rho, A, b, S)
@@ -381,8 +383,8 @@ def bench_one(scene, args):
     if args.crosscheck:
         for x in (1.0, 0.5):
             t0 = time.perf_counter()
-            zx = crosscheck_mp(scene, x * rho, ref.S * 1.25, 0.8 * math.pi / (r.max() + rho))
-            print(f"reference vs all-mpmath (30 digits, 1.25 S, other panels) at r' = {x:g} rho: "
+            zx = crosscheck_mp(scene, x * rho, ref.S * 0.6, 1.2 * math.pi / (r.max() + rho))
+            print(f"reference vs all-mpmath (30 digits, 0.6 S, 24-node panels 1.2x wider) at r' = {x:g} rho: "
                   f"{abs(zx - zref[np.argmin(np.abs(r - x * rho))]) / scale:.2e} of max|zeta| "
                   f"({time.perf_counter() - t0:.0f} s)")
 
