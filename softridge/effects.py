@@ -699,7 +699,8 @@ def _assess_theta(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
         "laplace_pressure": ("a bounded distributed load does not change the slope jump; nonlinearly it makes "
                              "the ridge slightly asymmetric (the kink force, reported by the FEM)", 0.0,
                              z + " (only the line force makes the corner)"),
-        "tangential_force": (f"gamma_l cos(alpha) = {scene.gamma_l * math.cos(scene.contact_angle) * 1e3:.4g} mN/m "
+        "tangential_force": ("alpha = pi/2: the ring force is vertical" if abs(math.cos(scene.contact_angle)) < 1e-15
+                             else f"gamma_l cos(alpha) = {scene.gamma_l * math.cos(scene.contact_angle) * 1e3:.4g} mN/m "
                              f"radially; at incremental order it tilts the tip (a symmetric log-singular slope when "
                              f"the half-space coupling (lam^3-1)/(lam^3+1) = "
                              f"{tangential_coupling_half_space(scene.stretch):.3g} is nonzero) but adds no slope jump; "

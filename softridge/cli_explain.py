@@ -1,0 +1,167 @@
+"""``softridge explain``: which physics the scene calls for, what each neglect costs, and which model to use.
+
+Prints, for the opening angle theta and/or the ridge height, every effect of ``softridge.effects``
+(included in the chosen model or neglected), its impact in lab units (deg, um) with how it was obtained,
+the model ladder with each model's stated error, and the recommended model for ``--tolerance``
+(``0.5deg``, ``0.1um`` or ``1%``).  ``--json`` prints the same as JSON (SI values and display values).
+
+Imported by every ``softridge`` invocation: effects (scipy, Numba) is imported inside the command.
+"""
+
+from __future__ import annotations
+
+import json as _json
+import math
+from typing import Annotated, Optional
+
+import typer
+
+from .cli import (
+    ContactAngleOpt, GammaLOpt, GammaSOpt, JsonOpt, MuOpt, RadiusOpt, SceneFileOpt, ThicknessOpt, VolumeOpt,
+    app, build_scene, cli_errors, describe_scene, variadic_command,
+)
+from .units import parse_quantity
+
+__all__ = ["explain", "assessment_to_dict", "format_assessment"]
+
+_DISPLAY = {"rad": ("deg", math.degrees), "m": ("um", lambda v: v * 1e6)}
+
+
+def _show(value, unit):
+    if value is None:
+        return None
+    return _DISPLAY[unit][1](value)
+
+
+def _fmt(value, unit, signed=False):
+    if value is None:
+        return "n/a"
+    shown = _show(value, unit)
+    return f"{shown:+.4g} {_DISPLAY[unit][0]}" if signed else f"{shown:.4g} {_DISPLAY[unit][0]}"
+
+
+def assessment_to_dict(a) -> dict:
+    """JSON-ready dict of a :class:`softridge.effects.Assessment` (SI values plus display values)."""
+    disp = _DISPLAY[a.unit][0]
+    return {
+        "quantity": a.quantity,
+        "unit": a.unit,
+        "display_unit": disp,
+        "tolerance": a.tolerance,
+        "tolerance_text": a.tolerance_text,
+        "tolerance_display": _show(a.tolerance, a.unit),
+        "recommended_model": a.model,
+        "model_error": a.model_error,
+        "model_error_display": _show(a.model_error, a.unit),
+        "model_error_basis": a.model_error_basis,
+        "effects": [{"name": e.name, "included": e.included, "why": e.why, "impact": e.impact,
+                     "impact_display": _show(e.impact, e.unit), "unit": e.unit, "basis": e.basis}
+                    for e in a.effects],
+        "models": [{"name": m.name, "description": m.description, "cost": m.cost, "value": m.value,
+                    "value_display": _show(m.value, a.unit), "error": m.error,
+                    "error_display": _show(m.error, a.unit), "basis": m.basis, "neglects": list(m.neglects),
+                    "available": m.available, "fits": m.fits} for m in a.models],
+        "notes": list(a.notes),
+    }
+
+
+def format_assessment(a) -> str:
+    """Plain-text report of one Assessment."""
+    title = "opening angle theta" if a.quantity == "theta" else "ridge height zeta(rho) - zeta(inf)"
+    tol = f" (tolerance {a.tolerance_text} = {_fmt(a.tolerance, a.unit)})" if a.tolerance is not None else ""
+    lines = [f"## {title}{tol}", "effects:"]
+    width = max(len(e.name) for e in a.effects)
+    for e in a.effects:
+        state = "included" if e.included else "neglected"
+        approx = e.basis.startswith(("indicator", "reported"))
+        shown = ("~" + _fmt(abs(e.impact), e.unit)) if approx and e.impact is not None else \
+            _fmt(e.impact, e.unit, signed=True)
+        lines.append(f"  {e.name.ljust(width)}  {state:9s}  impact {shown:>14s}  [{e.basis}]")
+        lines.append(f"  {' ' * width}  {'':9s}  {e.why}")
+    lines.append("models (cheapest first):")
+    mw = max(len(m.name) for m in a.models)
+    for m in a.models:
+        fits = "" if m.fits is None else ("  fits" if m.fits else "  does not fit")
+        avail = "" if m.available else "  (not available)"
+        err = "error unknown" if m.error is None else f"error <= {_fmt(m.error, a.unit)}"
+        lines.append(f"  {m.name.ljust(mw)}  {m.cost:>9s}  value {_fmt(m.value, a.unit):>12s}  {err}{fits}{avail}")
+        lines.append(f"  {' ' * mw}  {'':9s}  {m.description}; {m.basis}")
+    label = "recommended model" if a.tolerance is not None else "default model (give --tolerance to choose)"
+    err = "unknown" if a.model_error is None else _fmt(a.model_error, a.unit)
+    lines.append(f"{label}: {a.model} (stated error {err}: {a.model_error_basis})")
+    lines += [f"# {n}" for n in a.notes]
+    return "\n".join(lines) + "\n"
+
+
+@app.command(cls=variadic_command())
+@cli_errors
+def explain(
+    quantity: Annotated[str, typer.Option("--quantity", metavar="theta|height|both",
+                                          help="Which quantity to assess (default both).")] = "both",
+    tolerance: Annotated[Optional[str], typer.Option(
+        "--tolerance", metavar="TOL", help="Accuracy wanted: an angle (0.5deg: theta only), a length (0.1um: "
+                                           "height only) or a percentage (1%: both); picks the cheapest model.")] = None,
+    stretch: Annotated[Optional[str], typer.Option("--stretch", metavar="LAM",
+                                                   help="Equibiaxial prestretch (default: the scene's).")] = None,
+    fem: Annotated[bool, typer.Option("--fem", help="Also run the axisymmetric FEM (tens of seconds) to compute "
+                                                    "the nonlinear impact instead of indicating it.")] = False,
+    refinement: Annotated[Optional[str], typer.Option("--refinement", metavar="N",
+                                                      help="FEM refinement level with --fem.")] = None,
+    json: JsonOpt = False,
+    scene_file: SceneFileOpt = None,
+    gamma_l: GammaLOpt = None,
+    gamma_s: GammaSOpt = None,
+    mu: MuOpt = None,
+    thickness: ThicknessOpt = None,
+    radius: RadiusOpt = None,
+    volume: VolumeOpt = None,
+    contact_angle: ContactAngleOpt = None,
+):
+    """Which physics the scene needs: each effect's impact on theta and the ridge height, and the cheapest
+    model whose stated error fits --tolerance."""
+    if quantity not in ("theta", "height", "both"):
+        raise ValueError(f"--quantity must be theta, height or both, got {quantity!r}")
+    lam = None
+    if stretch is not None:
+        lam = parse_quantity(stretch, "dimensionless", "--stretch")
+    scene = build_scene(scene_file, gamma_l=gamma_l, gamma_s=gamma_s, mu=mu, thickness=thickness, radius=radius,
+                        volume=volume, contact_angle=contact_angle, stretch=lam)
+    fem_options = {}
+    if refinement is not None:
+        if not fem:
+            raise ValueError("--refinement needs --fem")
+        try:
+            fem_options["refinement"] = int(refinement)
+        except ValueError:
+            raise ValueError(f"--refinement must be an integer, got {refinement!r}") from None
+    from .effects import assess, parse_tolerance
+
+    quantities = ["theta", "height"] if quantity == "both" else [quantity]
+    tol_for = {q: None for q in quantities}
+    if tolerance is not None:
+        kind, _ = parse_tolerance(tolerance)
+        if kind == "angle":
+            if "theta" not in quantities:
+                raise ValueError(f"--tolerance {tolerance!r} is an angle: it applies to theta, not the height")
+            tol_for["theta"] = tolerance
+        elif kind == "length":
+            if "height" not in quantities:
+                raise ValueError(f"--tolerance {tolerance!r} is a length: it applies to the height, not theta")
+            tol_for["height"] = tolerance
+        else:
+            tol_for = {q: tolerance for q in quantities}
+    if fem and scene.half_space:
+        raise ValueError("--fem needs a finite --thickness (the FEM solves a layer)")
+    try:
+        results = [assess(scene, q, tol_for[q], fem=fem, fem_options=fem_options) for q in quantities]
+    except RuntimeError as exc:  # a solver that refused the scene: one line, exit 2
+        raise ValueError(str(exc)) from None
+    header = f"# scene: {describe_scene(scene, stretch=True)}"
+    if json:
+        doc = {"scene": {k: (v if math.isfinite(v) else str(v)) for k, v in scene.__dict__.items()},
+               "assessments": [assessment_to_dict(a) for a in results]}
+        typer.echo(_json.dumps(doc, indent=2))
+        return
+    typer.echo(header)
+    for a in results:
+        typer.echo(format_assessment(a), nl=False)
