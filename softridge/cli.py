@@ -582,3 +582,4 @@ def main() -> None:
 # Add one line per module below, e.g. ``from . import cli_profile  # noqa: E402,F401``.  These modules are
 # imported by every `softridge` invocation: keep numba/scipy.sparse/FEM/matplotlib imports inside commands.
 from . import cli_profile  # noqa: E402,F401  registers softridge profile
+from . import cli_explain  # noqa: E402,F401  registers softridge explain
