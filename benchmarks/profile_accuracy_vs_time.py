@@ -283,9 +283,20 @@ def run_softridge(scene, r, rtols):
     profile(scene, r[:3], rtol=1e-9)  # warm up (compile / load the Numba cache)
     rows = []
     for rtol in rtols:
-        res, t = timed(lambda: profile(scene, r, rtol=rtol), repeat=5)
+        try:
+            res, t = timed(lambda: profile(scene, r, rtol=rtol), repeat=5)
+        except RuntimeError as exc:  # the estimate cannot reach rtol: softridge says so instead of guessing
+            print(f"# softridge rtol={rtol:.0e}: RuntimeError: {' '.join(str(exc).split())[:160]}")
+            continue
         rows.append(dict(method="softridge", setting=f"rtol={rtol:.0e}", r=r, zeta=np.asarray(res.zeta),
                          time=t, est=np.asarray(res.error)))
+    try:  # the speed target: 2000 points, warm
+        r2000 = np.linspace(0.0, 3.0 * scene.drop_radius, 2000)
+        _, t = timed(lambda: profile(scene, r2000, rtol=1e-9), repeat=5)
+        print(f"softridge, 2000 points on [0, 3 rho] at rtol=1e-9, warm: {t * 1e3:.1f} ms "
+              f"({t / 2000 * 1e6:.2f} us per point)")
+    except RuntimeError as exc:
+        print(f"# softridge 2000 points: RuntimeError: {exc}")
     return rows
 
 
@@ -463,7 +474,7 @@ def figure(path, results):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--lam", type=float, nargs="+", default=[1.0], help="stretches (default 1)")
-    ap.add_argument("--rtols", type=float, nargs="+", default=[1e-3, 1e-6, 1e-9, 1e-12])
+    ap.add_argument("--rtols", type=float, nargs="+", default=[1e-3, 1e-6, 1e-9, 1e-10, 1e-11, 1e-12])
     ap.add_argument("--figure", help="write the error-vs-time figure (PNG)")
     ap.add_argument("--crosscheck", action="store_true",
                     help="recompute two reference points entirely in mpmath (slow: ~1 min)")

@@ -521,7 +521,10 @@ def theta(
 @app.command(cls=variadic_command("--stretch", "--model"))
 @cli_errors
 def invert(
-    theta: Annotated[str, typer.Option("--theta", metavar="ANGLE", help="Measured opening angle, e.g. 91.2deg (bare number: rad).")],
+    theta: Annotated[Optional[str], typer.Option("--theta", metavar="ANGLE", help="Measured opening angle, e.g. 91.2deg (bare number: rad).")] = None,
+    height: Annotated[Optional[str], typer.Option(
+        "--height", metavar="LENGTH", help="Instead of --theta: measured ridge height zeta(rho), e.g. 3.2um "
+                                           "(incremental profile, eq. solution; uses mu, H, rho).")] = None,
     stretch: StretchOpt = None,
     model: ModelOpt = None,
     json: JsonOpt = False,
@@ -540,6 +543,20 @@ def invert(
     models that use them (not approx, linear, neumann).
     """
     fmt = output_format(json, csv)
+    if (theta is None) == (height is None):
+        raise ValueError("give exactly one of --theta (opening angle) and --height (ridge height)")
+    if height is not None:  # softridge/cli_profile.py: gamma_s from the incremental ridge height
+        from .cli_profile import invert_height
+
+        if model:
+            raise ValueError("--model applies to --theta only (--height uses the incremental profile)")
+        scene = build_scene(scene_file, gamma_l=gamma_l, mu=mu, thickness=thickness, radius=radius, volume=volume,
+                            contact_angle=contact_angle)
+        default = ("1",)
+        if not stretch and scene_file is not None and "stretch" in _scene_file_fields(scene_file):
+            default = (repr(scene.stretch),)
+        invert_height(height, scene, parse_stretches(stretch, default), fmt)
+        return
     theta_rad = parse_quantity(theta, "angle", "--theta")
     if not (math.isfinite(theta_rad) and 0.0 < theta_rad < math.pi):
         raise ValueError(f"--theta must be in (0, 180) deg, got {theta!r}")

@@ -144,3 +144,16 @@ def test_theta_height_column_is_opt_in_and_agrees_with_api():
     data = read_csv(ok("theta", "--model", "linear,height", "--stretch", "1", "1.5", "--csv"))
     np.testing.assert_allclose(data["height_um"],
                                [ridge_height(PAPER_SCENE.replace(stretch=s)) * 1e6 for s in (1.0, 1.5)], rtol=1e-12)
+
+
+def test_invert_height_round_trip():
+    """invert --height ridge_height(scene) recovers the scene's gamma_s (30 mN/m) at each stretch."""
+    heights = {lam: float(ridge_height(PAPER_SCENE.replace(stretch=lam))) for lam in (1.0, 1.5)}
+    for lam, d in heights.items():
+        data = read_csv(ok("invert", "--height", f"{d * 1e6!r}um", "--stretch", lam, "--csv"))
+        assert data["incremental_mNperm"][0] == pytest.approx(30.0, rel=1e-6)
+        assert data["theta_linear_deg"][0] == pytest.approx(math.degrees(math.pi - 48 / 30), rel=1e-6)
+    for args in (("--height", "3um", "--theta", "90deg"), ("--height", "1nm"), ("--height", "-3um"),
+                 ("--height", "3kPa"), ("--height", "3um", "--model", "linear")):
+        result = run("invert", *args)
+        assert result.exit_code == 2 and len(result.stderr.splitlines()) == 1, (args, result.stderr)
