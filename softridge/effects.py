@@ -624,10 +624,16 @@ def assess(scene: Scene, quantity: str = "theta", tolerance=None, *, fem: bool =
     return _assess_height(scene, tol_kind, tol_value, tol_text, fem, fem_options or {})
 
 
-def _run_fem(scene, fem_options):
+def _run_fem(scene, fem_options, notes):
+    """softridge.fem.solve, or None (with a note) if it does not converge: the effects then stay indicated."""
     from . import fem as _fem
 
-    return _fem.solve(scene, **fem_options)
+    try:
+        return _fem.solve(scene, **fem_options)
+    except (RuntimeError, ArithmeticError) as exc:  # FemConvergenceError and kin: report, do not guess
+        notes.append("the FEM did not converge (" + " ".join(str(exc).split())[:300] + "); its impacts are "
+                     "not used")
+        return None
 
 
 def _shuttleworth(unit):
@@ -667,7 +673,7 @@ def _assess_theta(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
     notes = []
     fem_result = None
     if run_fem:
-        fem_result = _run_fem(scene, fem_options)
+        fem_result = _run_fem(scene, fem_options, notes)
     # tolerance in rad
     scale = fem_result.theta if fem_result is not None else theta_lin
     tol_abs = None
@@ -781,7 +787,7 @@ def _assess_height(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
     h_half, src_half = _incremental_height(scene, True)
     if src_full != src_half or "refused" in src_full:
         notes.append(f"incremental heights from {src_full} (finite H) and {src_half} (half-space)")
-    fem_result = _run_fem(scene, fem_options) if run_fem else None
+    fem_result = _run_fem(scene, fem_options, notes) if run_fem else None
     scale = fem_result.height if fem_result is not None else h_full
     tol_abs = None
     if tol_kind is not None:

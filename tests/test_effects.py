@@ -283,3 +283,29 @@ def test_cli_explain_bad_input(args, word):
     assert r.exit_code == 2
     lines = [ln for ln in r.output.splitlines() if ln.strip()]
     assert len(lines) == 1 and lines[0].startswith("error:") and word in lines[0], r.output
+
+
+def test_fem_path_uses_the_fem_as_reference(monkeypatch):
+    """With fem=True the nonlinearity becomes 'computed' (FEM - incremental) and the closed forms' errors
+    are |theta_FEM - theta|; a FEM that does not converge leaves a note and the indicator (stub FEM)."""
+    import types
+
+    import softridge.fem as fem
+
+    fake = types.SimpleNamespace(theta=math.radians(90.0), height=11e-6)
+    monkeypatch.setattr(fem, "solve", lambda scene, **kw: fake)
+    a = assess(S, "theta", "0.5deg", fem=True)
+    assert a.effect("nonlinearity").basis.startswith("computed")
+    assert a.effect("nonlinearity").impact == pytest.approx(fake.theta - na.linear_angle(S))
+    assert a.model_estimate("neumann").error == pytest.approx(abs(fake.theta - na.neumann_angle(S)))
+    b = assess(S, "height", "20%", fem=True)
+    assert b.effect("nonlinearity").impact == pytest.approx(fake.height - ridge_height(S))
+    assert b.model_estimate("fem-axi").value == fake.height
+
+    def fail(scene, **kw):
+        raise fem.FemConvergenceError("load continuation failed at 0.6", [])
+
+    monkeypatch.setattr(fem, "solve", fail)
+    a = assess(S, "theta", "0.5deg", fem=True)
+    assert a.effect("nonlinearity").basis.startswith("indicator")
+    assert any("did not converge" in n for n in a.notes)
