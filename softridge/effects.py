@@ -63,6 +63,7 @@ ring + pressure).  Cost: a few ms.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -390,12 +391,22 @@ class _Tip:
             return fac / (math.pi * x ** (1 + power) * (x + cc))
 
         eps_abs = 1e-15 * max(abs(head), 1e-300)  # QAWF (infinite Fourier range) uses only epsabs
-        tail = integrate.quad(lambda x: weight(x) * _poly_inv(n_c, x), lo, math.inf, limit=200, epsabs=0.0,
-                              epsrel=1e-13)[0]
-        tail += integrate.quad(lambda x: weight(x) * _poly_inv(r_c, x), lo, math.inf, weight="cos", wvar=2.0,
-                               limlst=100, limit=200, epsabs=eps_abs)[0]
-        tail -= integrate.quad(lambda x: weight(x) * _poly_inv(i_c, x), lo, math.inf, weight="sin", wvar=2.0,
-                               limlst=100, limit=200, epsabs=eps_abs)[0]
+        pieces = (
+            (lambda x: weight(x) * _poly_inv(n_c, x), {}, 1.0),
+            (lambda x: weight(x) * _poly_inv(r_c, x), {"weight": "cos", "wvar": 2.0, "limlst": 100}, 1.0),
+            (lambda x: weight(x) * _poly_inv(i_c, x), {"weight": "sin", "wvar": 2.0, "limlst": 100}, -1.0),
+        )
+        tail, tail_err = 0.0, 0.0
+        for fun, kw, sign in pieces:
+            with warnings.catch_warnings():  # judged below by the error estimates, not by QUADPACK's flags
+                warnings.simplefilter("ignore", integrate.IntegrationWarning)
+                res = integrate.quad(fun, lo, math.inf, limit=200, epsabs=eps_abs, epsrel=1e-13, full_output=1,
+                                     **kw)
+            tail += sign * res[0]
+            tail_err += abs(res[1])
+        if not tail_err <= 1e-9 * abs(head + tail) + 1e-13 / (1.0 + cc):  # K ~ 1/(t + C): integrals ~ 1/C
+            raise RuntimeError(f"effects: the tail of the {part} integral has error estimate {tail_err:.3g} "
+                               f"against the value {head + tail:.6g} (t_h = {lo:.4g}, C = {cc:.4g})")
         return head + tail
 
 
@@ -678,13 +689,15 @@ def _assess_theta(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
     scale = fem_result.theta if fem_result is not None else theta_lin
     tol_abs = None
     if tol_kind is not None:
-        tol_abs = tol_value * abs(scale) if tol_kind == "relative" else tol_value
         if tol_kind == "relative" and scale is None:
-            raise ValueError("--tolerance: a relative tolerance needs a theta value (the linear theory has none here)")
+            raise ValueError("--tolerance: a relative tolerance needs a theta value and the linear theory has none "
+                             "here (gamma_l sin(alpha)/gamma_s >= pi); give an angle, e.g. 0.5deg")
+        tol_abs = tol_value * abs(scale) if tol_kind == "relative" else tol_value
 
     # nonlinearity: spread of the closed forms (indicator) or FEM - linear (computed)
+    # the spread means something only with the Neumann triangle (at lam = 1 approx == linear)
     vals = [v for k, v in cf.items() if k in ("linear", "neumann", "approx") and v is not None]
-    spread = max(vals) - min(vals) if len(vals) >= 2 else None
+    spread = max(vals) - min(vals) if cf["neumann"] is not None and len(vals) >= 2 else None
     ratio = scene.gamma_l / (2 * scene.gamma_s)
     if fem_result is not None:
         nl_impact = fem_result.theta - theta_lin if theta_lin is not None else None
@@ -692,9 +705,12 @@ def _assess_theta(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
                     f"theta; the FEM's discretisation error is not included")
     else:
         nl_impact = spread
-        nl_basis = ("indicator: spread max - min of the closed forms (linear, approx, Neumann) = "
-                    + (_fmt_deg(spread) if spread is not None else "n/a")
-                    + "; not a measured error, the FEM is the reference (run with --fem)")
+        if spread is None:
+            nl_basis = ("not estimated: no Neumann triangle (gamma_l > 2 gamma_s) or no linear angle, so the "
+                        "closed forms give no spread; far from the linear regime: run with --fem")
+        else:
+            nl_basis = ("indicator: spread max - min of the closed forms (linear, approx, Neumann) = "
+                        + _fmt_deg(spread) + "; not a measured error, the FEM is the reference (run with --fem)")
     z = "exact: 0 at incremental order"
     effects_raw = {
         "thickness": ("theta = pi - gamma_l sin(alpha)/gamma_s for every H at incremental order; H enters only "
@@ -737,10 +753,10 @@ def _assess_theta(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
                 basis = "computed: |theta_FEM - theta| (FEM at the tip; its own discretisation error not included)"
             else:
                 others = [v for k, v in cf.items() if k in ("linear", "neumann", "approx") and v is not None]
-                err = max(abs(value - v) for v in others) if len(others) >= 2 else None
+                err = max(abs(value - v) for v in others) if spread is not None else None
                 basis = ("indicator: largest distance to the other closed forms (linear, approx, Neumann); the "
                          "nonlinear theta is not computed (use --fem)") if err is not None else \
-                    "not estimated: no other closed form to compare with"
+                    "not estimated: no Neumann triangle to compare with (gamma_l > 2 gamma_s); use --fem"
             models.append(ModelEstimate(name, desc, cost, value, err, basis, neg))
         elif name == "fem-plane":
             avail = _fem_available("plane")

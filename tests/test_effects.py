@@ -309,3 +309,33 @@ def test_fem_path_uses_the_fem_as_reference(monkeypatch):
     a = assess(S, "theta", "0.5deg", fem=True)
     assert a.effect("nonlinearity").basis.startswith("indicator")
     assert any("did not converge" in n for n in a.notes)
+
+
+def test_no_neumann_triangle_means_no_indicator():
+    """gamma_l > 2 gamma_s: Neumann has no answer and approx == linear at lam = 1, so the 'spread' would be 0:
+    the nonlinearity must then be 'not estimated', never a zero error that makes 'linear' fit."""
+    s = S.replace(gamma_l=70e-3)
+    a = assess(s, "theta", "0.5deg")
+    e = a.effect("nonlinearity")
+    assert e.impact is None and e.basis.startswith("not estimated")
+    assert a.model_estimate("linear").error is None and a.model != "linear"
+
+
+@pytest.mark.parametrize("scene", [
+    S.replace(gamma_s=1e-4),                                  # gamma_l/gamma_s = 480: no linear angle
+    S.replace(stretch=0.67),                                  # just above the Biot point
+    S.replace(stretch=3.0, contact_angle=0.3),
+    S.replace(thickness=2e-6, contact_angle=2.8),             # thin layer, tangential load
+    S.replace(thickness=math.inf, stretch=1 + 1e-10, contact_angle=1.0),
+])
+def test_hard_scenes_give_labelled_finite_answers(scene):
+    """Stability: every impact is finite or None (with a 'not estimated' basis), never NaN."""
+    for q in ("theta", "height"):
+        a = assess(scene, q)
+        for e in a.effects:
+            assert e.impact is None or math.isfinite(e.impact), e
+        for m in a.models:
+            assert m.value is None or math.isfinite(m.value), m
+            assert m.error is None or math.isfinite(m.error), m
+    p = tip_parts(scene)
+    assert all(math.isfinite(v) for v in p.values())
