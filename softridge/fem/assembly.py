@@ -131,6 +131,7 @@ class Assembler:
         self.f_unit = np.zeros(self.ndof)
         self.f_unit[: self.n_u] = ring_and_laplace_loads(mesh, contact_angle, laplace_pressure=laplace_pressure)
         self.timings = {"assembly": 0.0, "n_assembly": 0}
+        self.surface_terms = surface_energy_terms  # (Xe, Ue, gamma_s, hessian) -> E, g, K; plane: forms_plane
 
     # ---------------------------------------------------------------------------------------------
     def base_state(self) -> np.ndarray:
@@ -165,7 +166,7 @@ class Assembler:
         u, A, w, P = self._fields(x)
         d = bulk_density(A, w, P, self.mu, self.lam, hessian=False)
         te = self.mesh.top_edges
-        Es, _, _ = surface_energy_terms(self.mesh.nodes[te], u[te], self.gamma_s, hessian=False)
+        Es, _, _ = self.surface_terms(self.mesh.nodes[te], u[te], self.gamma_s, hessian=False)
         return float((self.wt * d["W"]).sum() + Es.sum() - load * self.f_unit @ x)
 
     def evaluate(self, x, load, *, tangent=True):
@@ -184,7 +185,7 @@ class Assembler:
         R = np.bincount(self.edofs.ravel(), weights=np.concatenate([Ru, Rp], axis=1).ravel(),
                         minlength=self.ndof)
         te = self.mesh.top_edges
-        _, gs, Ks = surface_energy_terms(self.mesh.nodes[te], u[te], self.gamma_s, hessian=tangent)
+        _, gs, Ks = self.surface_terms(self.mesh.nodes[te], u[te], self.gamma_s, hessian=tangent)
         Rs = np.bincount(self.sdofs.ravel(), weights=gs.reshape(-1), minlength=self.n_u)
         f_surf_tip = Rs[2 * self.mesh.tip: 2 * self.mesh.tip + 2].copy()
         R[: self.n_u] += Rs
