@@ -57,12 +57,19 @@ def assessment_to_dict(a) -> dict:
         "effects": [{"name": e.name, "included": e.included, "why": e.why, "impact": e.impact,
                      "impact_display": _show(e.impact, e.unit), "unit": e.unit, "basis": e.basis}
                     for e in a.effects],
-        "models": [{"name": m.name, "description": m.description, "cost": m.cost, "value": m.value,
+        "models": [{"name": m.name, "description": m.description, "cost": m.cost, "seconds": m.seconds, "value": m.value,
                     "value_display": _show(m.value, a.unit), "error": m.error,
                     "error_display": _show(m.error, a.unit), "basis": m.basis, "neglects": list(m.neglects),
                     "available": m.available, "fits": m.fits} for m in a.models],
         "notes": list(a.notes),
     }
+
+
+def _fmt_seconds(t):
+    for scale, unit in ((1.0, "s"), (1e-3, "ms"), (1e-6, "us")):
+        if t >= scale:
+            return f"{t / scale:.3g} {unit}"
+    return f"{t * 1e9:.3g} ns"
 
 
 def format_assessment(a) -> str:
@@ -78,13 +85,14 @@ def format_assessment(a) -> str:
             _fmt(e.impact, e.unit, signed=True)
         lines.append(f"  {e.name.ljust(width)}  {state:9s}  impact {shown:>14s}  [{e.basis}]")
         lines.append(f"  {' ' * width}  {'':9s}  {e.why}")
-    lines.append("models (cheapest first):")
+    lines.append("models (cheapest first; measured warm wall time where run, else typical):")
     mw = max(len(m.name) for m in a.models)
     for m in a.models:
         fits = "" if m.fits is None else ("  fits" if m.fits else "  does not fit")
         avail = "" if m.available else "  (not available)"
         err = "error unknown" if m.error is None else f"error <= {_fmt(m.error, a.unit)}"
-        lines.append(f"  {m.name.ljust(mw)}  {m.cost:>9s}  value {_fmt(m.value, a.unit):>12s}  {err}{fits}{avail}")
+        cost = m.cost if m.seconds is None else _fmt_seconds(m.seconds)
+        lines.append(f"  {m.name.ljust(mw)}  {cost:>9s}  value {_fmt(m.value, a.unit):>12s}  {err}{fits}{avail}")
         lines.append(f"  {' ' * mw}  {'':9s}  {m.description}; {m.basis}")
     label = "recommended model" if a.tolerance is not None else "default model (give --tolerance to choose)"
     err = "unknown" if a.model_error is None else _fmt(a.model_error, a.unit)

@@ -30,8 +30,12 @@ Effects (impacts on the ridge height zeta(rho) - zeta(inf); on theta at incremen
                   incompressible half-space vertically" (Cerruti, factor 1 - 2 nu) holds ONLY for the
                   unstretched half-space: with prestretch the half-space couples with
                   chi = (lam^3 - 1)/(lam^3 + 1), and a finite layer couples at every lam (thin film:
-                  chi -> 3/(2 h k)).  theta: exactly 0 at incremental order (the tangential ring adds a
-                  symmetric, log-singular tilt of the tip but no slope jump).  The FEM includes it.
+                  chi -> 3/(2 h k)).  For a straight contact line the response to a tangential line load,
+                  zeta_t(x) = (tau/pi) Int_0^inf sin(kx) chi/(k (2 mu g + k gamma_s)) dk, is ODD in x: it
+                  leaves the height zeta(0) - zeta(inf) unchanged and its slope is even, so there is no
+                  slope jump (only a symmetric, log-singular tilt of the tip where chi_inf != 0).  Hence
+                  theta: exactly 0 at incremental order; height: an O(1/rho) curvature effect on a finite
+                  layer (checked: rho * impact -> const as rho -> inf).  The FEM includes it.
 ``nonlinearity``  gamma_l/(2 gamma_s) not small, prestretch: theta: indicator = spread of the closed forms
                   (linear, approx, Neumann); height: not estimated (the paper reports < 5 % at lam = 1 up to
                   gamma_l/(2 gamma_s) ~ 0.9); computed against the FEM when ``fem=True``.
@@ -119,7 +123,8 @@ class ModelEstimate:
     ``value`` (SI, None if the model has no answer here or is too slow to run by default), ``error`` (SI, a
     bound; None when unknown), ``basis`` (how the error was obtained), ``cost`` (typical time), ``neglects``
     (effect names), ``available`` (False if the code is not there), ``fits`` (error <= tolerance; None if
-    no tolerance or unknown error).
+    no tolerance or unknown error), ``seconds`` (measured warm wall time of one evaluation on this machine,
+    best of a few repeats; None if not run).
     """
 
     name: str
@@ -131,6 +136,7 @@ class ModelEstimate:
     neglects: tuple
     available: bool = True
     fits: bool | None = None
+    seconds: float | None = None
 
 
 @dataclass(frozen=True)
@@ -562,11 +568,24 @@ def _fem_available(geometry: str) -> bool:
     return "geometry" in names
 
 
+def _timed(fn, *args, reps=3, **kw):
+    """(fn(*args, **kw), best wall time of ``reps`` calls in s)."""
+    import time
+
+    best, value = math.inf, None
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        value = fn(*args, **kw)
+        best = min(best, time.perf_counter() - t0)
+    return value, best
+
+
 def _closed_theta(scene):
     out = {}
     for name, fn in (("linear", na.linear_angle), ("neumann", na.neumann_angle), ("approx", na.opening_angle)):
         try:
-            out[name] = float(fn(scene))
+            value, out[name + "_s"] = _timed(fn, scene, reps=50)
+            out[name] = float(value)
         except ValueError as exc:
             out[name] = None
             out[name + "_why"] = " ".join(str(exc).split())
@@ -682,9 +701,10 @@ def _assess_theta(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
     cf = _closed_theta(scene)
     theta_lin = cf["linear"]
     notes = []
-    fem_result = None
+    fem_result, fem_seconds = None, None
     if run_fem:
-        fem_result = _run_fem(scene, fem_options, notes)
+        fem_result, fem_seconds = _timed(_run_fem, scene, fem_options, notes, reps=1)
+        fem_seconds = fem_seconds if fem_result is not None else None
     # tolerance in rad
     scale = fem_result.theta if fem_result is not None else theta_lin
     tol_abs = None
@@ -757,7 +777,7 @@ def _assess_theta(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
                 basis = ("indicator: largest distance to the other closed forms (linear, approx, Neumann); the "
                          "nonlinear theta is not computed (use --fem)") if err is not None else \
                     "not estimated: no Neumann triangle to compare with (gamma_l > 2 gamma_s); use --fem"
-            models.append(ModelEstimate(name, desc, cost, value, err, basis, neg))
+            models.append(ModelEstimate(name, desc, cost, value, err, basis, neg, seconds=cf.get(name + "_s")))
         elif name == "fem-plane":
             avail = _fem_available("plane")
             models.append(ModelEstimate(name, desc, cost, None, None,
@@ -769,7 +789,7 @@ def _assess_theta(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
             models.append(ModelEstimate(name, desc, cost, value, None,
                                         "not estimated: discretisation error; check convergence under refinement "
                                         "(benchmarks/fem_accuracy_vs_time.py)", neg,
-                                        available=_fem_available("axi")))
+                                        available=_fem_available("axi"), seconds=fem_seconds))
     choice, pick_notes, models = _pick(models, tol_abs, _DEFAULT_MODEL["theta"])
     notes += pick_notes
     notes.append("the incremental profile gives the same theta as 'linear' (pi - gamma_l sin(alpha)/gamma_s); it is "
@@ -803,7 +823,10 @@ def _assess_height(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
     h_half, src_half = _incremental_height(scene, True)
     if src_full != src_half or "refused" in src_full:
         notes.append(f"incremental heights from {src_full} (finite H) and {src_half} (half-space)")
-    fem_result = _run_fem(scene, fem_options, notes) if run_fem else None
+    fem_result, fem_seconds = None, None
+    if run_fem:
+        fem_result, fem_seconds = _timed(_run_fem, scene, fem_options, notes, reps=1)
+        fem_seconds = fem_seconds if fem_result is not None else None
     scale = fem_result.height if fem_result is not None else h_full
     tol_abs = None
     if tol_kind is not None:
@@ -815,6 +838,13 @@ def _assess_height(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
     except ValueError:
         h_plane = None
     ratio = scene.gamma_l / (2 * scene.gamma_s)
+    # warm wall times of the cheap models (the heights above also loaded the Numba caches)
+    times = {"estimate": _timed(na.ridge_height_estimate, scene, reps=50)[1],
+             "incremental": _timed(_incremental_height, scene, False, reps=3)[1],
+             "incremental-half-space": _timed(_incremental_height, scene, True, reps=3)[1],
+             "fem-axi": fem_seconds}
+    if not half:
+        times["incremental-plane"] = _timed(plane_strain_height, scene, reps=3)[1]
 
     eff = {}
     if half:
@@ -848,7 +878,9 @@ def _assess_height(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
         eff["tangential_force"] = (f"gamma_l cos(alpha) = {scene.gamma_l * cos_a * 1e3:.4g} mN/m radially, left out by "
                                    f"eq. (solution); it moves the surface vertically through the layer's coupling "
                                    f"(half-space: (lam^3-1)/(lam^3+1) = {chi_inf:.3g}, zero only at lam = 1; a finite "
-                                   f"layer couples at every lam); the FEM includes it", parts["tangential"],
+                                   f"layer couples at every lam); for a straight contact line its response is odd "
+                                   f"about the tip, so on a layer it changes the height only at O(1/rho); the FEM "
+                                   f"includes it", parts["tangential"],
                                    "computed: incremental height of the tangential ring load alone "
                                    "(softridge.effects.tip_parts, coupling chi derived from the incremental equations)")
     if fem_result is not None:
@@ -915,7 +947,8 @@ def _assess_height(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
             basis = basis0
             if eff["nonlinearity"][2].startswith("reported") and "nonlinearity" in neg:
                 basis += " (the nonlinearity term is the paper's reported 5 %)"
-        models.append(ModelEstimate(name, desc, cost, value, err, basis, neg, available=available))
+        models.append(ModelEstimate(name, desc, cost, value, err, basis, neg, available=available,
+                                    seconds=times.get(name)))
     choice, pick_notes, models = _pick(models, tol_abs, _DEFAULT_MODEL["height"])
     notes += pick_notes
     notes.append("height = zeta(rho) - zeta(inf) in the prestretched coordinates (zeta(inf) = 0 for these loads)")

@@ -339,3 +339,13 @@ def test_hard_scenes_give_labelled_finite_answers(scene):
             assert m.error is None or math.isfinite(m.error), m
     p = tip_parts(scene)
     assert all(math.isfinite(v) for v in p.values())
+
+
+def test_tangential_height_is_a_curvature_effect():
+    """Plane strain: the tangential response is odd about the tip, so it cannot change the height; hence on a
+    layer the axisymmetric tangential impact must vanish like 1/rho (rho * impact -> const)."""
+    for lam in (1.0, 1.5):
+        vals = [r * tip_parts(S.replace(drop_radius=r, stretch=lam, contact_angle=1.0))["tangential"]
+                for r in (4e-3, 1.6e-2, 6.4e-2)]
+        assert vals[0] != 0.0
+        assert abs(vals[1] / vals[0] - 1) < 5e-3 and abs(vals[2] / vals[1] - 1) < 5e-4
