@@ -673,8 +673,11 @@ def _shuttleworth(unit):
             "Shuttleworth effect in elastomers)")
 
 
-def _pick(models, tol_abs, default):
-    """The cheapest available model whose stated error fits; returns (name, notes, fitted models)."""
+def _pick(models, tol_abs, default, neglect_costs=None):
+    """The cheapest available model whose stated error fits; returns (name, notes, fitted models).
+
+    ``neglect_costs``: {FEM model: bound of the impacts of what it neglects (None if unknown)}, used when no
+    stated error fits (the FEMs' discretisation errors are not estimated here)."""
     fitted = []
     choice = None
     for m in models:
@@ -690,10 +693,18 @@ def _pick(models, tol_abs, default):
             choice = m.name
             break
     if choice is None:
+        # no stated error fits: the cheapest FEM whose neglected physics is known to fit (the plane-strain
+        # FEM when the incremental curvature impact is below the tolerance), else the reference
         avail = [m for m in fitted if m.available]
         choice = avail[-1].name if avail else default
-        notes.append(f"no model's stated error is known to fit the tolerance; recommending the reference "
-                     f"{choice} (its discretisation error is not estimated here: check mesh convergence)")
+        for m in avail:
+            cost = (neglect_costs or {}).get(m.name)
+            if m.name.startswith("fem") and cost is not None and cost <= tol_abs:
+                choice = m.name
+                break
+        notes.append(f"no model's stated error is known to fit the tolerance; recommending {choice}, the cheapest "
+                     f"FEM whose neglected effects fit (its discretisation error is not estimated here: check mesh "
+                     f"convergence)")
     return choice, notes, tuple(fitted)
 
 
@@ -790,7 +801,8 @@ def _assess_theta(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
                                         "not estimated: discretisation error; check convergence under refinement "
                                         "(benchmarks/fem_accuracy_vs_time.py)", neg,
                                         available=_fem_available("axi"), seconds=fem_seconds))
-    choice, pick_notes, models = _pick(models, tol_abs, _DEFAULT_MODEL["theta"])
+    choice, pick_notes, models = _pick(models, tol_abs, _DEFAULT_MODEL["theta"],
+                                       {"fem-axi": 0.0, "fem-plane": None})  # theta: nonlinear curvature unknown
     notes += pick_notes
     notes.append("the incremental profile gives the same theta as 'linear' (pi - gamma_l sin(alpha)/gamma_s); it is "
                  "not listed separately")
@@ -949,7 +961,9 @@ def _assess_height(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
                 basis += " (the nonlinearity term is the paper's reported 5 %)"
         models.append(ModelEstimate(name, desc, cost, value, err, basis, neg, available=available,
                                     seconds=times.get(name)))
-    choice, pick_notes, models = _pick(models, tol_abs, _DEFAULT_MODEL["height"])
+    curv = impact("curvature")
+    choice, pick_notes, models = _pick(models, tol_abs, _DEFAULT_MODEL["height"],
+                                       {"fem-axi": 0.0, "fem-plane": None if curv is None else abs(curv)})
     notes += pick_notes
     notes.append("height = zeta(rho) - zeta(inf) in the prestretched coordinates (zeta(inf) = 0 for these loads)")
     chosen = next(m for m in models if m.name == choice)

@@ -349,3 +349,15 @@ def test_tangential_height_is_a_curvature_effect():
                 for r in (4e-3, 1.6e-2, 6.4e-2)]
         assert vals[0] != 0.0
         assert abs(vals[1] / vals[0] - 1) < 5e-3 and abs(vals[2] / vals[1] - 1) < 5e-4
+
+
+def test_plane_fem_recommended_only_when_curvature_fits(monkeypatch):
+    """If a plane-strain FEM exists, a height tolerance above the incremental curvature impact (0.02 um on the
+    paper's scene) picks it over the axisymmetric FEM once no cheaper model fits; theta always needs fem-axi."""
+    import softridge.effects as eff
+
+    monkeypatch.setattr(eff, "_fem_available", lambda geometry: True)
+    curv = abs(assess(S, "height").effect("curvature").impact)
+    assert assess(S, "height", 2 * curv).model == "fem-plane"
+    assert assess(S, "height", 0.5 * curv).model == "fem-axi"
+    assert assess(S, "theta", "0.5deg").model == "fem-axi"
