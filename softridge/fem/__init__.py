@@ -15,7 +15,8 @@ free to slide horizontally over the material, so its horizontal balance BCTL2 is
 kink force is reported (``kink_force``), not applied as a point load on one material point (which is
 log-divergent in the continuum).  ``tip="material"`` keeps the plain energy minimisation (the kink force
 acts on the tip node); see ``benchmarks/fem_tip_models.py`` for what it does under refinement.
-Vertically both models are the same: the ring force on the tip node balances the surface tensions.
+The ring's horizontal component -gamma_l cos(alpha) is withheld too (it is part of BCTL2).  Vertically both
+models are the same: the ring force on the tip node balances the surface tensions.
 
 Not imported by ``import softridge``.
 """
@@ -39,7 +40,7 @@ from .solver import FemConvergenceError, NewtonOptions, continuation
 
 __all__ = ["solve", "FemResult", "FemConvergenceError", "FemOptions", "DEFAULT_REFINEMENT"]
 
-DEFAULT_REFINEMENT = 3
+DEFAULT_REFINEMENT = 2
 
 
 @dataclass(frozen=True)
@@ -57,6 +58,9 @@ class FemOptions:
         L - rho (m); default 40 h (h the prestretched thickness).
     tip : {"sliding", "material"}
         Tip model (module docstring).
+    geometry : {"axi", "plane"}
+        "plane": the plane-strain local model of ``softridge.fem.forms_plane`` (straight contact line,
+        x' in [-far_gap, far_gap], results per unit length of contact line).
     rtol : float
         Newton tolerance on the normalised residuals (solver module docstring).
     laplace_pressure : bool
@@ -71,6 +75,7 @@ class FemOptions:
     h_min: float | None = None
     far_gap: float | None = None
     tip: str = "sliding"
+    geometry: str = "axi"
     rtol: float = 1e-9
     laplace_pressure: bool = True
     initial_step: float = 0.125
@@ -107,8 +112,12 @@ class FemResult:
     kink_force_total : float
         2 pi r_tip kink_force, N.
     tip_surface_force : ndarray (2,)
-        Discrete surface-tension nodal force on the tip node (r, z), N (for the sliding tip its r part is
-        the force withheld from the material).
+        Discrete surface-energy gradient at the tip node (r, z), N (the surface tensions pull the tip with
+        minus this).
+    tip_force_withheld : float
+        Horizontal force (N, +e_r) the sliding tip does not apply to the material: the surface tensions'
+        pull on the tip node plus the ring's 2 pi rho (-gamma_l cos alpha); 0 for ``tip="material"``.
+        Its continuum counterpart is 2 pi rho (kink_force - gamma_l cos alpha).
     force_balance : dict
         ``reaction_z`` (base on the layer, N), ``applied_z`` (drop loads, N), ``residual_z`` =
         reaction + applied, ``scale`` = 2 pi rho gamma_l sin(alpha).
@@ -143,6 +152,7 @@ class FemResult:
     kink_force: float
     kink_force_total: float
     tip_surface_force: np.ndarray
+    tip_force_withheld: float
     force_balance: dict
     min_angle_deg: float
     h_min: float
@@ -165,6 +175,7 @@ class FemResult:
         """Scalars, JSON-friendly (SI, angles in rad)."""
         return {"theta": self.theta, "theta_minus": self.theta_minus, "theta_plus": self.theta_plus,
                 "height": self.height, "kink_force": self.kink_force, "kink_force_total": self.kink_force_total,
+                "tip_force_withheld": self.tip_force_withheld,
                 "min_angle_deg": self.min_angle_deg, "h_min": self.h_min, "ndofs": self.ndofs,
                 "n_steps": len(self.steps), "newton_iterations": sum(s["iterations"] for s in self.steps),
                 "force_balance_residual": self.force_balance["residual_z"] / self.force_balance["scale"]
@@ -180,6 +191,8 @@ def _options(kwargs) -> FemOptions:
     o = FemOptions(**kwargs)
     if o.tip not in TIP_MODELS:
         raise ValueError(f"tip must be one of {TIP_MODELS}, got {o.tip!r}")
+    if o.geometry not in ("axi", "plane"):
+        raise ValueError(f"geometry must be 'axi' or 'plane', got {o.geometry!r}")
     if not (o.rtol > 0 and o.rtol < 1e-3):
         raise ValueError(f"rtol must be in (0, 1e-3), got {o.rtol!r}")
     for name in ("h_min", "far_gap"):
@@ -223,14 +236,23 @@ def solve(scene, *, progress=None, **options) -> FemResult:
     rho = scene.drop_radius
     h_min = o.h_min if o.h_min is not None else 1e-4 * scene.elastocapillary_length
     far_gap = o.far_gap if o.far_gap is not None else 40.0 * h
-    mesh = build_mesh(rho, h, rho + far_gap, refinement=o.refinement, h_min=h_min)
+    plane = o.geometry == "plane"
+    m_tip = 1.0 if plane else 2.0 * math.pi * rho  # contact-line length (plane: per unit length)
+    mesh = build_mesh(far_gap if plane else rho, h, (far_gap if plane else rho) + far_gap, refinement=o.refinement,
+                      h_min=h_min)
     t_mesh = time.perf_counter()
-    asm = Assembler(mesh, mu, lam, scene.gamma_s, scene.contact_angle, tip=o.tip,
-                    laplace_pressure=o.laplace_pressure)
+    if plane:
+        from .forms_plane import PlaneAssembler
+
+        asm = PlaneAssembler(mesh, mu, lam, scene.gamma_s, scene.contact_angle, drop_radius=rho, tip=o.tip,
+                             laplace_pressure=o.laplace_pressure)
+    else:
+        asm = Assembler(mesh, mu, lam, scene.gamma_s, scene.contact_angle, tip=o.tip,
+                        laplace_pressure=o.laplace_pressure)
     t_setup = time.perf_counter()
     nopts = NewtonOptions(rtol=o.rtol, max_iter=o.max_iter, initial_step=o.initial_step, min_step=o.min_step,
                           max_step=o.max_step)
-    f_ref = 2.0 * math.pi * rho * scene.gamma_s
+    f_ref = m_tip * scene.gamma_s
     x, stats, steps = continuation(asm, scene.gamma_l, nopts, f_ref=f_ref, progress=progress)
     load = scene.gamma_l
     R, _, parts = asm.evaluate(x, load, tangent=False)
@@ -238,6 +260,8 @@ def solve(scene, *, progress=None, **options) -> FemResult:
     p = x[asm.n_u:].copy()
     tm, tp = tip_face_angles(mesh, u)
     kf, kf_total = _kink_force(mesh, u, scene.gamma_s, tm, tp)
+    if plane:
+        kf_total = kf
     reaction, applied = vertical_force_balance(mesh, parts["f_int"], load * asm.f_unit[1: asm.n_u: 2].sum())
     r, zeta, rc, zc = _surface(mesh, u)
     t_end = time.perf_counter()
@@ -248,7 +272,9 @@ def solve(scene, *, progress=None, **options) -> FemResult:
         scene=scene, options=o, mesh=mesh, u=u, p=p, r=r, zeta=zeta, r_current=rc, z_current=zc,
         theta=math.pi - tm - tp, theta_minus=tm, theta_plus=tp, height=_height(mesh, u), kink_force=kf,
         kink_force_total=kf_total, tip_surface_force=parts["f_surf_tip"],
+        tip_force_withheld=(float(-parts["f_surf_tip"][0] + load * asm.ring_r_unit) if o.tip == "sliding"
+                            else 0.0),
         force_balance={"reaction_z": reaction, "applied_z": applied, "residual_z": reaction + applied,
-                       "scale": 2 * math.pi * rho * load * math.sin(scene.contact_angle)},
+                       "scale": m_tip * load * math.sin(scene.contact_angle)},
         min_angle_deg=mesh.min_angle_deg, h_min=mesh.h_min, ndofs=asm.ndof,
         newton_history=[s["residuals"] for s in steps], steps=steps, attempts=stats.history, timings=timings)

@@ -7,11 +7,16 @@ The residual is R(x) = f_int(x) - gamma_l * f_unit, where f_int is the gradient 
 pressure + surface energy (eq. 1) and f_unit the dead-load vector per unit gamma_l.
 
 Tip model ``tip="sliding"`` (default): the surface-energy force on the horizontal dof of the tip node is
-removed from the residual (and its row from the tangent, which becomes non-symmetric): the contact line
-transmits no net horizontal capillary force (kink force) to the material, because the horizontal
-balance at the contact line is configurational (eq. BCTL2: the line slides over the material).  The
-ring's own horizontal component -gamma_l cos(alpha) stays applied to the material (zero for alpha = pi/2).
-``tip="material"``: plain stationarity of eq. (1), the kink force acts on the tip node.
+removed from the residual (and its row from the tangent, which becomes non-symmetric), and so is the
+ring's horizontal component -gamma_l cos(alpha): the contact line transmits no net horizontal force to
+the material, because its horizontal balance is configurational (eq. BCTL2: the line slides over the
+material; every term of BCTL2 - the ring's -gamma_l cos(alpha), the kink gamma_s (cos theta+ -
+cos theta-) and the Eshelby force - belongs to that configurational balance).  A horizontal force on a
+single material point would be a point load, log-divergent in the continuum: with nm elements at the
+tip it inverts them at a few percent of the load (measured: ``tip="material"`` fails near
+gamma_l/2gamma_s = 0.04 on the paper's scene with h_min = 1e-4 l_s; an alpha != pi/2 ring force on a
+material node fails at once).  Vertically nothing changes: the ring force acts on the tip node.
+``tip="material"``: plain stationarity of eq. (1), kink force and the whole ring force on the tip node.
 
 The tangent is assembled directly into the CSR matrix of the free dofs (Dirichlet dofs removed), through
 a scatter map computed once.
@@ -130,6 +135,10 @@ class Assembler:
 
         self.f_unit = np.zeros(self.ndof)
         self.f_unit[: self.n_u] = ring_and_laplace_loads(mesh, contact_angle, laplace_pressure=laplace_pressure)
+        # horizontal ring force per unit gamma_l (N per N/m); withheld from the material for the sliding tip
+        self.ring_r_unit = float(self.f_unit[self.tip_rdof])
+        if tip == "sliding":
+            self.f_unit[self.tip_rdof] = 0.0
         self.timings = {"assembly": 0.0, "n_assembly": 0}
         self.surface_terms = surface_energy_terms  # (Xe, Ue, gamma_s, hessian) -> E, g, K; plane: forms_plane
 

@@ -43,6 +43,7 @@ class _Stats:
     solve: float = 0.0
     factor_count: int = 0
     history: list = field(default_factory=list)
+    last_solve: object = None
 
 
 def _norms(asm, R, f_ref):
@@ -77,6 +78,7 @@ def _scaled_solve(K, rhs, n_u_free, stats):
     stats.factor_count += 1
     if not np.all(np.isfinite(y)):
         raise np.linalg.LinAlgError("non-finite solution of the linear system")
+    stats.last_solve = lambda b: D * lu.solve(D * b)  # reused by the continuation predictor
     return D * y
 
 
@@ -132,7 +134,7 @@ def continuation(asm, gamma_l, opts: NewtonOptions, *, f_ref, progress=None):
 
     Adaptive steps in the load fraction t: grow by 1.5 after an easy step (<= 5 iterations), halve on a
     failure (restarting from the last converged state) down to ``opts.min_step``.  A secant predictor
-    extrapolates from the last two converged states when admissible.
+    (Euler step with the last factorised tangent) is used when admissible and better than none.
 
     Returns (x, stats, steps) where ``steps`` is a list of dicts (load_fraction, iterations, residuals).
     """
@@ -152,8 +154,10 @@ def continuation(asm, gamma_l, opts: NewtonOptions, *, f_ref, progress=None):
         if 1.0 - t_new < 1e-12:
             t_new = 1.0
         x0 = x
-        if x_prev is not None and use_predictor:
-            xp = x + (t_new - t) / (t - t_prev) * (x - x_prev)
+        if x_prev is not None and use_predictor and stats.last_solve is not None:
+            # Euler predictor dx/dt = K^-1 gamma_l f (K from the last Newton iteration of the previous step)
+            xp = x.copy()
+            xp[asm.free] += (t_new - t) * stats.last_solve(gamma_l * asm.f_unit[asm.free])
             if asm.admissible(xp):
                 m_p = _merit(asm, asm.evaluate(xp, t_new * gamma_l, tangent=False)[0], f_ref)
                 m_0 = _merit(asm, asm.evaluate(x, t_new * gamma_l, tangent=False)[0], f_ref)
