@@ -56,12 +56,15 @@ the ring-only, pressure-only and tangential parts.  With t = s rho and K = 1/(2 
     tangential = gamma_l cos(alpha) Int_0^inf J0(t) J1(t) chi(h t/rho, lam) K dt
 
 (ring + pressure is eq. (solution) at r' = rho since rho J0 - 2 J1/s = -rho J2).  They are summed by
-16-point Gauss-Legendre panels on [0, 40] (graded toward 0 when rho g_inf/l_s or rho/h is small) and, for
-t >= 40, with the Hankel asymptotic expansions of the Bessel products (12 terms: error < 1e-15 there)
-split into a smooth part and cos 2t, sin 2t parts, each integrated by QUADPACK (QAG/QAGI, QAWO/QAWF)
-with the exact kernel.  Accuracy: ~1e-10 relative against the independent references of
-``tests/test_effects.py`` (Struve-function closed form for the half-space ring; the profile engine for
-ring + pressure).  Cost: a few ms.
+16-point Gauss-Legendre panels (graded geometrically toward 0 when rho g_inf/l_s or rho/h is below 1,
+width 0.5 up to t = 40, width 2 up to t_h = 25 rho/(h min(1, lam^3)), beyond which g - g_inf < 1e-16 g);
+for t > t_h the kernel is the half-space 1/(t + C) exactly and the Bessel products are replaced by their
+Hankel expansions (12 terms, error < 1e-15 for t >= 40), split into a smooth part and cos 2t, sin 2t
+parts integrated by QUADPACK (QAGI, QAWF); a tail whose error estimate exceeds 1e-9 of the value raises.
+Accuracy measured by ``tests/test_effects.py``: 1e-13 relative against the Struve-function closed forms
+(half-space ring, pressure and tangential parts), 1e-11 against ``softridge.incremental.ridge_height``
+(ring + pressure, paper's scene at lam = 1 and 1.5).  Cost (warm): ~10-30 ms for the paper's scene; it
+grows like rho/h (1.6 s at h/rho ~ 1e-3); h/rho < 2.5e-5 is refused.
 """
 
 from __future__ import annotations
