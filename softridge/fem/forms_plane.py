@@ -16,7 +16,8 @@ x' < 0, all dead loads.  Base bonded, u_x = 0 on both ends x' = -L1, L2 (they ho
 
 Implementation: no copy of the core's assembly.  :class:`PlaneAssembler` is the core's
 :class:`softridge.fem.assembly.Assembler` with the measure factor 2 pi r' removed from its quadrature
-weights, the hoop row of its strain-displacement matrix zeroed, w forced to 0, the plane surface-energy
+weights, the hoop strain w = u_r/r' and the hoop row of its strain-displacement matrix sent to 0 (its r' at the
+quadrature points set to infinity, which both of its bulk backends divide by), the plane surface-energy
 form below plugged into its ``surface_terms`` hook and the plane loads as ``f_unit``.  The mesh is the
 core's graded mesh with the tip at r' = L1 (so x' = r' - L1); its AXIS end is the clamped x' = -L1 end.
 Every number it returns is per unit length of contact line (N/m for forces, kink force included).
@@ -98,14 +99,13 @@ class PlaneAssembler(Assembler):
                  laplace_pressure=True):
         super().__init__(mesh, mu, lam, gamma_s, contact_angle, tip=tip, laplace_pressure=laplace_pressure)
         self.wt = self.wt / (2.0 * math.pi * self.rq)  # dV' = dx' dz' per unit length
-        self.B[:, :, 4, :] = 0.0  # no hoop strain: F_yy = lam
+        # no hoop strain (F_yy = lam): w = u_r / r' -> 0 and the hoop row of B -> 0, in both of the core's
+        # bulk backends (numpy: B and _fields; numba kernel: it divides by rq), by r' -> infinity
+        self.rq = np.full_like(self.rq, np.inf)
+        self.B[:, :, 4, :] = 0.0
         tri = mesh.triangles
         self.p_volume = np.bincount(tri[:, :3].ravel(), weights=np.einsum("eq,qa->ea", self.wt, self.Np).ravel(),
                                     minlength=mesh.n_vertices)
         self.f_unit[: self.n_u] = line_and_laplace_loads_plane(mesh, contact_angle, drop_radius,
                                                                laplace_pressure=laplace_pressure)
         self.surface_terms = surface_energy_terms_plane
-
-    def _fields(self, x):
-        u, A, w, P = super()._fields(x)
-        return u, A, np.zeros_like(w), P
