@@ -427,6 +427,7 @@ def bench_one(scene, args):
         err = np.abs(row["zeta"] - zr) / scale
         near = np.abs(row["r"] - rho) <= NEAR_TIP * rho * (1 + 1e-12)
         row["err"] = float(np.max(err))
+        row["where"] = float(row["r"][int(np.argmax(err))] / rho)
         row["err_tip"] = float(np.max(err[near])) if near.any() else math.nan
         row["n"] = len(row["r"])
         if "est" in row:
@@ -435,12 +436,12 @@ def bench_one(scene, args):
 
 
 def print_table(rows, lam):
-    print(f"\n| method | setting | points | max err / max|zeta| | near tip | time [s] | per point [us] |")
-    print("|---|---|---:|---:|---:|---:|---:|")
+    print(f"\n| method | setting | points | max err / max|zeta| | worst at r'/rho | near tip | time [s] | per point [us] |")
+    print("|---|---|---:|---:|---:|---:|---:|---:|")
     for row in rows:
         tip = "n/a" if math.isnan(row["err_tip"]) else f"{row['err_tip']:.1e}"
         extra = f" (actual/estimate <= {row['est_ratio']:.2g})" if "est_ratio" in row else ""
-        print(f"| {row['method']} | {row['setting']}{extra} | {row['n']} | {row['err']:.1e} | {tip} | "
+        print(f"| {row['method']} | {row['setting']}{extra} | {row['n']} | {row['err']:.1e} | {row['where']:.7g} | {tip} | "
               f"{row['time']:.3g} | {row['time'] / row['n'] * 1e6:.3g} |")
 
 
