@@ -11,20 +11,20 @@ Methods (all from textbook formulas, no fitted coefficients)
 * ``0 <= x <= 3``: the power series ``J_n(x) = (x/2)^n sum_k (-x^2/4)^k / (k! (k+n)!)`` (no cancellation
   worth a digit for x <= 3: the largest term is < 3 |J_n|); it gives J2 to full RELATIVE accuracy at
   small x, which matters because the profile kernel multiplies J2(s rho) by an integrand ~ 1/s^2.
-* ``3 < x < X_ASYM = 25``: Miller's backward recurrence ``J_{n-1} = (2n/x) J_n - J_{n+1}`` from
+* ``3 < x < X_ASYM = 20``: Miller's backward recurrence ``J_{n-1} = (2n/x) J_n - J_{n+1}`` from
   ``n = N ~ x + 30`` with the normalisation ``J_0 + 2 sum_k J_{2k} = 1`` (absolute error ~1e-16).
 * ``x >= X_ASYM``: Hankel's asymptotic expansion ``J_nu = sqrt(2/(pi x)) (P cos chi - Q sin chi)``,
   ``chi = x - nu pi/2 - pi/4``, summed until the terms fall below 1e-17 (the smallest term of the
-  series is ~exp(-2x) < 1e-21 here).  ``cos chi`` and ``sin chi`` are formed from ``cos x`` and
+  series is ~exp(-2x) < 5e-18 here).  ``cos chi`` and ``sin chi`` are formed from ``cos x`` and
   ``sin x`` of the exact double x, so there is no extra phase error from subtracting pi/4 at 1e8.
   J2 = (2/x) J1 - J0 (no cancellation for large x).
 * Complex z (used on the rotated contour of the profile tail, Re z > 0): for |z| >= X_ASYM the
   Hankel expansions of H^(1) and H^(2) (J = (H^(1) + H^(2))/2); for |z| < X_ASYM the periodic
   trapezoidal rule on Bessel's integral ``J_n(z) = (1/2pi) int_0^2pi exp(i(z sin t - n t)) dt`` with
-  64 nodes (aliasing error ~|J_{64-n}(z)|, below 1e-20 relative for |z| < 25 and n <= 2).
+  64 nodes (aliasing error ~|J_{64-n}(z)|, below 1e-20 relative for |z| < 20 and n <= 2).
 
 Accuracy (``tests/test_bessel.py`` against scipy.special, 1e-300 <= x <= 1e8): absolute error
-<= 3e-16 for x < 25, and <= 1e-15 * sqrt(2/(pi x)) (relative to the envelope) beyond; complex forms
+<= 5e-16 for x < 20 (vs mpmath), and <= 2e-15 * sqrt(2/(pi x)) (relative to the envelope) beyond; complex forms
 against mpmath to 1e-14 relative.
 """
 
@@ -37,7 +37,7 @@ from numba import njit
 
 __all__ = ["j0", "j1", "j2", "j012", "jn_complex", "hankel1_complex", "hankel2_complex", "X_ASYM"]
 
-X_ASYM = 25.0
+X_ASYM = 20.0
 _NA = 48  # number of Hankel-expansion coefficients kept
 
 

@@ -111,13 +111,20 @@ def _gauss(n):
 
 
 _RULES = {}
+# (check, main) Gauss-Legendre pairs for the rotated tail, tried in order until they agree
+_TAIL_PAIRS = ((12, 16), (20, 24), (28, 32), (40, 48), (56, 64))
 
 
 def _rules(level):
-    """(real-axis rule, tail rule, tail check rule) at refinement level 0, 1."""
+    """(real-axis rule, tail rules (x, w, n) padded arrays) at refinement level 0 or 1."""
     if level not in _RULES:
-        n_real, n_tail, n_check = ((20, 12, 8), (28, 18, 12))[level]
-        _RULES[level] = (_gauss(n_real), _gauss(n_tail), _gauss(n_check))
+        n_real = (20, 28)[level]
+        sizes = [n for pair in _TAIL_PAIRS for n in pair]
+        rx = np.zeros((len(sizes), max(sizes)))
+        rw = np.zeros_like(rx)
+        for i, n in enumerate(sizes):
+            rx[i, :n], rw[i, :n] = _gauss(n)
+        _RULES[level] = (_gauss(n_real), (rx, rw, np.array(sizes, dtype=np.int64)))
     return _RULES[level]
 
 
@@ -138,7 +145,7 @@ class _Problem:
         self.pref = scene.gamma_l * math.sin(scene.contact_angle) * self.rho / scene.gamma_s
         if self.half:
             self.eta = math.inf
-            self.u0 = max(30.0, 1.0)
+            self.u0 = max(30.0, min(2.0 * self.cc, 1e5))
             self.etrunc = 0.0
             self.xh = math.inf
         else:
@@ -154,27 +161,27 @@ class _Problem:
                 if x > 1e4:  # pragma: no cover - g_scalar always converges far earlier
                     raise RuntimeError("g(x, lam) did not reach g_inf")
             self.xh = x
-            self.u0 = max(30.0, x / self.eta)
+            self.u0 = max(30.0, min(2.0 * self.cc, 1e5), x / self.eta)
             gdiff = abs(self.gfac * kernels.g_scalar(self.eta * self.u0, lam) - self.cc)
             self.etrunc = math.sqrt(2.0 / math.pi) * gdiff * self.u0**-2.5 / (2.0 * m * self.eta) + 1e-300
 
     def nodes(self, xmax, level):
         from . import profile_kernels as pk
 
-        (gx, gw), _, _ = _rules(level)
+        (gx, gw), _ = _rules(level)
         eta = self.eta if not self.half else 1.0
         return pk.real_nodes(self.u0, xmax, self.cc, self.gfac, eta, self.lam, self.half, gx, gw)
 
 
-def _compute(prob: _Problem, x: np.ndarray, level: int):
+def _compute(prob: _Problem, x: np.ndarray, level: int, tol: float):
     from . import profile_kernels as pk
 
-    _, (tx, tw), (cx, cw) = _rules(level)
+    _, (rx, rw, rn) = _rules(level)
     z = np.empty(x.size)
     err = np.empty(x.size)
     nnodes = 0
-    # frequency classes: nodes built for x_max = 1, 3, 9, 27, ...
-    edges = [1.0]
+    # frequency classes: nodes built for x_max = 1, 2, 3, then x3 steps
+    edges = [1.0, 2.0, 3.0]
     xm = float(x.max()) if x.size else 0.0
     while edges[-1] < xm:
         edges.append(edges[-1] * 3.0)
@@ -189,21 +196,24 @@ def _compute(prob: _Problem, x: np.ndarray, level: int):
         zz = np.empty(sel.size)
         ee = np.empty(sel.size)
         pk.profile_z(np.ascontiguousarray(x[sel]), u, f, egl, fabs, fabs_u, prob.u0, prob.cc, prob.etrunc,
-                     tx, tw, cx, cw, zz, ee)
+                     rx, rw, rn, tol, zz, ee)
         z[sel] = zz
         err[sel] = ee
     return z, err, nnodes
 
 
-def _tip(prob: _Problem, level: int):
+def _tip(prob: _Problem, level: int, slopes: bool = True):
     from . import profile_kernels as pk
 
-    _, (tx, tw), (cx, cw) = _rules(level)
+    _, (rx, rw, rn) = _rules(level)
     u, f, egl, fabs, fabs_u = prob.nodes(1.0, level)
     zt = np.empty(1)
     et = np.empty(1)
-    pk.profile_z(np.array([1.0]), u, f, egl, fabs, fabs_u, prob.u0, prob.cc, prob.etrunc, tx, tw, cx, cw, zt, et)
-    si, so, ei, eo = pk.tip_slopes_z(u, f, egl * prob.u0, prob.u0, prob.cc, tx, tw, cx, cw)
+    pk.profile_z(np.array([1.0]), u, f, egl, fabs, fabs_u, prob.u0, prob.cc, prob.etrunc, rx, rw, rn, 0.0,
+                 zt, et)
+    if not slopes:
+        return zt[0], et[0], math.nan, math.nan, math.nan
+    si, so, ei, eo = pk.tip_slopes_z(u, f, egl * prob.u0, prob.u0, prob.cc, rx, rw, rn)
     return zt[0], et[0], si, so, max(ei, eo)
 
 
@@ -242,7 +252,7 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
     x = ra.reshape(-1) / prob.rho
     for level in (0, 1):
         zt, et, si, so, es = _tip(prob, level)
-        z, ez, nnodes = _compute(prob, x, level)
+        z, ez, nnodes = _compute(prob, x, level, 0.02 * rtol * abs(zt))
         scale = max(abs(zt), float(np.max(np.abs(z))) if z.size else 0.0)
         worst = max(et, float(np.max(ez)) if z.size else 0.0)
         if worst <= rtol * scale:
@@ -285,7 +295,7 @@ def ridge_height(scene: Scene, rtol: float = 1e-9, half_space: bool = False) -> 
     rtol = _validate(scene, rtol)
     prob = _Problem(scene, half_space)
     for level in (0, 1):
-        zt, et, _, _, _ = _tip(prob, level)
+        zt, et, _, _, _ = _tip(prob, level, slopes=False)
         if et <= rtol * abs(zt):
             return -prob.pref * zt
     raise RuntimeError(f"ridge_height: estimated error {et * prob.pref:.3e} m exceeds rtol * height "

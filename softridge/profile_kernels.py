@@ -211,86 +211,91 @@ def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw):
 
 # ---- the rotated tail ------------------------------------------------------------------------------
 @njit(cache=True)
-def _pair(z, x, na, form):
-    """form 0: J_na(z x) H_2^(1)(z);  form 1: H_na^(1)(z x) J_2(z).  Re z >= 30, Im z >= 0, x >= 0."""
-    zx = z * x
-    if form == 0 and abs(zx) < X_ASYM:
-        s1b, _ = _hankel_sums(2, z)
-        h2 = np.sqrt(2.0 / (math.pi * z)) * np.exp(1j * (z - 1.25 * math.pi)) * s1b
-        return jn_complex(na, zx) * h2
-    s1a, s2a = _hankel_sums(na, zx)
-    s1b, s2b = _hankel_sums(2, z)
-    pa = zx - (0.5 * na + 0.25) * math.pi
-    pb = z - 1.25 * math.pi
-    pref = (2.0 / math.pi) / (z * math.sqrt(x))
-    if form == 0:
-        return 0.5 * pref * s1b * (np.exp(1j * (pa + pb)) * s1a + np.exp(1j * (pb - pa)) * s2a)
-    return 0.5 * pref * s1a * (np.exp(1j * (pa + pb)) * s1b + np.exp(1j * (pa - pb)) * s2b)
+def _part(t, x, u0, cc, form, which, deriv):
+    """One exponential part of the tail integrand at z = u0 + i t (real part of i P Rh_inf).
 
-
-@njit(cache=True)
-def _phi(t, x, u0, cc, deriv, form):
-    """Integrand of the tail in t (real part taken): Re[i P(z) Rh_inf(z)], z = u0 + i t."""
+    which 0: the fast part ~exp(i (1 + x) z); 1: the slow (beat) part ~exp(i (1 - x) z) or
+    exp(i (x - 1) z); 2: the whole product (form 0 with |z x| < X_ASYM, where J0(zx) is not split).
+    """
+    na = 1 if deriv else 0
     z = u0 + 1j * t
     rinf = cc * cc / (z * z * (z + cc))
-    if deriv:
-        p = -z * _pair(z, x, 1, form)
+    zx = z * x
+    if which == 2:
+        s1b, _ = _hankel_sums(2, z)
+        p = jn_complex(na, zx) * np.sqrt(2.0 / (math.pi * z)) * np.exp(1j * (z - 1.25 * math.pi)) * s1b
     else:
-        p = _pair(z, x, 0, form)
+        s1a, s2a = _hankel_sums(na, zx)
+        s1b, s2b = _hankel_sums(2, z)
+        pa = zx - (0.5 * na + 0.25) * math.pi
+        pb = z - 1.25 * math.pi
+        pref = (1.0 / math.pi) / (z * math.sqrt(x))
+        if form == 0:
+            if which == 0:
+                p = pref * s1b * s1a * np.exp(1j * (pa + pb))
+            else:
+                p = pref * s1b * s2a * np.exp(1j * (pb - pa))
+        else:
+            if which == 0:
+                p = pref * s1a * s1b * np.exp(1j * (pa + pb))
+            else:
+                p = pref * s1a * s2b * np.exp(1j * (pa - pb))
+    if deriv:
+        p = -z * p
     return (1j * p * rinf).real
 
 
 @njit(cache=True)
-def _panel(a, b, x, u0, cc, deriv, form, gx, gw):
-    hw = 0.5 * (b - a)
-    mid = 0.5 * (a + b)
-    acc = 0.0
-    for k in range(gx.size):
-        acc += gw[k] * _phi(mid + hw * gx[k], x, u0, cc, deriv, form)
-    return acc * hw
-
-
-@njit(cache=True)
-def _panel_inf(t0, x, u0, cc, deriv, form, gx, gw):
-    """int_t0^inf phi dt with t = t0 / v, v in (0, 1]."""
+def _mapped(ell, x, u0, cc, form, which, deriv, gx, gw):
+    """int_0^inf part(t) dt with t = ell v / (1 - v), Gauss-Legendre in v on [0, 1]."""
     acc = 0.0
     for k in range(gx.size):
         v = 0.5 * (1.0 + gx[k])
-        acc += gw[k] * _phi(t0 / v, x, u0, cc, deriv, form) * t0 / (v * v)
+        om = 1.0 - v
+        acc += gw[k] * _part(ell * v / om, x, u0, cc, form, which, deriv) * ell / (om * om)
     return 0.5 * acc
 
 
 @njit(cache=True)
-def tail(x, u0, cc, deriv, form, gx, gw, gx2, gw2):
-    """int_u0^inf (J0(ux) or d/dx J0(ux)) J2(u) C^2/(u^2(u+C)) du on the rotated line; (value, error)."""
-    slow = abs(1.0 - x)
-    tstop = 45.0 / slow if slow > 0.0 else math.inf
-    tinf = 8.0 * max(u0, cc)
-    tend = min(tstop, tinf)
-    a = 0.0
-    b = 1.0 / (1.0 + x)
+def tail_adaptive(x, u0, cc, deriv, form, rx, rw, rn, tol):
+    """Tail on the rotated line, each exponential part on its own mapped Gauss rule; (value, error).
+
+    Rules k = 0, 1, ... of increasing order are tried (pairs (rule 2k+1, rule 2k) = (n, n - 4)
+    points) until |I_n - I_{n-4}| <= tol; the n-point value is returned with that difference as its
+    error (an over-estimate: measured errors are 10-100 times smaller).
+    """
+    npair = rn.size // 2
     val = 0.0
     err = 0.0
-    while a < tend:
-        if b > tend:
-            b = tend
-        v1 = _panel(a, b, x, u0, cc, deriv, form, gx, gw)
-        v2 = _panel(a, b, x, u0, cc, deriv, form, gx2, gw2)
-        val += v1
-        err += abs(v1 - v2)
-        a = b
-        b = 2.0 * b
-    if tstop > tinf:
-        v1 = _panel_inf(tinf, x, u0, cc, deriv, form, gx, gw)
-        v2 = _panel_inf(tinf, x, u0, cc, deriv, form, gx2, gw2)
-        val += v1
-        err += abs(v1 - v2)
+    for k in range(npair):
+        im = 2 * k + 1
+        ic = 2 * k
+        nm = rn[im]
+        nc = rn[ic]
+        if form == 0 and u0 * x < X_ASYM:
+            ell = 1.0 / (1.0 - x)
+            v1 = _mapped(ell, x, u0, cc, form, 2, deriv, rx[im, :nm], rw[im, :nm])
+            v2 = _mapped(ell, x, u0, cc, form, 2, deriv, rx[ic, :nc], rw[ic, :nc])
+            val = v1
+            err = abs(v1 - v2)
+        else:
+            rs = abs(1.0 - x)
+            ell_s = u0 if rs * u0 < 1.0 else 1.0 / rs
+            ell_f = 1.0 / (1.0 + x)
+            f1 = _mapped(ell_f, x, u0, cc, form, 0, deriv, rx[im, :nm], rw[im, :nm])
+            f2 = _mapped(ell_f, x, u0, cc, form, 0, deriv, rx[ic, :nc], rw[ic, :nc])
+            s1 = _mapped(ell_s, x, u0, cc, form, 1, deriv, rx[im, :nm], rw[im, :nm])
+            s2 = _mapped(ell_s, x, u0, cc, form, 1, deriv, rx[ic, :nc], rw[ic, :nc])
+            val = f1 + s1
+            err = abs(f1 - f2) + abs(s1 - s2)
+        if err <= tol:
+            break
     return val, err
 
 
 # ---- the profile -----------------------------------------------------------------------------------
 @njit(cache=True, parallel=True)
-def profile_z(x, u, f, egl, fabs, fabs_u, u0, cc, etrunc, gx, gw, gx2, gw2, out_z, out_err):
+def profile_z(x, u, f, egl, fabs, fabs_u, u0, cc, etrunc, rx, rw, rn, tol, out_z, out_err):
     """Z(x_i) and its absolute error estimate for every x_i (nodes u, f from ``real_nodes``)."""
     n = u.size
     for i in prange(x.size):
@@ -302,7 +307,7 @@ def profile_z(x, u, f, egl, fabs, fabs_u, u0, cc, etrunc, gx, gw, gx2, gw2, out_
             s += v
             sa += abs(v)
         form = 0 if xi <= 1.0 else 1
-        tv, te = tail(xi, u0, cc, False, form, gx, gw, gx2, gw2)
+        tv, te = tail_adaptive(xi, u0, cc, False, form, rx, rw, rn, tol)
         a1 = w1(xi)
         a2 = cc * w2(xi)
         out_z[i] = a1 - a2 + s + tv
@@ -311,7 +316,7 @@ def profile_z(x, u, f, egl, fabs, fabs_u, u0, cc, etrunc, gx, gw, gx2, gw2, out_
 
 
 @njit(cache=True)
-def tip_slopes_z(u, f, egl_d, u0, cc, gx, gw, gx2, gw2):
+def tip_slopes_z(u, f, egl_d, u0, cc, rx, rw, rn):
     """dZ/dx at x = 1- and 1+ (w1' = -1 | 0, w2' = -2/(3 pi), remainder derivative from both tail forms).
 
     Returns (inner, outer, err_inner, err_outer).
@@ -323,8 +328,10 @@ def tip_slopes_z(u, f, egl_d, u0, cc, gx, gw, gx2, gw2):
         v = -f[j] * u[j] * jj1
         s += v
         sa += abs(v)
-    t_in, e_in = tail(1.0, u0, cc, True, 0, gx, gw, gx2, gw2)
-    t_out, e_out = tail(1.0, u0, cc, True, 1, gx, gw, gx2, gw2)
+    t_in, e_in = tail_adaptive(1.0, u0, cc, True, 0, rx, rw, rn, 0.0)
+    t_out, e_out = tail_adaptive(1.0, u0, cc, True, 1, rx, rw, rn, 0.0)
     d2 = cc * w2_tip_slope()
     rnd = 4e-16 * (sa + abs(d2) + 1.0)
     return -1.0 - d2 + s + t_in, -d2 + s + t_out, e_in + egl_d + rnd, e_out + egl_d + rnd
+
+
