@@ -21,8 +21,8 @@ d_j (r' Sigma_rj) = Sigma_tt and d_j (r' Sigma_zj) = 0 (the hoop term is the cyl
 Equivalent domain integral (EDI)
 --------------------------------
 Take a weight q(X') = 1 near the tip, 0 outside an L-infinity radius R_q (the mesh's rings are L-inf
-half-squares; q is the P2 interpolant of nodal values q = clip((R_q - d)/(R_q - R_in), 0, 1), d the
-L-inf distance of the node from the tip, R_in = ``inner_fraction`` R_q).  The divergence theorem on the
+half-squares; q is piecewise linear with vertex values q = clip((R_q - d)/(R_q - R_in), 0, 1), d the
+L-inf distance of the vertex from the tip, R_in = ``inner_fraction`` R_q; see :func:`weight`).  The divergence theorem on the
 support D of q, whose boundary is the outer curve (q = 0), the loaded free face z' = h (outward normal
 e_z) and a vanishing loop around the tip (q = 1) gives, per unit length of contact line,
 
@@ -65,7 +65,7 @@ import numpy as np
 
 from .forms_axi import LINE_QUAD, TRI_QUAD, bulk_density, line_p2_shape, p1_shape, p2_shape
 
-__all__ = ["EshelbyForce", "eshelby_force", "default_radii", "element_fields"]
+__all__ = ["EshelbyForce", "eshelby_force", "result_eshelby_force", "default_radii", "element_fields", "weight"]
 
 
 @dataclass(frozen=True)
@@ -115,9 +115,22 @@ def default_radii(mesh, scene=None, n: int = 4) -> np.ndarray:
     return np.geomspace(lo, 0.8 * h, n)
 
 
-def _linf_distance(mesh):
+def weight(mesh, radius, inner_fraction=0.5) -> np.ndarray:
+    """Nodal values (all P2 nodes) of the EDI weight q: piecewise linear (P1) over the triangles.
+
+    At the vertices q = clip((R - d)/((1 - inner_fraction) R), 0, 1), d the L-inf distance from the tip;
+    each mid-edge node takes the mean of its two vertices, so the P2 interpolant of q is the P1 one (and
+    moving the nodes by eps q keeps straight-sided elements straight, as the core's geometry assumes).
+    """
     tip = mesh.nodes[mesh.tip]
-    return np.max(np.abs(mesh.nodes - tip), axis=1)
+    nv = mesh.n_vertices
+    d = np.max(np.abs(mesh.nodes[:nv] - tip), axis=1)
+    q = np.empty(mesh.n_nodes)
+    q[:nv] = np.clip((radius - d) / ((1.0 - inner_fraction) * radius), 0.0, 1.0)
+    t = mesh.triangles
+    for k, (i, j) in enumerate(((0, 1), (1, 2), (2, 0))):
+        q[t[:, 3 + k]] = 0.5 * (q[t[:, i]] + q[t[:, j]])
+    return q
 
 
 def element_fields(mesh, u, p, elems, xi, mu, lam, *, plane=False, hessian=False):
@@ -211,7 +224,6 @@ def eshelby_force(mesh, u, p, mu, lam, radii, *, plane=False, inner_fraction=0.5
         raise ValueError(f"radii must be in (0, {lim:.3g}] m, got {radii.tolist()!r}")
     if not 0.0 <= inner_fraction < 1.0:
         raise ValueError(f"inner_fraction must be in [0, 1), got {inner_fraction!r}")
-    dist = _linf_distance(mesh)
     rho = mesh.drop_radius
     m_tip = 1.0 if plane else 2.0 * math.pi * rho
     xi, wq = TRI_QUAD
@@ -219,7 +231,7 @@ def eshelby_force(mesh, u, p, mu, lam, radii, *, plane=False, inner_fraction=0.5
     t01, w01 = 0.5 * (tg + 1.0), 0.5 * wg
     rows = {"bulk": [], "hoop": [], "face": []}
     for R in radii:
-        qn = np.clip((R - dist) / ((1.0 - inner_fraction) * R), 0.0, 1.0)
+        qn = weight(mesh, R, inner_fraction)
         elems = np.nonzero(np.any(qn[mesh.triangles] > 0.0, axis=1))[0]
         f = element_fields(mesh, u, p, elems, xi, mu, lam, plane=plane)
         S, Stt = _eshelby_tensor(f)
