@@ -161,7 +161,16 @@ def explain(
     if fem and scene.half_space:
         raise ValueError("--fem needs a finite --thickness (the FEM solves a layer)")
     try:
-        results = [assess(scene, q, tol_for[q], fem=fem, fem_options=fem_options) for q in quantities]
+        reference = fem
+        if fem:  # one FEM solve shared by both quantities
+            from .effects import _run_fem
+
+            fem_notes: list[str] = []
+            reference = _run_fem(scene, fem_options, fem_notes)
+            if reference is None:
+                typer.echo(f"warning: {fem_notes[0]}", err=True)
+                reference = False
+        results = [assess(scene, q, tol_for[q], fem=reference, fem_options=fem_options) for q in quantities]
     except RuntimeError as exc:  # a solver that refused the scene: one line, exit 2
         raise ValueError(str(exc)) from None
     header = f"# scene: {describe_scene(scene, stretch=True)}"

@@ -24,7 +24,8 @@ Effects (impacts on the ridge height zeta(rho) - zeta(inf); on theta at incremen
 ``laplace_pressure``  2 gamma_l sin(alpha)/rho under the drop (always included, it is free): height with
                   minus height without it, :func:`tip_parts`.  theta: exactly 0 at incremental order (a
                   bounded load does not change the slope jump); its nonlinear trace is the kink force.
-``tangential_force``  the ring's gamma_l cos(alpha) e_r part, neglected by eq. (solution): computed at
+``tangential_force``  the ring's gamma_l cos(alpha) e_r part, neglected by eq. (solution) (and by the FEM's
+                  default sliding tip, which withholds all horizontal contact-line forces): computed at
                   incremental order here (:func:`tangential_coupling`, :func:`tip_parts`).  Zero at
                   alpha = pi/2.  The classical claim "a tangential load does not move the surface of an
                   incompressible half-space vertically" (Cerruti, factor 1 - 2 nu) holds ONLY for the
@@ -35,7 +36,8 @@ Effects (impacts on the ridge height zeta(rho) - zeta(inf); on theta at incremen
                   leaves the height zeta(0) - zeta(inf) unchanged and its slope is even, so there is no
                   slope jump (only a symmetric, log-singular tilt of the tip where chi_inf != 0).  Hence
                   theta: exactly 0 at incremental order; height: an O(1/rho) curvature effect on a finite
-                  layer (checked: rho * impact -> const as rho -> inf).  The FEM includes it.
+                  layer (checked: rho * impact -> const as rho -> inf).  The FEM applies it with
+                  tip="material" only.
 ``nonlinearity``  gamma_l/(2 gamma_s) not small, prestretch: theta: indicator = spread of the closed forms
                   (linear, approx, Neumann); height: not estimated (the paper reports < 5 % at lam = 1 up to
                   gamma_l/(2 gamma_s) ~ 0.9); computed against the FEM when ``fem=True``.
@@ -555,6 +557,17 @@ _NEGLECTS = {
 }
 _DEFAULT_MODEL = {"theta": "linear", "height": "incremental"}
 
+_FEM_TANGENTIAL = ("the FEM applies the ring's tangential part to the material only with tip='material'; its "
+                   "default sliding tip withholds it with the other horizontal contact-line forces (eq. BCTL2)")
+
+
+def _neglects(name, fem_options):
+    """Effects the model neglects; the FEMs neglect the tangential ring force unless tip='material'."""
+    neg = _NEGLECTS[name]
+    if name.startswith("fem") and (fem_options or {}).get("tip", "sliding") != "material":
+        neg = neg + ("tangential_force",)
+    return neg
+
 
 def _fem_available(geometry: str) -> bool:
     try:
@@ -616,9 +629,10 @@ def assess(scene: Scene, quantity: str = "theta", tolerance=None, *, fem: bool =
         Absolute (SI: rad or m) as a float, or text: "1%" (relative to the quantity), "0.5deg", "0.1um".
         None: no recommendation; the assessment describes the default model (linear for theta,
         incremental for the height).
-    fem : bool
-        Also run the axisymmetric FEM (tens of seconds): the nonlinearity's impact is then computed (FEM
-        minus incremental) instead of indicated, and the closed forms' errors are measured against it.
+    fem : bool or FemResult
+        True: also run the axisymmetric FEM (tens of seconds): the nonlinearity's impact is then computed
+        (FEM minus incremental) instead of indicated, and the closed forms' errors are measured against it.
+        A ``softridge.fem.solve`` result of this scene is used as is (run it once for both quantities).
     fem_options : dict, optional
         Keyword options for ``softridge.fem.solve`` (e.g. ``refinement``).
 
@@ -669,6 +683,20 @@ def _run_fem(scene, fem_options, notes):
         return None
 
 
+def _fem_reference(scene, fem, fem_options, notes):
+    """(FEM result or None, wall time or None): run it if ``fem is True``, reuse it if a result is given."""
+    if fem is False or fem is None:
+        return None, None
+    if fem is True:
+        result, seconds = _timed(_run_fem, scene, fem_options, notes, reps=1)
+        return result, (seconds if result is not None else None)
+    if not (hasattr(fem, "theta") and hasattr(fem, "height")):
+        raise ValueError("fem must be True, False or a softridge.fem result (with .theta and .height)")
+    if getattr(fem, "scene", scene) != scene:
+        raise ValueError("fem: the given FEM result belongs to another scene")
+    return fem, (getattr(fem, "timings", None) or {}).get("total")
+
+
 def _shuttleworth(unit):
     return ("the paper's assumption: gamma_s is a constant energy per current area (liquid-like), so surface "
             "stress = surface energy; no model here has a strain-dependent gamma_s",
@@ -700,14 +728,18 @@ def _pick(models, tol_abs, default, neglect_costs=None):
         # FEM when the incremental curvature impact is below the tolerance), else the reference
         avail = [m for m in fitted if m.available]
         choice = avail[-1].name if avail else default
+        why = "the most complete model"
         for m in avail:
             cost = (neglect_costs or {}).get(m.name)
             if m.name.startswith("fem") and cost is not None and cost <= tol_abs:
-                choice = m.name
+                choice, why = m.name, "the cheapest FEM whose neglected effects fit"
                 break
-        notes.append(f"no model's stated error is known to fit the tolerance; recommending {choice}, the cheapest "
-                     f"FEM whose neglected effects fit (its discretisation error is not estimated here: check mesh "
-                     f"convergence)")
+        else:
+            cost = (neglect_costs or {}).get(choice)
+            if cost is not None and cost > tol_abs:
+                why += f" (even it neglects effects worth {cost:.3g} in SI units, above the tolerance)"
+        notes.append(f"no model's stated error is known to fit the tolerance; recommending {choice}, {why}; its "
+                     f"discretisation error is not estimated here: check mesh convergence")
     return choice, notes, tuple(fitted)
 
 
@@ -715,10 +747,7 @@ def _assess_theta(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
     cf = _closed_theta(scene)
     theta_lin = cf["linear"]
     notes = []
-    fem_result, fem_seconds = None, None
-    if run_fem:
-        fem_result, fem_seconds = _timed(_run_fem, scene, fem_options, notes, reps=1)
-        fem_seconds = fem_seconds if fem_result is not None else None
+    fem_result, fem_seconds = _fem_reference(scene, run_fem, fem_options, notes)
     # tolerance in rad
     scale = fem_result.theta if fem_result is not None else theta_lin
     tol_abs = None
@@ -760,7 +789,7 @@ def _assess_theta(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
                              f"radially; at incremental order it tilts the tip (a symmetric log-singular slope when "
                              f"the half-space coupling (lam^3-1)/(lam^3+1) = "
                              f"{tangential_coupling_half_space(scene.stretch):.3g} is nonzero) but adds no slope jump; "
-                             f"the FEM includes it", 0.0,
+                             f"{_FEM_TANGENTIAL}", 0.0,
                              "exact: 0 at alpha = pi/2" if abs(math.cos(scene.contact_angle)) < 1e-15 else
                              z + " (its vertical response has no delta part at the tip: no slope jump); the "
                              "nonlinear effect is not estimated (run the FEM)"),
@@ -777,7 +806,7 @@ def _assess_theta(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
     models = []
     for name in MODEL_LADDER["theta"]:
         desc, cost = _DESCRIPTIONS[name]
-        neg = _NEGLECTS[name]
+        neg = _neglects(name, fem_options)
         if name in ("linear", "neumann", "approx"):
             value = cf[name]
             if value is None:
@@ -812,7 +841,7 @@ def _assess_theta(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
     notes.append("angles: linear/approx/Neumann are tip angles of their theories; the FEM's is the tip angle "
                  "(its angle_at(delta) gives the angle seen at an observation scale delta)")
     chosen = next(m for m in models if m.name == choice)
-    neglected = set(_NEGLECTS[choice])
+    neglected = set(_neglects(choice, fem_options))
     effects = tuple(Effect(n, n not in neglected and n != "shuttleworth", *effects_raw[n][:1],
                            effects_raw[n][1], "rad", effects_raw[n][2]) for n in EFFECT_NAMES)
     return Assessment(scene, "theta", "rad", tol_abs, tol_text, effects, models, choice, chosen.error,
@@ -838,10 +867,7 @@ def _assess_height(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
     h_half, src_half = _incremental_height(scene, True)
     if src_full != src_half or "refused" in src_full:
         notes.append(f"incremental heights from {src_full} (finite H) and {src_half} (half-space)")
-    fem_result, fem_seconds = None, None
-    if run_fem:
-        fem_result, fem_seconds = _timed(_run_fem, scene, fem_options, notes, reps=1)
-        fem_seconds = fem_seconds if fem_result is not None else None
+    fem_result, fem_seconds = _fem_reference(scene, run_fem, fem_options, notes)
     scale = fem_result.height if fem_result is not None else h_full
     tol_abs = None
     if tol_kind is not None:
@@ -894,8 +920,8 @@ def _assess_height(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
                                    f"eq. (solution); it moves the surface vertically through the layer's coupling "
                                    f"(half-space: (lam^3-1)/(lam^3+1) = {chi_inf:.3g}, zero only at lam = 1; a finite "
                                    f"layer couples at every lam); for a straight contact line its response is odd "
-                                   f"about the tip, so on a layer it changes the height only at O(1/rho); the FEM "
-                                   f"includes it", parts["tangential"],
+                                   f"about the tip, so on a layer it changes the height only at O(1/rho); "
+                                   f"{_FEM_TANGENTIAL}", parts["tangential"],
                                    "computed: incremental height of the tangential ring load alone "
                                    "(softridge.effects.tip_parts, coupling chi derived from the incremental equations)")
     if fem_result is not None:
@@ -922,7 +948,7 @@ def _assess_height(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
     models = []
     for name in MODEL_LADDER["height"]:
         desc, cost = _DESCRIPTIONS[name]
-        neg = _NEGLECTS[name]
+        neg = _neglects(name, fem_options)
         available = True
         if name == "estimate":
             value = na.ridge_height_estimate(scene)
@@ -964,13 +990,16 @@ def _assess_height(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
                 basis += " (the nonlinearity term is the paper's reported 5 %)"
         models.append(ModelEstimate(name, desc, cost, value, err, basis, neg, available=available,
                                     seconds=times.get(name)))
-    curv = impact("curvature")
+    def neglect_cost(name):
+        terms = [impact(n) for n in _neglects(name, fem_options) if n != "nonlinearity"]
+        return None if any(t is None for t in terms) else float(sum(abs(t) for t in terms))
+
     choice, pick_notes, models = _pick(models, tol_abs, _DEFAULT_MODEL["height"],
-                                       {"fem-axi": 0.0, "fem-plane": None if curv is None else abs(curv)})
+                                       {n: neglect_cost(n) for n in ("fem-plane", "fem-axi")})
     notes += pick_notes
     notes.append("height = zeta(rho) - zeta(inf) in the prestretched coordinates (zeta(inf) = 0 for these loads)")
     chosen = next(m for m in models if m.name == choice)
-    neglected = set(_NEGLECTS[choice])
+    neglected = set(_neglects(choice, fem_options))
     effects = tuple(Effect(n, n not in neglected and n != "shuttleworth", eff[n][0], eff[n][1], "m", eff[n][2])
                     for n in EFFECT_NAMES)
     return Assessment(scene, "height", "m", tol_abs, tol_text, effects, models, choice, chosen.error, chosen.basis,

@@ -363,3 +363,14 @@ def test_plane_fem_recommended_only_when_curvature_fits(monkeypatch):
     assert assess(S, "height", 2 * curv).model == "fem-plane"
     assert assess(S, "height", 0.5 * curv).model == "fem-axi"
     assert assess(S, "theta", "0.5deg").model == "fem-axi"
+
+
+def test_given_fem_result_is_reused_and_checked():
+    import types
+
+    fake = types.SimpleNamespace(theta=math.radians(80.0), height=12e-6, scene=S, timings={"total": 12.0})
+    a = assess(S, "height", fem=fake)
+    assert a.effect("nonlinearity").impact == pytest.approx(12e-6 - ridge_height(S))
+    assert a.model_estimate("fem-axi").seconds == 12.0
+    with pytest.raises(ValueError, match="another scene"):
+        assess(S.replace(stretch=1.5), "theta", fem=fake)
