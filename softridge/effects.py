@@ -722,6 +722,9 @@ def _pick(models, tol_abs, default, neglect_costs=None):
     for m in fitted:
         if m.available and m.fits:
             choice = m.name
+            if "indicator" in m.basis or "reported" in m.basis:
+                notes.append(f"{m.name} is recommended on an indicator or a reported number (see its basis), not on a "
+                             f"measured error: run with --fem to measure it")
             break
     if choice is None:
         # no stated error fits: the cheapest FEM whose neglected physics is known to fit (the plane-strain
