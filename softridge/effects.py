@@ -36,8 +36,10 @@ Effects (impacts on the ridge height zeta(rho) - zeta(inf); on theta at incremen
                   leaves the height zeta(0) - zeta(inf) unchanged and its slope is even, so there is no
                   slope jump (only a symmetric, log-singular tilt of the tip where chi_inf != 0).  Hence
                   theta: exactly 0 at incremental order; height: an O(1/rho) curvature effect on a finite
-                  layer (checked: rho * impact -> const as rho -> inf).  The FEM applies it with
-                  tip="material" only.
+                  layer (checked: rho * impact -> const as rho -> inf).  On a half-space the odd response
+                  keeps a step between the two far fields, +-chi_inf tau/(4 mu g_inf) (k -> 0 limit of the
+                  integral), so there the impact tends to chi_inf gamma_l cos(alpha)/(4 mu g_inf) as
+                  rho -> inf (checked).  The FEM applies it with tip="material" only.
 ``nonlinearity``  gamma_l/(2 gamma_s) not small, prestretch: theta: indicator = spread of the closed forms
                   (linear, approx, Neumann); height: not estimated (the paper reports < 5 % at lam = 1 up to
                   gamma_l/(2 gamma_s) ~ 0.9); computed against the FEM when ``fem=True``.

@@ -374,3 +374,15 @@ def test_given_fem_result_is_reused_and_checked():
     assert a.model_estimate("fem-axi").seconds == 12.0
     with pytest.raises(ValueError, match="another scene"):
         assess(S.replace(stretch=1.5), "theta", fem=fake)
+
+
+@pytest.mark.parametrize("lam", [0.8, 1.5, 3.0])
+def test_tangential_height_on_half_space_tends_to_plane_strain_step(lam):
+    """Plane strain on a half-space: zeta_t(x) = (tau/pi) Int sin(kx) chi_inf/(k(2 mu g_inf + k gamma_s)) dk is
+    odd with far-field values +-chi_inf tau/(4 mu g_inf) (k -> 0); the axisymmetric tangential height must
+    tend to that step as rho/l_s -> inf (here rho = 10 cm, l_s ~ 15 um)."""
+    from softridge.incremental import g_inf
+
+    s = S.replace(thickness=math.inf, stretch=lam, contact_angle=1.0, drop_radius=0.1)
+    step = tangential_coupling_half_space(lam) * s.gamma_l * math.cos(1.0) / (4 * s.shear_modulus * g_inf(lam))
+    assert tip_parts(s)["tangential"] == pytest.approx(step, rel=2e-3)
