@@ -600,3 +600,4 @@ def main() -> None:
 # imported by every `softridge` invocation: keep numba/scipy.sparse/FEM/matplotlib imports inside commands.
 from . import cli_profile  # noqa: E402,F401  registers softridge profile
 from . import cli_explain  # noqa: E402,F401  registers softridge explain
+from . import cli_fem  # noqa: E402,F401  registers softridge fem and the fem model of theta/invert
