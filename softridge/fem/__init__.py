@@ -171,6 +171,19 @@ class FemResult:
         """``angle_at`` over an array of observation distances (m)."""
         return np.array([self.angle_at(d) for d in np.atleast_1d(deltas)])
 
+    def eshelby_force(self, radii=None):
+        """Eshelby force f^E (eq. eshelby) by the equivalent domain integral over several domains, N/m
+        (``softridge.fem.eshelby``: values, mean, spread = path-independence error)."""
+        from .eshelby import result_eshelby_force
+
+        return result_eshelby_force(self, radii)
+
+    def tip_balances(self) -> dict:
+        """Terms and residuals of BCTL2, BCTL1 and the global vertical balance (``softridge.fem.balance``)."""
+        from .balance import tip_balances
+
+        return tip_balances(self)
+
     def summary(self) -> dict:
         """Scalars, JSON-friendly (SI, angles in rad)."""
         return {"theta": self.theta, "theta_minus": self.theta_minus, "theta_plus": self.theta_plus,
