@@ -64,11 +64,13 @@ the ring-only, pressure-only and tangential parts.  With t = s rho and K = 1/(2 
 width 0.5 up to t = 40, width 2 up to t_h = 25 rho/(h min(1, lam^3)), beyond which g - g_inf < 1e-16 g);
 for t > t_h the kernel is the half-space 1/(t + C) exactly and the Bessel products are replaced by their
 Hankel expansions (12 terms, error < 1e-15 for t >= 40), split into a smooth part and cos 2t, sin 2t
-parts integrated by QUADPACK (QAGI, QAWF); a tail whose error estimate exceeds 1e-9 of the value raises.
+the smooth part term by term in closed form, the oscillatory
+parts on a ray rotated into the upper half plane (t = t_h + i y: exponentially decaying; 48-point
+Gauss-Laguerre).
 Accuracy measured by ``tests/test_effects.py``: 1e-13 relative against the Struve-function closed forms
 (half-space ring, pressure and tangential parts), 1e-11 against ``softridge.incremental.ridge_height``
 (ring + pressure, paper's scene at lam = 1 and 1.5).  Cost (warm): ~10-30 ms for the paper's scene; it
-grows like rho/h (1.6 s at h/rho ~ 1e-3); h/rho < 2.5e-5 is refused.
+grows like rho/h (1.6 s at h/rho ~ 1e-3); 25 rho/(h min(1, lam^3)) > 1e6 is refused.
 """
 
 from __future__ import annotations
@@ -298,6 +300,7 @@ def tangential_coupling(x, lam):
 _T0 = 40.0        # switch to the Bessel asymptotics
 _NTERMS = 12      # terms of the Hankel expansions
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(16)
+_LAG_X, _LAG_W = np.polynomial.laguerre.laggauss(48)
 
 
 def _hankel_coeffs(n, m=_NTERMS):
@@ -315,6 +318,29 @@ def _product_series(a, b):
     mixed = np.convolve(ca, np.conj(cb))[:_NTERMS] * np.exp(-1j * (a - b) * math.pi / 2)
     direct = np.convolve(ca, cb)[:_NTERMS] * np.exp(-1j * (a + b + 1) * math.pi / 2)
     return mixed.real, direct.real, direct.imag
+
+
+def _inv_power_tail(m, a, c):
+    """Int_a^inf t^-m / (t + c) dt for m >= 1, a > 0, c > 0, in closed form.
+
+    c < a/2: the convergent series a^-m sum_j (-c/a)^j / (m + j); otherwise upward recursion from
+    I_1 = log1p(c/a)/c with I_m = (a^(1-m)/(m-1) - I_(m-1))/c (error growth <= 2^m: < 1e-12 for m <= 14).
+    """
+    if c < 0.5 * a:
+        q = -c / a
+        total, term, j = 0.0, 1.0, 0
+        while True:
+            add = term / (m + j)
+            total += add
+            if abs(add) <= 1e-17 * abs(total):
+                break
+            term *= q
+            j += 1
+        return total * a**-m
+    val = math.log1p(c / a) / c
+    for n in range(2, m + 1):
+        val = (a ** (1 - n) / (n - 1) - val) / c
+    return val
 
 
 def _poly_inv(coeffs, t):
@@ -368,14 +394,14 @@ class _Tip:
             n = int(math.ceil((t_h - _T0) / 2.0))
             if n > 500_000:
                 raise ValueError(f"thickness: h/rho = {self.eta:.3g} is too small for the effects quadrature "
-                                 f"(needs h/rho > 2.5e-5)")
+                                 f"(needs 25 rho/(h min(1, lam^3)) <= 1e6)")
             pts += list(np.linspace(_T0, t_h, n + 1)[1:])
         return np.array([0.0] + sorted(set(pts)))
 
     def integral(self, part: str) -> float:
         """Int_0^inf B(t) K(t) dt (K in units of rho/gamma_s) for part "ring" (B = J0^2), "pressure"
         (J0 J1/t) or "tangential" (J0 J1 chi)."""
-        from scipy import integrate, special
+        from scipy import special
 
         if part == "ring":
             orders, power = (0, 0), 0
@@ -403,23 +429,17 @@ class _Tip:
         def weight(x):
             return fac / (math.pi * x ** (1 + power) * (x + cc))
 
-        eps_abs = 1e-15 * max(abs(head), 1e-300)  # QAWF (infinite Fourier range) uses only epsabs
-        pieces = (
-            (lambda x: weight(x) * _poly_inv(n_c, x), {}, 1.0),
-            (lambda x: weight(x) * _poly_inv(r_c, x), {"weight": "cos", "wvar": 2.0, "limlst": 100}, 1.0),
-            (lambda x: weight(x) * _poly_inv(i_c, x), {"weight": "sin", "wvar": 2.0, "limlst": 100}, -1.0),
-        )
-        tail, tail_err = 0.0, 0.0
-        for fun, kw, sign in pieces:
-            with warnings.catch_warnings():  # judged below by the error estimates, not by QUADPACK's flags
-                warnings.simplefilter("ignore", integrate.IntegrationWarning)
-                res = integrate.quad(fun, lo, math.inf, limit=200, epsabs=eps_abs, epsrel=1e-13, full_output=1,
-                                     **kw)
-            tail += sign * res[0]
-            tail_err += abs(res[1])
-        if not tail_err <= 1e-9 * abs(head + tail) + 1e-13 / (1.0 + cc):  # K ~ 1/(t + C): integrals ~ 1/C
-            raise RuntimeError(f"effects: the tail of the {part} integral has error estimate {tail_err:.3g} "
-                               f"against the value {head + tail:.6g} (t_h = {lo:.4g}, C = {cc:.4g})")
+        # smooth part: term by term in closed form (_inv_power_tail).  Oscillatory part Pr cos 2t - Pi sin 2t = Re[D(1/t) e^{2it}] (D = Pr + i Pi has the
+        # complex coefficients of the direct product): rotate the ray to t = lo + i y (w D is analytic for
+        # Re t > 0, its poles t = 0, -C lie left of lo), which turns it into Re[i e^{2i lo} Int_0^inf
+        # w(lo + iy) D(1/(lo + iy)) e^{-2y} dy], summed by 48-point Gauss-Laguerre (w D varies on the scale
+        # lo >= 40 >> 1/2: converged to rounding).
+        tail = fac / math.pi * sum(c * _inv_power_tail(k + 1 + power, lo, cc) for k, c in enumerate(n_c) if c)
+        d_c = r_c + 1j * i_c
+        z = lo + 1j * _LAG_X / 2.0
+        wz = fac / (math.pi * z ** (1 + power) * (z + cc))
+        osc = 1j * np.exp(2j * lo) * np.dot(_LAG_W / 2.0, wz * _poly_inv(d_c, z))
+        tail += float(osc.real)
         return head + tail
 
 
@@ -886,8 +906,8 @@ def _assess_height(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
     ratio = scene.gamma_l / (2 * scene.gamma_s)
     # warm wall times of the cheap models (the heights above also loaded the Numba caches)
     times = {"estimate": _timed(na.ridge_height_estimate, scene, reps=50)[1],
-             "incremental": _timed(_incremental_height, scene, False, reps=3)[1],
-             "incremental-half-space": _timed(_incremental_height, scene, True, reps=3)[1],
+             "incremental": _timed(_incremental_height, scene, False, reps=1)[1],
+             "incremental-half-space": _timed(_incremental_height, scene, True, reps=1)[1],
              "fem-axi": fem_seconds}
     if not half:
         times["incremental-plane"] = _timed(plane_strain_height, scene, reps=3)[1]
