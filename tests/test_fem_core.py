@@ -158,3 +158,17 @@ def test_non_convergence_raises_with_history():
     with pytest.raises(FemConvergenceError) as info:
         solve(PAPER_SCENE, refinement=1, max_iter=1, initial_step=0.5, min_step=0.5)
     assert info.value.history and "residuals" in info.value.history[0]
+
+
+def test_numba_and_numpy_backends_agree():
+    """The compiled element loop reproduces the vectorised numpy reference (residual and tangent)."""
+    lam = 1.2
+    m = _small_mesh(lam, refinement=2, h_min_ratio=20)
+    rng = np.random.default_rng(2)
+    asm = {b: Assembler(m, 1e3, lam, 0.03, 1.3, backend=b) for b in ("numpy", "numba")}
+    x = asm["numpy"].base_state()
+    x[: asm["numpy"].n_u] += 1e-3 * m.thickness * rng.standard_normal(asm["numpy"].n_u)
+    x[asm["numpy"].fixed] = 0.0
+    (r1, k1, _), (r2, k2, _) = (asm[b].evaluate(x, 0.02) for b in ("numpy", "numba"))
+    assert np.max(np.abs(r1 - r2)) <= 1e-13 * np.max(np.abs(r1))
+    assert abs(k1 - k2).max() <= 1e-13 * abs(k1).max()

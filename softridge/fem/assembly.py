@@ -51,14 +51,20 @@ class Assembler:
         Tip model, see the module docstring.
     laplace_pressure : bool
         Apply the Laplace pressure under the drop (True for the physical problem).
+    backend : {"numba", "numpy"}
+        Bulk element loop: compiled kernel (``_numba_axi``) or the vectorised numpy reference.
     """
 
     def __init__(self, mesh: Mesh, mu, lam, gamma_s, contact_angle, *, tip="sliding",
-                 laplace_pressure=True):
+                 laplace_pressure=True, backend="numba"):
         if tip not in TIP_MODELS:
             raise ValueError(f"tip must be one of {TIP_MODELS}, got {tip!r}")
         self.mesh, self.mu, self.lam, self.gamma_s = mesh, float(mu), float(lam), float(gamma_s)
         self.tip_model = tip
+        if backend not in ("numba", "numpy"):
+            raise ValueError(f"backend must be 'numba' or 'numpy', got {backend!r}")
+        self.backend = backend
+        self._Re = self._Ke = None
         nn, nv = mesh.n_nodes, mesh.n_vertices
         self.n_u = 2 * nn
         self.ndof = 2 * nn + nv
@@ -186,13 +192,19 @@ class Assembler:
         (r, z), N).
         """
         t0 = time.perf_counter()
-        u, A, w, P = self._fields(x)
-        d = bulk_density(A, w, P, self.mu, self.lam, hessian=tangent)
-        wt = self.wt
-        Ru = np.matmul((d["dW"] * wt[..., None])[:, :, None, :], self.B)[:, :, 0, :].sum(axis=1)
-        Rp = np.einsum("eq,eq,qa->ea", wt, d["c"], self.Np)
-        R = np.bincount(self.edofs.ravel(), weights=np.concatenate([Ru, Rp], axis=1).ravel(),
-                        minlength=self.ndof)
+        if self.backend == "numba":
+            u = x[: self.n_u].reshape(-1, 2)
+            Re, Ke = self._bulk_numba(x, tangent)
+            R = np.bincount(self.edofs.ravel(), weights=Re.ravel(), minlength=self.ndof)
+            d = None
+        else:
+            u, A, w, P = self._fields(x)
+            d = bulk_density(A, w, P, self.mu, self.lam, hessian=tangent)
+            wt = self.wt
+            Ru = np.matmul((d["dW"] * wt[..., None])[:, :, None, :], self.B)[:, :, 0, :].sum(axis=1)
+            Rp = np.einsum("eq,eq,qa->ea", wt, d["c"], self.Np)
+            R = np.bincount(self.edofs.ravel(), weights=np.concatenate([Ru, Rp], axis=1).ravel(),
+                            minlength=self.ndof)
         te = self.mesh.top_edges
         _, gs, Ks = self.surface_terms(self.mesh.nodes[te], u[te], self.gamma_s, hessian=tangent)
         Rs = np.bincount(self.sdofs.ravel(), weights=gs.reshape(-1), minlength=self.n_u)
@@ -204,19 +216,34 @@ class Assembler:
         R -= load * self.f_unit
         K = None
         if tangent:
-            Bt = self._Bt
-            HB = np.matmul(d["H"] * wt[..., None, None], self.B)  # (ne, nq, 5, 12)
-            Kuu = np.matmul(Bt, HB).sum(axis=1)  # (ne, 12, 12)
-            BhP = np.matmul(Bt, (d["hP"] * wt[..., None])[..., None])[..., 0]  # (ne, nq, 12)
-            Kup = np.matmul(BhP.transpose(0, 2, 1), self.Np)  # (ne, 12, 3)
-            ne = len(Kuu)
-            Ke = np.zeros((ne, 15, 15))
-            Ke[:, :12, :12] = Kuu
-            Ke[:, :12, 12:] = Kup
-            Ke[:, 12:, :12] = Kup.transpose(0, 2, 1)
+            if d is not None:
+                Bt = self._Bt
+                HB = np.matmul(d["H"] * wt[..., None, None], self.B)  # (ne, nq, 5, 12)
+                Kuu = np.matmul(Bt, HB).sum(axis=1)  # (ne, 12, 12)
+                BhP = np.matmul(Bt, (d["hP"] * wt[..., None])[..., None])[..., 0]  # (ne, nq, 12)
+                Kup = np.matmul(BhP.transpose(0, 2, 1), self.Np)  # (ne, 12, 3)
+                ne = len(Kuu)
+                Ke = np.zeros((ne, 15, 15))
+                Ke[:, :12, :12] = Kuu
+                Ke[:, :12, 12:] = Kup
+                Ke[:, 12:, :12] = Kup.transpose(0, 2, 1)
             vals = np.concatenate([Ke.ravel(), Ks.ravel() * self._surf_row_weight])
             data = np.bincount(self._scatter, weights=vals[self._keep], minlength=self._nnz)
             K = sp.csr_matrix((data, self._indices, self._indptr), shape=(self.nfree, self.nfree))
         self.timings["assembly"] += time.perf_counter() - t0
         self.timings["n_assembly"] += 1
-        return R, K, {"f_int": f_int, "f_surf_tip": f_surf_tip, "J": d["J"]}
+        return R, K, {"f_int": f_int, "f_surf_tip": f_surf_tip}
+
+    def _bulk_numba(self, x, tangent):
+        from ._numba_axi import bulk_element_loop
+
+        tri = self.mesh.triangles
+        Ue = np.ascontiguousarray(x[: self.n_u].reshape(-1, 2)[tri])
+        Pe = np.ascontiguousarray(x[self.n_u:][tri[:, :3]])
+        ne = len(tri)
+        if self._Re is None:
+            self._Re = np.empty((ne, 15))
+            self._Ke = np.empty((ne, 15, 15))
+        bulk_element_loop(Ue, Pe, self.dNdx, self.N, self.Np, self.rq, self.wt, self.mu, self.lam, tangent,
+                          self._Re, self._Ke)
+        return self._Re, self._Ke

@@ -1,6 +1,8 @@
 """Newton's method with symmetric diagonal scaling and back-tracking, and load continuation in gamma_l.
 
-Convergence is measured on two normalised residuals: the displacement residual divided by the total
+Line search: back-tracking on the merit ||D R|| (D the symmetric diagonal scaling of the solve); a load step
+whose Newton iterations fail with it is retried once with the plain normalised residual 2-norm before the
+step is cut.  Convergence is measured on two normalised residuals: the displacement residual divided by the total
 capillary force scale F_ref = 2 pi rho gamma_s (N), and the incompressibility residual of each pressure
 node divided by its lumped volume (a volumetric strain).  A state is accepted only when both are below
 ``rtol``; anything else raises :class:`FemConvergenceError` with the residual history.
@@ -8,6 +10,7 @@ node divided by its lumped volume (a volumetric strain).  A state is accepted on
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import dataclass, field
@@ -36,6 +39,7 @@ class NewtonOptions:
     initial_step: float = 0.125
     min_step: float = 1e-4
     max_step: float = 0.5
+    merit: str = "scaled"  # line-search merit ||D R|| ("scaled"), or the normalised 2-norm ("normalised")
 
 
 @dataclass
@@ -44,6 +48,7 @@ class _Stats:
     factor_count: int = 0
     history: list = field(default_factory=list)
     last_solve: object = None
+    last_scaling: object = None
 
 
 def _norms(asm, R, f_ref):
@@ -52,7 +57,11 @@ def _norms(asm, R, f_ref):
     return float(np.max(np.abs(Ru)) / f_ref) if Ru.size else 0.0, float(np.max(np.abs(Rp)))
 
 
-def _merit(asm, R, f_ref):
+def _merit(asm, R, f_ref, D=None):
+    """Line-search merit: ||D R_free|| with the solve's diagonal scaling D (an energy-like norm) if given,
+    else the 2-norm of the normalised residuals."""
+    if D is not None:
+        return float(np.linalg.norm(D * R[asm.free]))
     Ru = R[: asm.n_u][~asm.fixed[: asm.n_u]] / f_ref
     Rp = R[asm.n_u:] / asm.p_volume
     return math.sqrt(float(Ru @ Ru + Rp @ Rp))
@@ -79,6 +88,7 @@ def _scaled_solve(K, rhs, n_u_free, stats):
     if not np.all(np.isfinite(y)):
         raise np.linalg.LinAlgError("non-finite solution of the linear system")
     stats.last_solve = lambda b: D * lu.solve(D * b)  # reused by the continuation predictor
+    stats.last_scaling = D
     return D * y
 
 
@@ -98,7 +108,8 @@ def newton(asm, x0, load, opts: NewtonOptions, stats: _Stats, f_ref):
             dx = _scaled_solve(K, -R[asm.free], n_u_free, stats)
         except (np.linalg.LinAlgError, RuntimeError) as exc:
             raise _NewtonFailure(f"linear solve failed: {exc}", hist) from None
-        m0 = _merit(asm, R, f_ref)
+        D = stats.last_scaling if opts.merit == "scaled" else None
+        m0 = _merit(asm, R, f_ref, D)
         step = 1.0
         for _ in range(opts.max_backtracks):
             xt = x.copy()
@@ -109,7 +120,7 @@ def newton(asm, x0, load, opts: NewtonOptions, stats: _Stats, f_ref):
                 except FloatingPointError:
                     Rt = None
                 if Rt is not None and np.all(np.isfinite(Rt)):
-                    mt = _merit(asm, Rt, f_ref)
+                    mt = _merit(asm, Rt, f_ref, D)
                     if mt < (1.0 - 1e-4 * step) * m0 or mt < 1e-3 * opts.rtol:
                         break
             step *= 0.5
@@ -144,6 +155,7 @@ def continuation(asm, gamma_l, opts: NewtonOptions, *, f_ref, progress=None):
     x_prev, t_prev = None, None
     steps = []
     use_predictor = True
+    alt_opts = dataclasses.replace(opts, merit="normalised")
     if gamma_l == 0.0:
         x, hist, it = _run(asm, x, 0.0, opts, stats, f_ref, 0.0)
         steps.append({"load_fraction": 1.0, "iterations": it, "residuals": hist})
@@ -164,7 +176,15 @@ def continuation(asm, gamma_l, opts: NewtonOptions, *, f_ref, progress=None):
                 if m_p < m_0:
                     x0 = xp
         try:
-            xn, hist, it = newton(asm, x0, t_new * gamma_l, opts, stats, f_ref)
+            try:
+                xn, hist, it = newton(asm, x0, t_new * gamma_l, opts, stats, f_ref)
+            except _NewtonFailure as fail:
+                if opts.merit != "scaled":
+                    raise
+                # same step again with the other line-search merit before cutting the step
+                stats.history.append({"load_fraction": t_new, "residuals": fail.hist,
+                                      "reason": fail.reason + " (scaled merit; retrying with normalised)"})
+                xn, hist, it = newton(asm, x0, t_new * gamma_l, alt_opts, stats, f_ref)
         except _NewtonFailure as fail:
             stats.history.append({"load_fraction": t_new, "residuals": fail.hist, "reason": fail.reason})
             dt *= 0.5

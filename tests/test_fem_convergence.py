@@ -1,0 +1,41 @@
+"""softridge.fem under mesh refinement (coarse version of benchmarks/fem_convergence.py).
+
+Reference: self-convergence.  The paper's scene at lam = 1 with gamma_l/(2 gamma_s) = 0.4 (half the paper's
+load, to keep the suite fast) and L - rho = 20 h: theta at the tip, theta seen at 1 um and the ridge height
+must change by < 0.05 deg, < 0.05 deg and < 0.1 % between the two finest of three refinements, and the
+changes must shrink.  The full-load study at lam = 1 and 1.5 is the benchmark.
+"""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from softridge.fem import solve
+from softridge.scene import PAPER_SCENE
+
+
+@pytest.fixture(scope="module")
+def levels():
+    scene = PAPER_SCENE.replace(gamma_l=2 * PAPER_SCENE.gamma_s * 0.4)
+    out = []
+    for k in (1, 2, 3):
+        res = solve(scene, refinement=k, far_gap=20 * scene.prestretched_thickness)
+        out.append((math.degrees(res.theta), math.degrees(res.angle_at(1e-6)), res.height, res))
+    return out
+
+
+def test_theta_and_height_converge_under_refinement(levels):
+    (t1, a1, h1, _), (t2, a2, h2, _), (t3, a3, h3, _) = levels
+    assert abs(t3 - t2) < 0.05 and abs(a3 - a2) < 0.05
+    assert abs(h3 / h2 - 1) < 1e-3
+    assert abs(a3 - a2) <= abs(a2 - a1) and abs(h3 - h2) <= abs(h2 - h1)
+
+
+def test_kink_force_reported_and_converged(levels):
+    """The kink force gamma_s (cos theta+ - cos theta-) is reported and changes little with refinement
+    (relative to gamma_s)."""
+    k2, k3 = levels[1][3].kink_force, levels[2][3].kink_force
+    assert math.isfinite(k3)
+    assert abs(k3 - k2) < 1e-3 * PAPER_SCENE.gamma_s
