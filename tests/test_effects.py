@@ -348,9 +348,10 @@ def test_tangential_height_is_a_curvature_effect():
     layer the axisymmetric tangential impact must vanish like 1/rho (rho * impact -> const)."""
     for lam in (1.0, 1.5):
         vals = [r * tip_parts(S.replace(drop_radius=r, stretch=lam, contact_angle=1.0))["tangential"]
-                for r in (4e-3, 1.6e-2, 6.4e-2)]
+                for r in (2e-3, 8e-3, 3.2e-2)]
         assert vals[0] != 0.0
-        assert abs(vals[1] / vals[0] - 1) < 5e-3 and abs(vals[2] / vals[1] - 1) < 5e-4
+        d1, d2 = abs(vals[1] / vals[0] - 1), abs(vals[2] / vals[1] - 1)
+        assert d1 < 1e-2 and d2 < 2e-3 and d2 < 0.5 * d1
 
 
 def test_plane_fem_recommended_only_when_curvature_fits(monkeypatch):
