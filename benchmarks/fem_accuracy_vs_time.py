@@ -115,7 +115,9 @@ def convergence_study(lam, ratio, refinements, log):
         out = fem_run(scene, refinement=ref)
         runs.append(out)
         log(f"  lam={lam} refinement {ref}: " + (f"FAILED {out['failed']}" if "failed" in out else
-            f"theta {out['theta']:.4f} deg, {out['ndofs']} dofs, {out['time']:.1f} s"))
+            f"theta {out['theta']:.5f}, theta_1um {out['theta_1um']:.5f} deg, height {out['height'] * 1e6:.6f} um, "
+            f"kink {out['kink_force'] * 1e3:.5f} mN/m, {out['ndofs']} dofs, {out['time']:.1f} s, "
+            f"linsolve fraction {out['solver_fraction']:.2f}, {out['throughput']:.3g} elements/s"))
     ok = [r for r in runs if "failed" not in r]
     plane = None
     if len(ok) >= 2:
