@@ -35,7 +35,7 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["j0", "j1", "j2", "j012", "jn_complex", "hankel1_complex", "hankel2_complex", "X_ASYM"]
+__all__ = ["j0", "j1", "j2", "j012", "j012_array", "jn_complex", "hankel1_complex", "hankel2_complex", "X_ASYM"]
 
 X_ASYM = 20.0
 _NA = 48  # number of Hankel-expansion coefficients kept
@@ -260,3 +260,15 @@ def jn_complex(nu, z):
         t = 2.0 * math.pi * k / n
         acc += np.exp(1j * (z * math.sin(t) - nu * t))
     return acc / n
+
+
+@njit(cache=True)
+def j012_array(x):
+    """(n, 3) array of (J0, J1, J2) at the real points x (for tests and vectorised use)."""
+    out = np.empty((x.size, 3))
+    for i in range(x.size):
+        a, b, c = j012(x[i])
+        out[i, 0] = a
+        out[i, 1] = b
+        out[i, 2] = c
+    return out

@@ -47,11 +47,13 @@ Why this and not the alternatives (measured on the paper's scene, rtol 1e-9)
   bound, and the beat part at x -> 1 has intervals of length pi/|1-x| -> inf; the rotated contour
   has neither problem and its error is estimated by comparing two Gauss rules per panel.
 
-Error estimate (per point, absolute, on Z): |I_12 - I_8| on every contour panel (the 12-point value
-is used, so this over-estimates), the Gauss-Legendre error for exp(i sigma t) at the largest panel
-frequency times the panel envelope of J2 Rh on the real axis, 4e-16 times the sum of |terms|
-(rounding, including the cancellation between -C w2 and the remainder) and the Bessel-function
-accuracy, and a bound on the neglected g - g_inf beyond U0.
+Error estimate (per point, absolute, on Z): |I_n - I_{n-4}| for the mapped Gauss rules of the tail
+(the n-point value is used, so this over-estimates 10-100 times), the Gauss-Legendre remainder bound
+for exp(i sigma t) at the largest panel frequency times the panel envelope of J2 Rh on the real axis,
+rounding (compensated sums: 4e-16 times the sum of |terms|), the Bessel-function accuracy (1e-15
+absolute), 4e-15 C w2 for the elliptic closed form (the cancellation between -C w2 and the remainder
+is where digits go: ~3 of them in the paper's scene, ~5 for a layer thinner than l_s), and a bound on
+the neglected g - g_inf beyond U0.
 """
 
 from __future__ import annotations
@@ -142,13 +144,14 @@ def rhat(u, cc, gfac, eta, lam, half):
 
 
 @njit(cache=True)
-def _gl_exp_error(sigma, gx, gw):
-    """|int_-1^1 exp(i sigma t) dt - GL| (the imaginary parts vanish by symmetry)."""
-    acc = 0.0
-    for k in range(gx.size):
-        acc += gw[k] * math.cos(sigma * gx[k])
-    exact = 2.0 if sigma == 0.0 else 2.0 * math.sin(sigma) / sigma
-    return abs(exact - acc)
+def _gl_exp_error(sigma, n):
+    """Bound on |int_-1^1 exp(i sigma t) dt - GL_n|: 2^(2n+1) (n!)^4 / ((2n+1) ((2n)!)^3) sigma^(2n)
+    (the Gauss-Legendre remainder with |f^(2n)| <= sigma^(2n))."""
+    if sigma == 0.0:
+        return 0.0
+    lg = ((2 * n + 1) * math.log(2.0) + 4.0 * math.lgamma(n + 1.0) - math.log(2.0 * n + 1.0)
+          - 3.0 * math.lgamma(2.0 * n + 1.0) + 2.0 * n * math.log(sigma))
+    return math.exp(min(lg, 700.0))
 
 
 @njit(cache=True)
@@ -205,7 +208,7 @@ def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw):
             if env > amp:
                 amp = env
         sigma = (1.0 + xmax) * half_w
-        egl += half_w * amp * 2.0 * _gl_exp_error(sigma, gx, gw)
+        egl += half_w * amp * 2.0 * _gl_exp_error(sigma, n)
     return u[: npan * n], f[: npan * n], egl, sabs, sabs_u
 
 
@@ -301,17 +304,28 @@ def profile_z(x, u, f, egl, fabs, fabs_u, u0, cc, etrunc, rx, rw, rn, tol, out_z
     for i in prange(x.size):
         xi = x[i]
         s = 0.0
+        comp = 0.0  # Neumaier compensated sum: rounding ~1e-16 sum|terms| for any node count
         sa = 0.0
         for j in range(n):
             v = f[j] * j0(u[j] * xi)
-            s += v
+            t = s + v
+            if abs(s) >= abs(v):
+                comp += (s - t) + v
+            else:
+                comp += (v - t) + s
+            s = t
             sa += abs(v)
+        s += comp
         form = 0 if xi <= 1.0 else 1
         tv, te = tail_adaptive(xi, u0, cc, False, form, rx, rw, rn, tol)
         a1 = w1(xi)
         a2 = cc * w2(xi)
         out_z[i] = a1 - a2 + s + tv
-        rnd = 4e-16 * (sa + abs(a1) + abs(a2) + abs(tv)) + 1e-15 * fabs + 2e-16 * math.sqrt(xi) * fabs_u
+        # rounding and function accuracy: compensated sum ~4e-16 sum|terms|; J0 ~1e-15 absolute; argument
+        # rounding of u x ~2e-16 u x |J0'|; w2 from the AGM ~3e-15 relative (times C: the cancellation
+        # between -C w2 and the remainder is where the digits go)
+        rnd = (4e-16 * (sa + abs(tv)) + 1e-16 * abs(a1) + 4e-15 * abs(a2) + 1e-15 * fabs
+               + 2e-16 * math.sqrt(xi) * fabs_u)
         out_err[i] = te + egl + rnd + etrunc
 
 
@@ -331,7 +345,7 @@ def tip_slopes_z(u, f, egl_d, u0, cc, rx, rw, rn):
     t_in, e_in = tail_adaptive(1.0, u0, cc, True, 0, rx, rw, rn, 0.0)
     t_out, e_out = tail_adaptive(1.0, u0, cc, True, 1, rx, rw, rn, 0.0)
     d2 = cc * w2_tip_slope()
-    rnd = 4e-16 * (sa + abs(d2) + 1.0)
+    rnd = 4e-16 * (sa + abs(d2) + 1.0) + 1e-15 * sa
     return -1.0 - d2 + s + t_in, -d2 + s + t_out, e_in + egl_d + rnd, e_out + egl_d + rnd
 
 

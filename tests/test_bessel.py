@@ -22,11 +22,11 @@ def _env(x):
     return np.minimum(1.0, np.sqrt(2.0 / (np.pi * np.maximum(x, 1e-300))))
 
 
-@pytest.mark.parametrize("name,ours,ref", [
-    ("j0", b.j0, sp.j0), ("j1", b.j1, sp.j1), ("j2", b.j2, lambda x: sp.jv(2, x))])
-def test_real_vs_scipy(name, ours, ref):
+@pytest.mark.parametrize("col,name,ref", [
+    (0, "j0", sp.j0), (1, "j1", sp.j1), (2, "j2", lambda x: sp.jv(2, x))])
+def test_real_vs_scipy(col, name, ref):
     """Reference: scipy.special.j0 / j1 / jv(2, .) over [0, 1e4] (Cephes)."""
-    v = np.array([ours(t) for t in XS])
+    v = b.j012_array(XS)[:, col]
     r = ref(XS)
     err = np.abs(v - r)
     small = XS < 20.0
@@ -57,6 +57,7 @@ def test_small_argument_relative_accuracy():
 def test_parity_and_j012():
     """Reference: J0, J2 even and J1 odd (DLMF 10.4.1); j012 agrees with j0/j1/j2."""
     for x in [0.3, 4.0, 17.0, 40.0, 1e3]:
+        assert np.array_equal(b.j012_array(np.array([x]))[0], b.j012(x))
         a, c, d = b.j012(x)
         assert np.allclose((a, c, d), (b.j0(x), b.j1(x), b.j2(x)), rtol=0, atol=1e-16)
         assert b.j0(-x) == b.j0(x) and b.j1(-x) == -b.j1(x) and b.j2(-x) == b.j2(x)
@@ -70,8 +71,8 @@ def test_complex_vs_mpmath(z):
     for nu in (0, 1, 2):
         r = complex(mp.besselj(nu, z))
         v = b.jn_complex(nu, z)
-        assert abs(v - r) <= 1e-14 * abs(r) + 1e-16, (nu, z)
+        assert abs(v - r) <= (1e-14 + 1e-16 * abs(z)) * abs(r) + 1e-16, (nu, z)  # exp(i z) rounding
         if abs(z) >= b.X_ASYM:
             for ours, ref in ((b.hankel1_complex, mp.hankel1), (b.hankel2_complex, mp.hankel2)):
                 r = complex(ref(nu, z))
-                assert abs(ours(nu, z) - r) <= 1e-14 * abs(r), (ours, nu, z)
+                assert abs(ours(nu, z) - r) <= (1e-14 + 1e-16 * abs(z)) * abs(r), (ours, nu, z)

@@ -5,8 +5,8 @@ Independent of softridge's quadrature on purpose:
   (cosh 2x + 2x^2 + 1)/(sinh 2x - 2x) at lam = 1), not softridge.kernels;
 * the integrand is the ORIGINAL one, J0(s r') (rho J0(s rho) - 2 J1(s rho)/s) / (2 mu g + s gamma_s),
   with mpmath's Bessel functions; no Weber-Schafheitlin subtraction, no J2;
-* [0, U1] on the real axis with 24-point Gauss-Legendre (nodes at working precision) on panels of a
-  half a period of the fastest oscillation (frequency 1 + 3 in units of 1/rho) and panels graded
+* [0, U1] on the real axis with 24-point Gauss-Legendre (nodes at working precision) on panels of
+  two periods of the fastest oscillation (frequency 1 + 3 in units of 1/rho) and panels graded
   toward 0; U1 is where exp(-2 h s min(1, lam^3)) (h s)^2 < 1e-22, so g = g_inf beyond it far below
   the target;
 * [U1, inf) with g = g_inf: the ray is rotated to U1 + i t (J0 (H0 - 2 H1/u) for x <= 1, H0 (J0 - 2 J1/u)
@@ -15,7 +15,7 @@ Independent of softridge's quadrature on purpose:
   slow here, and is compared with the expansion at a few points by ``check_hankel``); 24-point
   Gauss-Legendre on panels doubling in t, then t = T/v for the algebraic tail.
 Each value's own error is estimated by repeating the real-axis part with 16-point Gauss-Legendre on the
-same panels and from mpmath.quad's error estimates; both are stored.
+same panels (nodes from numpy, good to 1e-16, which bounds that comparison, not the 24-point value) and from mpmath.quad's error estimates; both are stored.
 
 At x = 0 the value is also checked against mpmath.quadosc on the unrotated real axis (one frequency).
 
@@ -109,7 +109,7 @@ def reference_case(mu, H, gs, gl, rho, lam, xs):
     xh = mp.findroot(lambda t: 2 * m * t - 2 * mp.log(t) - 22 * mp.log(10), 30)
     u1 = max(mp.mpf(40), xh / eta)
     # panels: graded toward 0, then a quarter period of frequency 4
-    lmax = mp.pi / 4  # half a period of the fastest oscillation (frequency 4): GL24 is exact to ~1e-40
+    lmax = mp.pi  # two periods of the fastest oscillation (frequency 4): GL24 error ~1e-27, GL16 ~1e-19
     ell = min(lmax, cc / 4, 1 / (4 * eta))
     bps = [mp.mpf(0)]
     b = mp.mpf(0)
@@ -118,7 +118,7 @@ def reference_case(mu, H, gs, gl, rho, lam, xs):
         b = min(b + w, u1)
         bps.append(b)
     glq = GaussLegendre(mp.mp)
-    rules = {n: glq.calc_nodes(deg, mp.mp.prec) for n, deg in ((24, 4), (12, 3))}
+    rules = {24: glq.calc_nodes(4, mp.mp.prec), 16: [(mp.mpf(a), mp.mpf(b)) for a, b in zip(*__import__('numpy').polynomial.legendre.leggauss(16))]}
 
     def fac(u):  # x-independent factor (J0(u) - 2 J1(u)/u) / (u + G(u))
         return (mp.besselj(0, u) - 2 * mp.besselj(1, u) / u) / (u + gfac * g_appendix(eta * u, lam))
@@ -194,7 +194,7 @@ def reference_case(mu, H, gs, gl, rho, lam, xs):
             real[n] = mp.fsum(fj * mp.besselj(0, uj * x) for uj, fj in zip(us, fs))
         tv, te = tail(x)
         integral = real[24] + tv
-        err = abs(real[24] - real[12]) + te
+        err = abs(real[24] - real[16]) + te
         pref = mp.mpf(gl) * rho / gs  # gamma_l sin(pi/2) rho / gamma_s
         out.append({"x": xs_, "zeta": float(pref * integral), "ref_error": float(pref * err + 1e-30),
                     "real_part": float(real[24]), "tail": float(tv)})
