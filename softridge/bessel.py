@@ -20,6 +20,7 @@ Methods (all from textbook formulas, no fitted coefficients)
   J2 = (2/x) J1 - J0 (no cancellation for large x).
 * Complex z (used on the rotated contour of the profile tail, Re z > 0): for |z| >= X_ASYM the
   Hankel expansions of H^(1) and H^(2) (J = (H^(1) + H^(2))/2); for |z| < X_ASYM the periodic
+  power series when |Re z| <= 3 and |z| < 60 (cancellation at most exp(|Re z|)), otherwise the
   trapezoidal rule on Bessel's integral ``J_n(z) = (1/2pi) int_0^2pi exp(i(z sin t - n t)) dt`` with
   64 nodes (aliasing error ~|J_{64-n}(z)|, below 1e-20 relative for |z| < 20 and n <= 2).
 
@@ -247,8 +248,27 @@ def hankel2_complex(nu, z):
 
 
 @njit(cache=True)
+def jn_series_complex(nu, z):
+    """J_nu(z) by the power series (nu in {0, 1, 2}); accurate when |Re z| <= ~3 (cancellation is
+    bounded by exp(|Re z|) relative to |J_nu(z)|), any Im z."""
+    y = -0.25 * z * z
+    t = (0.5 * z) ** nu
+    for k in range(2, nu + 1):
+        t /= k
+    acc = t
+    for k in range(1, 400):
+        t = t * y / (k * (k + nu))
+        acc += t
+        if abs(t) < 1e-17 * abs(acc):
+            break
+    return acc
+
+
+@njit(cache=True)
 def jn_complex(nu, z):
     """J_nu(z) for complex z with Re z >= 0, nu in {0, 1, 2}."""
+    if abs(z.real) <= 3.0 and abs(z) < 60.0:
+        return jn_series_complex(nu, z)
     if abs(z) >= X_ASYM:
         s1, s2 = _hankel_sums(nu, z)
         phase = z - (0.5 * nu + 0.25) * math.pi

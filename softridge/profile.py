@@ -112,13 +112,13 @@ def _gauss(n):
 
 _RULES = {}
 # (check, main) Gauss-Legendre pairs for the rotated tail, tried in order until they agree
-_TAIL_PAIRS = ((12, 16), (20, 24), (28, 32), (40, 48), (56, 64))
+_TAIL_PAIRS = ((20, 24), (28, 32), (40, 48), (56, 64))
 
 
 def _rules(level):
     """(real-axis rule, tail rules (x, w, n) padded arrays) at refinement level 0 or 1."""
     if level not in _RULES:
-        n_real = (20, 28)[level]
+        n_real = (32, 40)[level]
         sizes = [n for pair in _TAIL_PAIRS for n in pair]
         rx = np.zeros((len(sizes), max(sizes)))
         rw = np.zeros_like(rx)
@@ -165,40 +165,88 @@ class _Problem:
             gdiff = abs(self.gfac * kernels.g_scalar(self.eta * self.u0, lam) - self.cc)
             self.etrunc = math.sqrt(2.0 / math.pi) * gdiff * self.u0**-2.5 / (2.0 * m * self.eta) + 1e-300
 
-    def nodes(self, xmax, level):
+    def nodes(self, xmax, level, tol=0.0):
+        """Real-axis nodes for points x <= xmax: the longest panels whose GL bound is <= tol/4."""
         from . import profile_kernels as pk
 
         (gx, gw), _ = _rules(level)
         eta = self.eta if not self.half else 1.0
-        return pk.real_nodes(self.u0, xmax, self.cc, self.gfac, eta, self.lam, self.half, gx, gw)
+        for periods in pk.PANEL_PERIODS:
+            out = pk.real_nodes(self.u0, xmax, self.cc, self.gfac, eta, self.lam, self.half, gx, gw, periods)
+            if out[2] <= 0.25 * tol:
+                break
+        return out
+
+    def relax_u0(self, tol):
+        """Lower U0 as far as the neglected g - g_inf beyond it stays below tol/4 (bound below)."""
+        if self.half:
+            return
+        from . import kernels
+
+        m = min(1.0, self.lam**3)
+        floor = max(30.0, min(2.0 * self.cc, 1e5))
+        u = self.u0
+        while u * 0.95 >= floor:
+            v = 0.95 * u
+            gdiff = abs(self.gfac * kernels.g_scalar(self.eta * v, self.lam) - self.cc)
+            bound = math.sqrt(2.0 / math.pi) * gdiff * v**-2.5 / (2.0 * m * self.eta)
+            if bound > 0.25 * tol:
+                break
+            u = v
+        if u < self.u0:
+            gdiff = abs(self.gfac * kernels.g_scalar(self.eta * u, self.lam) - self.cc)
+            self.u0 = u
+            self.etrunc = math.sqrt(2.0 / math.pi) * gdiff * u**-2.5 / (2.0 * m * self.eta) + 1e-300
 
 
-def _compute(prob: _Problem, x: np.ndarray, level: int, tol: float):
+def _run(prob, x, sel, xmax, level, tol, z, err):
     from . import profile_kernels as pk
 
     _, (rx, rw, rn) = _rules(level)
+    u, f, egl, fabs, fabs_u = prob.nodes(xmax, level, tol)
+    zz = np.empty(sel.size)
+    ee = np.empty(sel.size)
+    pk.profile_z(np.ascontiguousarray(x[sel]), u, f, egl, fabs, fabs_u, prob.u0, prob.cc, prob.etrunc,
+                 rx, rw, rn, tol, zz, ee)
+    z[sel] = zz
+    err[sel] = ee
+    return u.size
+
+
+def _compute(prob: _Problem, x: np.ndarray, level: int, tol: float):
+    """Z and its error at all x: node sets per frequency class (x_max = 1, 2, 3, then x3 steps).
+
+    Points with 3 < U0 x < 20 (near the axis) get U0 raised to 20 / x (in x1.5 classes), so that on the
+    rotated line J0(z x) is either a short power series (U0 x <= 3) or Hankel's expansion.
+    """
+    import copy
+
+    from .bessel import X_ASYM
+
     z = np.empty(x.size)
     err = np.empty(x.size)
     nnodes = 0
-    # frequency classes: nodes built for x_max = 1, 2, 3, then x3 steps
+    done = np.zeros(x.size, dtype=bool)
+    lo = 3.0 / prob.u0
+    while lo < X_ASYM / prob.u0:
+        hi = min(1.5 * lo, X_ASYM / prob.u0)
+        sel = np.flatnonzero((x > lo) & (x <= hi) & ~done)
+        if sel.size:
+            raised = copy.copy(prob)
+            raised.u0 = X_ASYM / lo
+            nnodes = max(nnodes, _run(raised, x, sel, hi, level, tol, z, err))
+            done[sel] = True
+        lo = hi
     edges = [1.0, 2.0, 3.0]
     xm = float(x.max()) if x.size else 0.0
     while edges[-1] < xm:
         edges.append(edges[-1] * 3.0)
     lo = -1.0
     for hi in edges:
-        sel = np.flatnonzero((x > lo) & (x <= hi))
+        sel = np.flatnonzero((x > lo) & (x <= hi) & ~done)
         lo = hi
-        if sel.size == 0:
-            continue
-        u, f, egl, fabs, fabs_u = prob.nodes(hi, level)
-        nnodes = max(nnodes, u.size)
-        zz = np.empty(sel.size)
-        ee = np.empty(sel.size)
-        pk.profile_z(np.ascontiguousarray(x[sel]), u, f, egl, fabs, fabs_u, prob.u0, prob.cc, prob.etrunc,
-                     rx, rw, rn, tol, zz, ee)
-        z[sel] = zz
-        err[sel] = ee
+        if sel.size:
+            nnodes = max(nnodes, _run(prob, x, sel, hi, level, tol, z, err))
     return z, err, nnodes
 
 
@@ -252,7 +300,11 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
     x = ra.reshape(-1) / prob.rho
     for level in (0, 1):
         zt, et, si, so, es = _tip(prob, level)
-        z, ez, nnodes = _compute(prob, x, level, 0.02 * rtol * abs(zt))
+        # the bulk: tolerance from the tip value (the maximum of |zeta| in practice)
+        bulk = _Problem(scene, half_space)
+        tol = (0.1 if level == 0 else 0.01) * rtol * abs(zt)
+        bulk.relax_u0(tol)
+        z, ez, nnodes = _compute(bulk, x, level, tol)
         scale = max(abs(zt), float(np.max(np.abs(z))) if z.size else 0.0)
         worst = max(et, float(np.max(ez)) if z.size else 0.0)
         if worst <= rtol * scale:
@@ -279,7 +331,7 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
         "equation": "eq. (solution), normal load only",
         "method": "Weber-Schafheitlin closed forms for the 1/s and 1/s^2 parts; Gauss-Legendre on the "
                   "real axis up to U0; rotated (complex) contour for the half-space tail",
-        "C": prob.cc, "U0": prob.u0, "eta": prob.eta, "x_h": prob.xh, "real_nodes": nnodes,
+        "C": prob.cc, "U0": bulk.u0, "U0_tip": prob.u0, "eta": prob.eta, "x_h": prob.xh, "real_nodes": nnodes,
         "refinement_level": level, "g_inf": g_inf(scene.stretch), "angle_scale": "linear theory: at the tip",
         "tangential_load_neglected": scene.gamma_l * math.cos(scene.contact_angle),
     })

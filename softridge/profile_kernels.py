@@ -25,7 +25,7 @@ cancels).  Z = w1 - C w2 + int J0(ux) J2(u) Rh(u) du, and the remainder integral
 
 * [0, U0] on the real axis: composite Gauss-Legendre, panels graded geometrically from
   min(C, 1/eta)/2 near u = 0 and then of fixed length (PANEL_PERIODS periods of the fastest beat,
-  frequency 1 + x_max).  The nodes do not depend on x, so w_j J2(u_j) Rh(u_j) is computed once per
+  frequency 1 + x_max; the longest of PANEL_PERIODS whose Gauss remainder bound meets the tolerance).  The nodes do not depend on x, so w_j J2(u_j) Rh(u_j) is computed once per
   profile and each point costs one J0(u_j x) per node.
 * [U0, inf): U0 is beyond the point where g(eta u) = g_inf to rounding (g - g_inf ~ exp(-2 eta u
   min(1, lam^3))) and >= 30, so there Rh = C^2 / (u^2 (u + C)) is a rational function.  The integrand
@@ -66,7 +66,7 @@ from numba import njit, prange
 from .bessel import X_ASYM, _hankel_sums, j0, j012, jn_complex
 from .kernels import g_scalar
 
-PANEL_PERIODS = 3.0  # real-axis panel length, in periods of the fastest oscillation
+PANEL_PERIODS = (10.0, 8.0, 6.0, 4.0, 3.0)  # real-axis panel lengths tried (periods of the fastest beat)
 U_MIN = 30.0  # smallest U0 (keeps |u| >= 30 on the rotated line: Hankel expansions exact to 1e-20)
 _TWO_9PI = 2.0 / (9.0 * math.pi)
 _FOUR_9PI = 4.0 / (9.0 * math.pi)
@@ -155,12 +155,12 @@ def _gl_exp_error(sigma, n):
 
 
 @njit(cache=True)
-def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw):
+def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods):
     """Nodes u_j, weights F_j = w_j J2(u_j) Rh(u_j) on [0, u0]; also the GL error estimate and sums.
 
     Returns (u, F, egl, sum|F|, sum|F| sqrt(u)).
     """
-    lmax = PANEL_PERIODS * 2.0 * math.pi / (1.0 + xmax)
+    lmax = periods * 2.0 * math.pi / (1.0 + xmax)
     ell = lmax
     if 0.5 * cc < ell:
         ell = 0.5 * cc
