@@ -172,3 +172,20 @@ def test_numba_and_numpy_backends_agree():
     (r1, k1, _), (r2, k2, _) = (asm[b].evaluate(x, 0.02) for b in ("numpy", "numba"))
     assert np.max(np.abs(r1 - r2)) <= 1e-13 * np.max(np.abs(r1))
     assert abs(k1 - k2).max() <= 1e-13 * abs(k1).max()
+
+
+def test_quadrature_fields_base_state_stress():
+    """Base state: Cauchy T_rr = T_tt = mu (lam^2 - lam^-4), T_zz = 0, det F = 1 (PHYSICS.md), and the
+    quadrature measure integrates the cylinder volume pi L^2 h."""
+    from softridge.fem.post import quadrature_fields
+
+    lam = 1.5
+    res = solve(PAPER_SCENE.replace(gamma_l=0.0, stretch=lam), refinement=1)
+    q = quadrature_fields(res.mesh, res.u, res.p, PAPER_SCENE.shear_modulus, lam)
+    t0 = PAPER_SCENE.shear_modulus * (lam**2 - lam**-4)
+    assert np.allclose(q["cauchy"][..., 0, 0], t0, rtol=1e-13)
+    assert np.allclose(q["cauchy"][..., 2, 2], t0, rtol=1e-13)
+    assert np.max(np.abs(q["cauchy"][..., 1, 1])) <= 1e-12 * t0
+    assert np.allclose(q["J"], 1.0, rtol=1e-14)
+    m = res.mesh
+    assert q["dV"].sum() == pytest.approx(math.pi * m.length**2 * m.thickness, rel=1e-12)

@@ -23,6 +23,7 @@ Not imported by ``import softridge``.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import dataclass, field
@@ -41,6 +42,7 @@ from .solver import FemConvergenceError, NewtonOptions, continuation
 __all__ = ["solve", "FemResult", "FemConvergenceError", "FemOptions", "DEFAULT_REFINEMENT"]
 
 DEFAULT_REFINEMENT = 2
+_H_MIN_FALLBACK = (1e-4, 3e-4, 1e-3)  # default smallest edges tried, in units of l_s = gamma_s / (2 mu)
 
 
 @dataclass(frozen=True)
@@ -53,7 +55,12 @@ class FemOptions:
         Mesh level >= 1: n = 4 * 2**refinement divisions per half-ring around the tip, ring ratio
         ~ 1 + 4/n, n/4 rows over the thickness far from the tip.
     h_min : float or None
-        Smallest edge (m); default 1e-4 * gamma_s / (2 mu).
+        Smallest edge (m).  Default (None): 1e-4 * gamma_s / (2 mu); if the continuation then stalls
+        (FemConvergenceError), the solve is repeated with 3e-4 and then 1e-3 gamma_s / (2 mu) and the
+        result says so in ``notes`` (with prestretch, the material in the nm-sized elements on the
+        compressed side of the tip is crushed - surface stretch ~0.1 - and the branch followed turns back
+        near gamma_l/2gamma_s = 0.5 at lam = 1.5; theta seen at >= 10 nm and the height do not depend on
+        h_min, see benchmarks/fem_convergence.py).
     far_gap : float or None
         L - rho (m); default 40 h (h the prestretched thickness).
     tip : {"sliding", "material"}
@@ -81,7 +88,7 @@ class FemOptions:
     initial_step: float = 0.125
     min_step: float = 1e-4
     max_step: float = 0.5
-    max_iter: int = 30
+    max_iter: int = 25
 
 
 @dataclass(eq=False)
@@ -131,6 +138,8 @@ class FemResult:
         Per converged step: ``load_fraction``, ``iterations``, ``residuals``.
     attempts : list of dict
         Every Newton attempt including failed (cut) steps, with its ``reason``.
+    notes : list of str
+        Events worth knowing (e.g. the default h_min fallback, see FemOptions.h_min).
     timings : dict
         Seconds: ``mesh``, ``setup``, ``assembly``, ``solve`` (factorisation + triangular solves), ``total``;
         and counts ``n_assembly``, ``n_factor``.
@@ -161,6 +170,7 @@ class FemResult:
     steps: list
     attempts: list
     timings: dict = field(default_factory=dict)
+    notes: list = field(default_factory=list)
 
     def angle_at(self, delta: float) -> float:
         """Opening angle (rad) seen at Euclidean distance ``delta`` (m) from the deformed tip (chords to the
@@ -247,26 +257,44 @@ def solve(scene, *, progress=None, **options) -> FemResult:
     mu, lam = scene.shear_modulus, scene.stretch
     h = scene.prestretched_thickness
     rho = scene.drop_radius
-    h_min = o.h_min if o.h_min is not None else 1e-4 * scene.elastocapillary_length
+    ls = scene.elastocapillary_length
+    candidates = [o.h_min] if o.h_min is not None else [f * ls for f in _H_MIN_FALLBACK]
     far_gap = o.far_gap if o.far_gap is not None else 40.0 * h
     plane = o.geometry == "plane"
     m_tip = 1.0 if plane else 2.0 * math.pi * rho  # contact-line length (plane: per unit length)
-    mesh = build_mesh(far_gap if plane else rho, h, (far_gap if plane else rho) + far_gap, refinement=o.refinement,
-                      h_min=h_min)
-    t_mesh = time.perf_counter()
-    if plane:
-        from .forms_plane import PlaneAssembler
-
-        asm = PlaneAssembler(mesh, mu, lam, scene.gamma_s, scene.contact_angle, drop_radius=rho, tip=o.tip,
-                             laplace_pressure=o.laplace_pressure)
-    else:
-        asm = Assembler(mesh, mu, lam, scene.gamma_s, scene.contact_angle, tip=o.tip,
-                        laplace_pressure=o.laplace_pressure)
-    t_setup = time.perf_counter()
     nopts = NewtonOptions(rtol=o.rtol, max_iter=o.max_iter, initial_step=o.initial_step, min_step=o.min_step,
                           max_step=o.max_step)
     f_ref = m_tip * scene.gamma_s
-    x, stats, steps = continuation(asm, scene.gamma_l, nopts, f_ref=f_ref, progress=progress)
+    notes = []
+    for i, h_min in enumerate(candidates):
+        t_try = time.perf_counter()
+        mesh = build_mesh(far_gap if plane else rho, h, (far_gap if plane else rho) + far_gap,
+                          refinement=o.refinement, h_min=h_min)
+        t_mesh = time.perf_counter()
+        if plane:
+            from .forms_plane import PlaneAssembler
+
+            asm = PlaneAssembler(mesh, mu, lam, scene.gamma_s, scene.contact_angle, drop_radius=rho, tip=o.tip,
+                                 laplace_pressure=o.laplace_pressure)
+        else:
+            asm = Assembler(mesh, mu, lam, scene.gamma_s, scene.contact_angle, tip=o.tip,
+                            laplace_pressure=o.laplace_pressure)
+        t_setup = time.perf_counter()
+        try:
+            # non-final attempts give up early (larger min_step) so that the fallback is cheap
+            opts_i = nopts if i == len(candidates) - 1 else dataclasses.replace(
+                nopts, min_step=max(nopts.min_step, 5e-3), max_iter=min(nopts.max_iter, 12))
+            x, stats, steps = continuation(asm, scene.gamma_l, opts_i, f_ref=f_ref, progress=progress)
+            break
+        except FemConvergenceError as exc:
+            if i == len(candidates) - 1:
+                if notes:
+                    exc.args = (exc.args[0] + " [" + "; ".join(notes) + "]",)
+                raise
+            notes.append(f"h_min = {h_min / ls:.0e} l_s: continuation stalled at gamma_l fraction "
+                         f"{getattr(exc, 'load_fraction', float('nan')):.4g} after "
+                         f"{time.perf_counter() - t_try:.1f} s; retried with h_min = {candidates[i + 1] / ls:.0e} l_s")
+    t_start_try = t_try
     load = scene.gamma_l
     R, _, parts = asm.evaluate(x, load, tangent=False)
     u = x[: asm.n_u].reshape(-1, 2).copy()
@@ -278,7 +306,7 @@ def solve(scene, *, progress=None, **options) -> FemResult:
     reaction, applied = vertical_force_balance(mesh, parts["f_int"], load * asm.f_unit[1: asm.n_u: 2].sum())
     r, zeta, rc, zc = _surface(mesh, u)
     t_end = time.perf_counter()
-    timings = {"mesh": t_mesh - t_start, "setup": t_setup - t_mesh, "assembly": asm.timings["assembly"],
+    timings = {"mesh": t_mesh - t_start_try, "failed_attempts": t_start_try - t_start, "setup": t_setup - t_mesh, "assembly": asm.timings["assembly"],
                "solve": stats.solve, "total": t_end - t_start, "n_assembly": asm.timings["n_assembly"],
                "n_factor": stats.factor_count}
     return FemResult(
@@ -290,4 +318,5 @@ def solve(scene, *, progress=None, **options) -> FemResult:
         force_balance={"reaction_z": reaction, "applied_z": applied, "residual_z": reaction + applied,
                        "scale": m_tip * load * math.sin(scene.contact_angle)},
         min_angle_deg=mesh.min_angle_deg, h_min=mesh.h_min, ndofs=asm.ndof,
-        newton_history=[s["residuals"] for s in steps], steps=steps, attempts=stats.history, timings=timings)
+        newton_history=[s["residuals"] for s in steps], steps=steps, attempts=stats.history, timings=timings,
+        notes=notes + list(stats.notes))

@@ -14,7 +14,8 @@ from scipy.optimize import brentq
 from .forms_axi import line_p2_shape
 from .mesh import BASE, Mesh
 
-__all__ = ["surface", "tip_face_angles", "angle_at", "height", "kink_force", "vertical_force_balance"]
+__all__ = ["surface", "tip_face_angles", "angle_at", "height", "kink_force", "vertical_force_balance",
+           "quadrature_fields"]
 
 
 def surface(mesh: Mesh, u):
@@ -118,3 +119,51 @@ def vertical_force_balance(mesh: Mesh, f_int, applied):
     base = np.nonzero(mesh.tags & BASE)[0]
     reaction = float(f_int[2 * base + 1].sum())
     return reaction, float(applied)
+
+
+def quadrature_fields(mesh: Mesh, u, p, mu, lam):
+    """Kinematics and stresses at the bulk quadrature points (for stresses, J-integrals, plots).
+
+    Uses the same degree-5 rule as the assembly.  With A = I + grad' u and F' = diag(lam, lam^-2, lam):
+
+    Returns
+    -------
+    dict with
+        ``x`` (ne, nq, 2): prestretched coordinates (r', z') of the points, m;
+        ``dV`` (ne, nq): quadrature weight times 2 pi r' (the measure dV0 = dV' of eq. 1), m^3;
+        ``F`` (ne, nq, 3, 3): total deformation gradient F = (I + grad' u) F' in (r, z, theta);
+        ``P`` (ne, nq): pressure (P1 interpolant), Pa;
+        ``PK1`` (ne, nq, 3, 3): first Piola-Kirchhoff stress mu F - P F^-T (w.r.t. the unstretched
+        reference), Pa; the stress acting on prestretched areas is PK1 F'^T (div' (PK1 F'^T) = 0);
+        ``cauchy`` (ne, nq, 3, 3): PK1 F^T / det F, Pa;
+        ``We`` (ne, nq): mu/2 (tr F^T F - 3), J/m^3;
+        ``J`` (ne, nq): det F.
+    """
+    from .forms_axi import TRI_QUAD, p1_shape, p2_shape
+
+    xi, wq = TRI_QUAD
+    N, dNr = p2_shape(xi)
+    Np = p1_shape(xi)
+    tri = mesh.triangles
+    X = mesh.nodes[tri]
+    Jm = np.stack([X[:, 1] - X[:, 0], X[:, 2] - X[:, 0]], axis=2)
+    det = Jm[:, 0, 0] * Jm[:, 1, 1] - Jm[:, 0, 1] * Jm[:, 1, 0]
+    inv = np.linalg.inv(Jm)
+    dNdx = np.einsum("qak,ekj->eqaj", dNr, inv)
+    x = np.einsum("qa,eai->eqi", N, X)
+    Ue = np.asarray(u)[tri]
+    G = np.einsum("eai,eqaj->eqij", Ue, dNdx)
+    ur = np.einsum("qa,ea->eq", N, Ue[..., 0])
+    ne, nq = x.shape[:2]
+    F = np.zeros((ne, nq, 3, 3))
+    Fp = np.array([lam, lam**-2])
+    F[..., :2, :2] = (np.eye(2) + G) * Fp[None, None, None, :]
+    F[..., 2, 2] = lam * (1.0 + ur / x[..., 0])
+    P = np.asarray(p)[tri[:, :3]] @ Np.T
+    Finv_T = np.linalg.inv(F).transpose(0, 1, 3, 2)
+    PK1 = mu * F - P[..., None, None] * Finv_T
+    Jd = np.linalg.det(F)
+    cauchy = np.einsum("eqij,eqkj->eqik", PK1, F) / Jd[..., None, None]
+    We = 0.5 * mu * ((F**2).sum(axis=(-1, -2)) - 3.0)
+    dV = wq[None, :] * det[:, None] * 2.0 * math.pi * x[..., 0]
+    return {"x": x, "dV": dV, "F": F, "P": P, "PK1": PK1, "cauchy": cauchy, "We": We, "J": Jd}

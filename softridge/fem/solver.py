@@ -34,7 +34,7 @@ class FemConvergenceError(RuntimeError):
 @dataclass
 class NewtonOptions:
     rtol: float = 1e-9
-    max_iter: int = 30
+    max_iter: int = 25
     max_backtracks: int = 12
     initial_step: float = 0.125
     min_step: float = 1e-4
@@ -48,6 +48,7 @@ class _Stats:
     factor_count: int = 0
     history: list = field(default_factory=list)
     last_solve: object = None
+    notes: list = field(default_factory=list)
     last_scaling: object = None
 
 
@@ -187,12 +188,14 @@ def continuation(asm, gamma_l, opts: NewtonOptions, *, f_ref, progress=None):
                 xn, hist, it = newton(asm, x0, t_new * gamma_l, alt_opts, stats, f_ref)
         except _NewtonFailure as fail:
             stats.history.append({"load_fraction": t_new, "residuals": fail.hist, "reason": fail.reason})
-            dt *= 0.5
             use_predictor = False  # retry the smaller step from the last converged state
+            dt *= 0.5
             if dt < opts.min_step:
-                raise FemConvergenceError(
+                err = FemConvergenceError(
                     f"load continuation failed at gamma_l fraction {t_new:.6g} (step {dt:.3g} < min_step "
-                    f"{opts.min_step}): {fail.reason}", stats.history) from None
+                    f"{opts.min_step}): {fail.reason}", stats.history)
+                err.load_fraction = t
+                raise err from None
             continue
         stats.history.append({"load_fraction": t_new, "residuals": hist, "reason": "converged"})
         steps.append({"load_fraction": t_new, "iterations": it, "residuals": hist})
