@@ -203,10 +203,10 @@ def _run(prob, x, sel, xmax, level, tol, z, err):
     from . import profile_kernels as pk
 
     _, (rx, rw, rn) = _rules(level)
-    u, f, egl, fabs, fabs_u = prob.nodes(xmax, level, tol)
+    u, f, egl, fabs, fabs_u, fabs_uu = prob.nodes(xmax, level, tol)
     zz = np.empty(sel.size)
     ee = np.empty(sel.size)
-    pk.profile_z(np.ascontiguousarray(x[sel]), u, f, egl, fabs, fabs_u, prob.u0, prob.cc, prob.etrunc,
+    pk.profile_z(np.ascontiguousarray(x[sel]), u, f, egl, fabs, fabs_u, fabs_uu, prob.u0, prob.cc, prob.etrunc,
                  rx, rw, rn, tol, zz, ee)
     z[sel] = zz
     err[sel] = ee
@@ -254,10 +254,10 @@ def _tip(prob: _Problem, level: int, slopes: bool = True):
     from . import profile_kernels as pk
 
     _, (rx, rw, rn) = _rules(level)
-    u, f, egl, fabs, fabs_u = prob.nodes(1.0, level)
+    u, f, egl, fabs, fabs_u, fabs_uu = prob.nodes(1.0, level)
     zt = np.empty(1)
     et = np.empty(1)
-    pk.profile_z(np.array([1.0]), u, f, egl, fabs, fabs_u, prob.u0, prob.cc, prob.etrunc, rx, rw, rn, 0.0,
+    pk.profile_z(np.array([1.0]), u, f, egl, fabs, fabs_u, fabs_uu, prob.u0, prob.cc, prob.etrunc, rx, rw, rn, 0.0,
                  zt, et)
     if not slopes:
         return zt[0], et[0], math.nan, math.nan, math.nan

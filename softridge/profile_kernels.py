@@ -50,7 +50,7 @@ Why this and not the alternatives (measured on the paper's scene, rtol 1e-9)
 Error estimate (per point, absolute, on Z): |I_n - I_{n-4}| for the mapped Gauss rules of the tail
 (the n-point value is used, so this over-estimates 10-100 times), the Gauss-Legendre remainder bound
 for exp(i sigma t) at the largest panel frequency times the panel envelope of J2 Rh on the real axis,
-rounding (compensated sums: 4e-16 times the sum of |terms|), the Bessel-function accuracy (1e-15
+rounding (compensated sums; 2e-15 times the sum of |terms|, which covers the measured deviations), the Bessel-function accuracy (1e-15
 absolute), 4e-15 C w2 for the elliptic closed form (the cancellation between -C w2 and the remainder
 is where digits go: ~3 of them in the paper's scene, ~5 for a layer thinner than l_s), and a bound on
 the neglected g - g_inf beyond U0.
@@ -158,7 +158,7 @@ def _gl_exp_error(sigma, n):
 def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods):
     """Nodes u_j, weights F_j = w_j J2(u_j) Rh(u_j) on [0, u0]; also the GL error estimate and sums.
 
-    Returns (u, F, egl, sum|F|, sum|F| sqrt(u)).
+    Returns (u, F, egl, sum|F|, sum|F| sqrt(u), sum|F| u).
     """
     lmax = periods * 2.0 * math.pi / (1.0 + xmax)
     ell = lmax
@@ -189,6 +189,7 @@ def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods):
     egl = 0.0
     sabs = 0.0
     sabs_u = 0.0
+    sabs_uu = 0.0
     for p in range(npan):
         a = bps[p]
         bb = bps[p + 1]
@@ -204,12 +205,13 @@ def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods):
             f[p * n + k] = v
             sabs += abs(v)
             sabs_u += abs(v) * math.sqrt(uk)
+            sabs_uu += abs(v) * uk
             env = abs(rr) * min(0.125 * uk * uk, math.sqrt(2.0 / (math.pi * uk)))  # |J2(u)| bound
             if env > amp:
                 amp = env
         sigma = (1.0 + xmax) * half_w
         egl += half_w * amp * 2.0 * _gl_exp_error(sigma, n)
-    return u[: npan * n], f[: npan * n], egl, sabs, sabs_u
+    return u[: npan * n], f[: npan * n], egl, sabs, sabs_u, sabs_uu
 
 
 # ---- the rotated tail ------------------------------------------------------------------------------
@@ -298,7 +300,7 @@ def tail_adaptive(x, u0, cc, deriv, form, rx, rw, rn, tol):
 
 # ---- the profile -----------------------------------------------------------------------------------
 @njit(cache=True, parallel=True)
-def profile_z(x, u, f, egl, fabs, fabs_u, u0, cc, etrunc, rx, rw, rn, tol, out_z, out_err):
+def profile_z(x, u, f, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc, rx, rw, rn, tol, out_z, out_err):
     """Z(x_i) and its absolute error estimate for every x_i (nodes u, f from ``real_nodes``)."""
     n = u.size
     for i in prange(x.size):
@@ -324,8 +326,10 @@ def profile_z(x, u, f, egl, fabs, fabs_u, u0, cc, etrunc, rx, rw, rn, tol, out_z
         # rounding and function accuracy: compensated sum ~4e-16 sum|terms|; J0 ~1e-15 absolute; argument
         # rounding of u x ~2e-16 u x |J0'|; w2 from the AGM ~3e-15 relative (times C: the cancellation
         # between -C w2 and the remainder is where the digits go)
-        rnd = (4e-16 * (sa + abs(tv)) + 1e-16 * abs(a1) + 4e-15 * abs(a2) + 1e-15 * fabs
-               + 2e-16 * math.sqrt(xi) * fabs_u)
+        # (last terms: rounding of u x in J0, ~2e-16 sqrt(u x) |F|, and of the node positions,
+        # ~2e-16 u |dF/du| ~ 2e-16 u |F|)
+        rnd = (2e-15 * sa + 4e-16 * abs(tv) + 1e-16 * abs(a1) + 4e-15 * abs(a2) + 1e-15 * fabs
+               + 2e-16 * (math.sqrt(xi) * fabs_u + fabs_uu))
         out_err[i] = te + egl + rnd + etrunc
 
 

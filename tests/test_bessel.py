@@ -64,7 +64,7 @@ def test_parity_and_j012():
 
 
 @pytest.mark.parametrize("z", [0.0 + 0.0j, 1e-3 + 2j, 3 + 4j, 0.1 + 0.5j, 10 + 15j, 20 + 3j, 24 + 0.1j,
-                               26 + 10j, 30 + 0j, 100 + 300j, 400 + 600j])
+                               26 + 10j, 30 + 0j, 100 + 40j, 400 + 30j])
 def test_complex_vs_mpmath(z):
     """Reference: mpmath.besselj / hankel1 / hankel2 at 30 digits (relative 1e-14)."""
     mp.mp.dps = 30

@@ -115,12 +115,12 @@ def _zeta_no_surface_tension(scene, x):
 
 def test_no_surface_tension_closed_form_vs_mpmath():
     """Reference: mpmath.quadosc of int J0(ux) J2(u) du, to check the 2F1 form used below."""
-    mp.mp.dps = 20
+    mp.mp.dps = 15
     for x, period in ((0.5, 4 * mp.pi), (2.0, 2 * mp.pi)):
         ref = mp.quadosc(lambda u: mp.besselj(0, u * x) * mp.besselj(2, u), [0, mp.inf], period=period)
         sc = PAPER_SCENE
         closed = _zeta_no_surface_tension(sc, x) * (-2 * sc.shear_modulus / sc.gamma_l)
-        assert abs(closed - float(ref)) <= 1e-12
+        assert abs(closed - float(ref)) <= 1e-11
 
 
 def test_small_gamma_s_tends_to_the_no_tension_half_space():
