@@ -313,7 +313,8 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
         raise RuntimeError(
             f"profile: estimated error {worst * prob.pref:.3e} m exceeds rtol * max|zeta| = "
             f"{rtol * scale * prob.pref:.3e} m after refinement (C = rho g_inf / l_s = {prob.cc:.4g}, "
-            f"U0 = {prob.u0:.4g}); the scene is outside what double precision resolves")
+            f"U0 = {prob.u0:.4g}): the closed-form subtraction cancels ~log10(C) digits, so small gamma_s "
+            f"(zeta(rho) grows like log(rho/l_s)) or very thin layers limit the accuracy; ask a larger rtol")
     pref = prob.pref
     zeta = (-pref * z).reshape(ra.shape)
     error = (pref * ez).reshape(ra.shape)
@@ -330,7 +331,7 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
     meta = MappingProxyType({
         "equation": "eq. (solution), normal load only",
         "method": "Weber-Schafheitlin closed forms for the 1/s and 1/s^2 parts; Gauss-Legendre on the "
-                  "real axis up to U0; rotated (complex) contour for the half-space tail",
+                  "real axis up to U0; half-space tail on the rotated line U0 + i t (softridge.profile_kernels)",
         "C": prob.cc, "U0": bulk.u0, "U0_tip": prob.u0, "eta": prob.eta, "x_h": prob.xh, "real_nodes": nnodes,
         "refinement_level": level, "g_inf": g_inf(scene.stretch), "angle_scale": "linear theory: at the tip",
         "tangential_load_neglected": scene.gamma_l * math.cos(scene.contact_angle),

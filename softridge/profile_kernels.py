@@ -23,37 +23,47 @@ tests/test_profile.py):
 they stay accurate as m -> 1; the 2F1 series replaces the elliptic form for m < 1/2, where that form
 cancels).  Z = w1 - C w2 + int J0(ux) J2(u) Rh(u) du, and the remainder integral is split at U0:
 
-* [0, U0] on the real axis: composite Gauss-Legendre, panels graded geometrically from
-  min(C, 1/eta)/2 near u = 0 and then of fixed length (PANEL_PERIODS periods of the fastest beat,
-  frequency 1 + x_max; the longest of PANEL_PERIODS whose Gauss remainder bound meets the tolerance).  The nodes do not depend on x, so w_j J2(u_j) Rh(u_j) is computed once per
-  profile and each point costs one J0(u_j x) per node.
-* [U0, inf): U0 is beyond the point where g(eta u) = g_inf to rounding (g - g_inf ~ exp(-2 eta u
-  min(1, lam^3))) and >= 30, so there Rh = C^2 / (u^2 (u + C)) is a rational function.  The integrand
-  is Re[J0(ux) H2^(1)(u) Rh(u)] (x <= 1) or Re[H0^(1)(ux) J2(u) Rh(u)] (x > 1); both are analytic and
-  decay in Im u > 0, so the ray is rotated to the vertical line u = U0 + i t, where they decay like
-  exp(-|1 - x| t) (the beat) and exp(-(1 + x) t): no oscillation, no extrapolation, and at the tip
-  (x = 1, where nothing decays exponentially) an algebraic t^-4 decay handled by a last panel mapped
-  to t = T/v.  Gauss-Legendre on geometrically growing panels in t; the products of Hankel
-  expansions are combined analytically so exp(+t x) exp(-t) never overflows.
+* [0, U0] on the real axis: composite Gauss-Legendre (32 points), panels graded geometrically from
+  min(C, 1/eta)/2 near u = 0, then of fixed length: the longest of PANEL_PERIODS periods of the
+  fastest beat (frequency 1 + x_max per class of points) whose Gauss remainder bound meets the
+  tolerance (10 periods, ~3.2 nodes per period, at rtol 1e-9).  The nodes do not depend on x, so
+  w_j J2(u_j) Rh(u_j) is computed once per class and each point costs one J0(u_j x) per node
+  (Neumaier-compensated sum: with ~1e3-1e6 nodes a plain sum loses 1e-12 relative).
+* [U0, inf): U0 is where g(eta u) = g_inf to rounding (g - g_inf ~ (eta u)^2 exp(-2 eta u min(1,
+  lam^3))), lowered for the bulk of the points while a bound on the neglected g - g_inf stays below
+  the tolerance, and >= max(30, 2C).  There Rh = C^2 / (u^2 (u + C)) is rational, and the integrand is
+  Re[J0(ux) H2^(1)(u) Rh(u)] (x <= 1) or Re[H0^(1)(ux) J2(u) Rh(u)] (x > 1): both are analytic and
+  decay in Im u > 0, so the ray is rotated to the vertical line u = U0 + i t.  With Hankel's
+  expansions the product splits into a fast part ~exp(-(1 + x) t) and a slow (beat) part
+  ~exp(-|1 - x| t); each is integrated with Gauss-Legendre after t = L v / (1 - v), L its own decay
+  length (the slow part's L is capped at U0, so at the tip, x = 1, where only the algebraic t^-4
+  decay is left, the map handles it).  No oscillation, no extrapolation; the exponentials are
+  combined analytically, so exp(+t x) exp(-t) never overflows.  Points with 3 < U0 x < 20 (near the
+  axis) get U0 raised to 20/x so that J0(zx) is either Hankel's expansion or (U0 x <= 3) a short
+  power series.
 
 Why this and not the alternatives (measured on the paper's scene, rtol 1e-9)
 --------------------------------------------------------------------------
 * The finite-thickness part cannot be rotated: K(s) has poles in Re s > 0 near Re(h s) ~ log|h s|
-  (the zeros of the numerator of g), so only the half-space rational tail goes to the complex line.
+  (zeros of the numerator of g), so only the half-space rational tail goes to the complex line.
 * Naive real-axis quadrature to where the s^-3 tail of Rh is below 1e-9 needs u ~ 1e4 (thousands of
-  oscillations per point); with the rotation the real axis stops at U0 ~ 20 rho/h and the tail costs
-  ~100 smooth evaluations.
+  oscillations per point); with the rotation the real axis stops at U0 ~ 15 rho/h (about 670 nodes
+  for x <= 3 in the paper's scene) and the tail costs 2 x (24 + 20) smooth evaluations.
 * Sidi's mW on Lucas's J J +- Y Y splitting needs Y0, Y1 and an extrapolation whose error is hard to
   bound, and the beat part at x -> 1 has intervals of length pi/|1-x| -> inf; the rotated contour
-  has neither problem and its error is estimated by comparing two Gauss rules per panel.
+  has neither problem, and its error is estimated by comparing two Gauss rules.
+* Cost (benchmarks/profile_speed.py, 2 shared cores): ~0.1 ms per point, about half real axis, half
+  tail; the 20 ms / 2000 points goal is NOT met (see that script for the current numbers).
 
 Error estimate (per point, absolute, on Z): |I_n - I_{n-4}| for the mapped Gauss rules of the tail
-(the n-point value is used, so this over-estimates 10-100 times), the Gauss-Legendre remainder bound
-for exp(i sigma t) at the largest panel frequency times the panel envelope of J2 Rh on the real axis,
-rounding (compensated sums; 2e-15 times the sum of |terms|, which covers the measured deviations), the Bessel-function accuracy (1e-15
-absolute), 4e-15 C w2 for the elliptic closed form (the cancellation between -C w2 and the remainder
-is where digits go: ~3 of them in the paper's scene, ~5 for a layer thinner than l_s), and a bound on
-the neglected g - g_inf beyond U0.
+(the n-point value is used, so this over-estimates 10-100 times); the Gauss-Legendre remainder bound
+for exp(i sigma t) at the largest panel frequency times the panel envelope of J2 Rh on the real
+axis; rounding (compensated sums; 2e-15 times the sum of |terms|); the Bessel-function accuracy
+(1e-15 absolute); rounding of u x and of the node positions; 4e-15 C w2 for the elliptic closed form
+(the cancellation between -C w2 and the remainder is where digits go: ~3 of them in the paper's
+scene, ~5 for a layer much thinner than l_s, ~log10(C^2) as gamma_s -> 0); and a bound on the
+neglected g - g_inf beyond U0.  Tested against the mpmath table: deviations are 0.4-1.0 times the
+estimate.
 """
 
 from __future__ import annotations
