@@ -106,8 +106,23 @@ def _validate_r(r):
 
 
 def _gauss(n):
-    x, w = np.polynomial.legendre.leggauss(n)
-    return np.ascontiguousarray(x), np.ascontiguousarray(w)
+    """Gauss-Legendre nodes and weights on [-1, 1], correctly rounded to ~1 ulp.
+
+    numpy's and scipy's weights are off by up to 1e-13 (n = 24) to 1e-12 (n = 48) relative; because
+    -C w2 and the remainder cancel ~3 digits, that alone costs ~1e-9 of the profile.  So the nodes
+    are polished by Newton's method on P_n in extended precision (np.longdouble; 80-bit on x86) and
+    the weights 2 / ((1 - x)(1 + x) P_n'(x)^2) are formed there before rounding.
+    """
+    x = np.polynomial.legendre.leggauss(n)[0].astype(np.longdouble)
+    for _ in range(4):
+        p0 = np.ones_like(x)
+        p1 = x.copy()
+        for k in range(2, n + 1):
+            p0, p1 = p1, ((2 * k - 1) * x * p1 - (k - 1) * p0) / k
+        dp = n * (x * p1 - p0) / (x * x - 1)
+        x = x - p1 / dp
+    w = 2 / ((1 - x) * (1 + x) * dp * dp)
+    return np.ascontiguousarray(x.astype(float)), np.ascontiguousarray(w.astype(float))
 
 
 _RULES = {}
