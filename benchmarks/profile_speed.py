@@ -61,7 +61,7 @@ def main(argv=None):
     r = np.linspace(0.0, 3.0 * PAPER_SCENE.drop_radius, n)
     for lam in (1.0, 1.5):
         scene = PAPER_SCENE.replace(stretch=lam)
-        for rtol in (1e-6, 1e-9, 1e-12):
+        for rtol in (1e-6, 1e-9, 1e-10):
             try:
                 profile(scene, r, rtol=rtol)  # compile / load
             except RuntimeError as exc:
