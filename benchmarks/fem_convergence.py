@@ -96,13 +96,14 @@ def tip_model_study(lam):
     ls = scene.elastocapillary_length
     print(f"\n== tip models at small load, lam = {lam} (refinement 2) ==")
     print("  material: the kink force acts on the tip node; sliding: withheld (module docstring)")
+    print("  (FAILED = the continuation could not proceed with load steps >= 1 %, 15 Newton iterations each)")
     for f in (1e-2, 1e-3, 1e-4):
         for eps in (0.01, 0.04, 0.1):
             s = scene.replace(gamma_l=2 * scene.gamma_s * eps)
             line = f"  h_min = {f:g} l_s, gamma_l/2gamma_s = {eps:<5}"
             for tip in ("sliding", "material"):
                 try:
-                    res = solve(s, refinement=2, h_min=f * ls, tip=tip)
+                    res = solve(s, refinement=2, h_min=f * ls, tip=tip, min_step=0.01, max_iter=15)
                 except FemConvergenceError:
                     line += f" | {tip}: FAILED (Newton/continuation)"
                     continue

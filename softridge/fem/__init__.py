@@ -14,7 +14,7 @@ node (the kink force, the gamma_s terms of eq. BCTL2) is NOT applied to the mate
 free to slide horizontally over the material, so its horizontal balance BCTL2 is configurational and the
 kink force is reported (``kink_force``), not applied as a point load on one material point (which is
 log-divergent in the continuum).  ``tip="material"`` keeps the plain energy minimisation (the kink force
-acts on the tip node); see ``benchmarks/fem_tip_models.py`` for what it does under refinement.
+acts on the tip node); see ``benchmarks/fem_convergence.py`` (tip study) for what it does under refinement.
 The ring's horizontal component -gamma_l cos(alpha) is withheld too (it is part of BCTL2).  Vertically both
 models are the same: the ring force on the tip node balances the surface tensions.
 

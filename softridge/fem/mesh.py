@@ -4,7 +4,7 @@ Construction (no mesh generator, every boundary tag set by construction, never f
 
 * the contact line ("tip") T = (rho, h) is a node;
 * around it, nested half-squares in the L-infinity distance ("rings") of radius R_k, centred on T, each
-  meeting the top surface z' = h at its two ends.  The innermost ring has radius ``h_min`` and 4
+  meeting the top surface z' = h at its two ends.  The innermost ring (scaled so that the shortest edge is ``h_min``) has 4
   divisions (a fan of 4 right-isosceles triangles around the tip); divisions double ring by ring (a
   transition strip of 3 triangles per coarse segment) up to ``n = 4 * 2**refinement``; after that all
   rings have n divisions and radii growing geometrically by q ~ 1 + 4/n (self-similar: every element has
