@@ -290,9 +290,12 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
     r : float or array_like
         Prestretched radii r' >= 0 (m), any shape.
     rtol : float
-        Target accuracy relative to max |zeta| (over the points and the tip), in [1e-14, 1e-2].  The
-        quadrature is built to reach ~1e-12 or better; if the error estimate exceeds the target it is
-        refined once, and if it still does a RuntimeError is raised.
+        Target accuracy relative to max |zeta| (over the points and the tip), in [1e-14, 1e-2].  If the
+        error estimate exceeds the target the quadrature is refined once, and if it still does a
+        RuntimeError is raised.  The floor of the estimate is set by rounding through the cancellation
+        between the closed-form part and the remainder: ~1e-10 for the paper's scene (actual errors
+        against the mpmath references are ~1e-11), ~1e-9 for a layer 100 times thinner than l_s,
+        growing like C^2 as gamma_s -> 0.
     half_space : bool
         Use the half-space kernel g_inf(lam) whatever the thickness.
 
