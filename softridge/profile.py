@@ -217,12 +217,12 @@ class _Problem:
 def _run(prob, x, sel, xmax, level, tol, z, err):
     from . import profile_kernels as pk
 
-    _, (rx, rw, rn) = _rules(level)
-    u, f, egl, fabs, fabs_u, fabs_uu = prob.nodes(xmax, level, tol)
+    (gx, _), (rx, rw, rn) = _rules(level)
+    u, f, egl, fabs, fabs_u, fabs_uu, mids, hws = prob.nodes(xmax, level, tol)
     zz = np.empty(sel.size)
     ee = np.empty(sel.size)
-    pk.profile_z(np.ascontiguousarray(x[sel]), u, f, egl, fabs, fabs_u, fabs_uu, prob.u0, prob.cc, prob.etrunc,
-                 rx, rw, rn, tol, zz, ee)
+    pk.profile_z(np.ascontiguousarray(x[sel]), u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, prob.u0,
+                 prob.cc, prob.etrunc, rx, rw, rn, tol, zz, ee)
     z[sel] = zz
     err[sel] = ee
     return u.size
@@ -268,11 +268,12 @@ def _compute(prob: _Problem, x: np.ndarray, level: int, tol: float):
 def _tip(prob: _Problem, level: int, slopes: bool = True):
     from . import profile_kernels as pk
 
-    _, (rx, rw, rn) = _rules(level)
-    u, f, egl, fabs, fabs_u, fabs_uu = prob.nodes(1.0, level)
+    (gx, _), (rx, rw, rn) = _rules(level)
+    u, f, egl, fabs, fabs_u, fabs_uu, mids, hws = prob.nodes(1.0, level)
     zt = np.empty(1)
     et = np.empty(1)
-    pk.profile_z(np.array([1.0]), u, f, egl, fabs, fabs_u, fabs_uu, prob.u0, prob.cc, prob.etrunc, rx, rw, rn, 0.0,
+    pk.profile_z(np.array([1.0]), u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, prob.u0, prob.cc,
+                 prob.etrunc, rx, rw, rn, 0.0,
                  zt, et)
     if not slopes:
         return zt[0], et[0], math.nan, math.nan, math.nan

@@ -73,7 +73,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .bessel import X_ASYM, _hankel_sums, j0, j012, jn_complex
+from .bessel import _A0, _INV_SQRT2, _SQRT_2_PI, X_ASYM, _hankel_sums, _pq, j0, j012, jn_complex
 from .kernels import g_scalar
 
 PANEL_PERIODS = (10.0, 8.0, 6.0, 4.0, 3.0)  # real-axis panel lengths tried (periods of the fastest beat)
@@ -168,7 +168,8 @@ def _gl_exp_error(sigma, n):
 def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods):
     """Nodes u_j, weights F_j = w_j J2(u_j) Rh(u_j) on [0, u0]; also the GL error estimate and sums.
 
-    Returns (u, F, egl, sum|F|, sum|F| sqrt(u), sum|F| u).
+    Returns (u, F, egl, sum|F|, sum|F| sqrt(u), sum|F| u, panel mids, panel half-widths); the full-length
+    panels all have the half-width lmax/2 exactly (``profile_z`` reuses cos/sin of hw t_k x for them).
     """
     lmax = periods * 2.0 * math.pi / (1.0 + xmax)
     ell = lmax
@@ -200,11 +201,18 @@ def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods):
     sabs = 0.0
     sabs_u = 0.0
     sabs_uu = 0.0
+    mids = np.empty(npan)
+    hws = np.empty(npan)
     for p in range(npan):
         a = bps[p]
         bb = bps[p + 1]
         half_w = 0.5 * (bb - a)
         mid = 0.5 * (a + bb)
+        if a > lmax and bb < u0:  # a full-length panel: identical half-width
+            half_w = 0.5 * lmax
+            mid = a + half_w
+        mids[p] = mid
+        hws[p] = half_w
         amp = 0.0
         for k in range(n):
             uk = mid + half_w * gx[k]
@@ -221,7 +229,7 @@ def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods):
                 amp = env
         sigma = (1.0 + xmax) * half_w
         egl += half_w * amp * 2.0 * _gl_exp_error(sigma, n)
-    return u[: npan * n], f[: npan * n], egl, sabs, sabs_u, sabs_uu
+    return u[: npan * n], f[: npan * n], egl, sabs, sabs_u, sabs_uu, mids, hws
 
 
 # ---- the rotated tail ------------------------------------------------------------------------------
@@ -310,23 +318,54 @@ def tail_adaptive(x, u0, cc, deriv, form, rx, rw, rn, tol):
 
 # ---- the profile -----------------------------------------------------------------------------------
 @njit(cache=True, parallel=True)
-def profile_z(x, u, f, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc, rx, rw, rn, tol, out_z, out_err):
-    """Z(x_i) and its absolute error estimate for every x_i (nodes u, f from ``real_nodes``)."""
-    n = u.size
+def profile_z(x, u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc, rx, rw, rn, tol,
+              out_z, out_err):
+    """Z(x_i) and its absolute error estimate for every x_i (nodes u, f, panels from ``real_nodes``).
+
+    On full-length panels with (mid - hw) x >= X_ASYM, J0(u x) is Hankel's expansion with
+    cos(u x) = cos(mid x) cos(hw t_k x) - sin(mid x) sin(hw t_k x): the second factors are computed
+    once per point, so each node costs no trigonometric call.
+    """
+    npan = mids.size
+    ng = gx.size
+    hw_u = 0.0
+    for p in range(npan):
+        if hws[p] > hw_u:
+            hw_u = hws[p]
     for i in prange(x.size):
         xi = x[i]
+        ck = np.empty(ng)
+        sk = np.empty(ng)
+        for k in range(ng):
+            ck[k] = math.cos(hw_u * gx[k] * xi)
+            sk[k] = math.sin(hw_u * gx[k] * xi)
         s = 0.0
         comp = 0.0  # Neumaier compensated sum: rounding ~1e-16 sum|terms| for any node count
         sa = 0.0
-        for j in range(n):
-            v = f[j] * j0(u[j] * xi)
-            t = s + v
-            if abs(s) >= abs(v):
-                comp += (s - t) + v
-            else:
-                comp += (v - t) + s
-            s = t
-            sa += abs(v)
+        for p in range(npan):
+            mid = mids[p]
+            base = p * ng
+            fast = hws[p] == hw_u and (mid - hw_u) * xi >= X_ASYM
+            if fast:
+                cm = math.cos(mid * xi)
+                sm = math.sin(mid * xi)
+            for k in range(ng):
+                j = base + k
+                if fast:
+                    ca = cm * ck[k] - sm * sk[k]
+                    sn = sm * ck[k] + cm * sk[k]
+                    y = u[j] * xi
+                    pp, qq = _pq(_A0, y)
+                    v = f[j] * (_SQRT_2_PI / math.sqrt(y)) * (pp * (ca + sn) - qq * (sn - ca)) * _INV_SQRT2
+                else:
+                    v = f[j] * j0(u[j] * xi)
+                t = s + v
+                if abs(s) >= abs(v):
+                    comp += (s - t) + v
+                else:
+                    comp += (v - t) + s
+                s = t
+                sa += abs(v)
         s += comp
         form = 0 if xi <= 1.0 else 1
         tv, te = tail_adaptive(xi, u0, cc, False, form, rx, rw, rn, tol)
