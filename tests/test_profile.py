@@ -224,3 +224,11 @@ def test_light_import():
     code = "import sys, softridge.incremental as s; s.profile; print('numba' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_vanishing_gamma_s_raises_instead_of_a_wrong_number():
+    """Reference: the error estimate itself; for gamma_s -> 0 (C = rho/l_s ~ 1e9) double precision
+    cannot resolve the log-singular tip after the closed-form subtraction, so profile must refuse."""
+    sc = PAPER_SCENE.replace(gamma_s=3e-9)
+    with pytest.raises(RuntimeError, match="gamma_s"):
+        profile(sc, [0.5 * RHO, RHO], rtol=1e-6)
