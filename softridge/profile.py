@@ -221,8 +221,9 @@ def _run(prob, x, sel, xmax, level, tol, z, err):
     u, f, egl, fabs, fabs_u, fabs_uu, mids, hws = prob.nodes(xmax, level, tol)
     zz = np.empty(sel.size)
     ee = np.empty(sel.size)
-    pk.profile_z(np.ascontiguousarray(x[sel]), u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, prob.u0,
-                 prob.cc, prob.etrunc, rx, rw, rn, tol, zz, ee)
+    kernel = pk.profile_z if sel.size >= 64 else pk.profile_z_serial
+    kernel(np.ascontiguousarray(x[sel]), u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, prob.u0,
+           prob.cc, prob.etrunc, rx, rw, rn, tol, zz, ee)
     z[sel] = zz
     err[sel] = ee
     return u.size
@@ -272,7 +273,7 @@ def _tip(prob: _Problem, level: int, slopes: bool = True):
     u, f, egl, fabs, fabs_u, fabs_uu, mids, hws = prob.nodes(1.0, level)
     zt = np.empty(1)
     et = np.empty(1)
-    pk.profile_z(np.array([1.0]), u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, prob.u0, prob.cc,
+    pk.profile_z_serial(np.array([1.0]), u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, prob.u0, prob.cc,
                  prob.etrunc, rx, rw, rn, 0.0,
                  zt, et)
     if not slopes:

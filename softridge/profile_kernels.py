@@ -317,6 +317,67 @@ def tail_adaptive(x, u0, cc, deriv, form, rx, rw, rn, tol):
 
 
 # ---- the profile -----------------------------------------------------------------------------------
+@njit(cache=True)
+def _point(xi, u, f, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc, rx, rw, rn, tol):
+    """(Z(xi), error estimate) for one point; see ``profile_z``."""
+    npan = mids.size
+    ng = gx.size
+    ck = np.empty(ng)
+    sk = np.empty(ng)
+    for k in range(ng):
+        ck[k] = math.cos(hw_u * gx[k] * xi)
+        sk[k] = math.sin(hw_u * gx[k] * xi)
+    s = 0.0
+    comp = 0.0  # Neumaier compensated sum: rounding ~1e-16 sum|terms| for any node count
+    sa = 0.0
+    for p in range(npan):
+        mid = mids[p]
+        base = p * ng
+        fast = hws[p] == hw_u and (mid - hw_u) * xi >= X_ASYM
+        cm = 0.0
+        sm = 0.0
+        if fast:
+            cm = math.cos(mid * xi)
+            sm = math.sin(mid * xi)
+        for k in range(ng):
+            j = base + k
+            if fast:
+                ca = cm * ck[k] - sm * sk[k]
+                sn = sm * ck[k] + cm * sk[k]
+                y = u[j] * xi
+                pp, qq = _pq(_A0, y)
+                v = f[j] * (_SQRT_2_PI / math.sqrt(y)) * (pp * (ca + sn) - qq * (sn - ca)) * _INV_SQRT2
+            else:
+                v = f[j] * j0(u[j] * xi)
+            t = s + v
+            if abs(s) >= abs(v):
+                comp += (s - t) + v
+            else:
+                comp += (v - t) + s
+            s = t
+            sa += abs(v)
+    s += comp
+    form = 0 if xi <= 1.0 else 1
+    tv, te = tail_adaptive(xi, u0, cc, False, form, rx, rw, rn, tol)
+    a1 = w1(xi)
+    a2 = cc * w2(xi)
+    # rounding and function accuracy: compensated sum, J0 ~1e-15 absolute, w2 from the AGM ~3e-15
+    # relative (times C: the cancellation between -C w2 and the remainder is where the digits go),
+    # rounding of u x in J0 (~2e-16 sqrt(u x) |F|) and of the node positions (~2e-16 u |F|)
+    rnd = (2e-15 * sa + 4e-16 * abs(tv) + 1e-16 * abs(a1) + 4e-15 * abs(a2) + 1e-15 * fabs
+           + 2e-16 * (math.sqrt(xi) * fabs_u + fabs_uu))
+    return a1 - a2 + s + tv, te + egl + rnd + etrunc
+
+
+@njit(cache=True)
+def _max_hw(hws):
+    m = 0.0
+    for p in range(hws.size):
+        if hws[p] > m:
+            m = hws[p]
+    return m
+
+
 @njit(cache=True, parallel=True)
 def profile_z(x, u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc, rx, rw, rn, tol,
               out_z, out_err):
@@ -324,62 +385,22 @@ def profile_z(x, u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc
 
     On full-length panels with (mid - hw) x >= X_ASYM, J0(u x) is Hankel's expansion with
     cos(u x) = cos(mid x) cos(hw t_k x) - sin(mid x) sin(hw t_k x): the second factors are computed
-    once per point, so each node costs no trigonometric call.
+    once per point, so each node costs no trigonometric call.  Parallel over the points.
     """
-    npan = mids.size
-    ng = gx.size
-    hw_u = 0.0
-    for p in range(npan):
-        if hws[p] > hw_u:
-            hw_u = hws[p]
+    hw_u = _max_hw(hws)
     for i in prange(x.size):
-        xi = x[i]
-        ck = np.empty(ng)
-        sk = np.empty(ng)
-        for k in range(ng):
-            ck[k] = math.cos(hw_u * gx[k] * xi)
-            sk[k] = math.sin(hw_u * gx[k] * xi)
-        s = 0.0
-        comp = 0.0  # Neumaier compensated sum: rounding ~1e-16 sum|terms| for any node count
-        sa = 0.0
-        for p in range(npan):
-            mid = mids[p]
-            base = p * ng
-            fast = hws[p] == hw_u and (mid - hw_u) * xi >= X_ASYM
-            if fast:
-                cm = math.cos(mid * xi)
-                sm = math.sin(mid * xi)
-            for k in range(ng):
-                j = base + k
-                if fast:
-                    ca = cm * ck[k] - sm * sk[k]
-                    sn = sm * ck[k] + cm * sk[k]
-                    y = u[j] * xi
-                    pp, qq = _pq(_A0, y)
-                    v = f[j] * (_SQRT_2_PI / math.sqrt(y)) * (pp * (ca + sn) - qq * (sn - ca)) * _INV_SQRT2
-                else:
-                    v = f[j] * j0(u[j] * xi)
-                t = s + v
-                if abs(s) >= abs(v):
-                    comp += (s - t) + v
-                else:
-                    comp += (v - t) + s
-                s = t
-                sa += abs(v)
-        s += comp
-        form = 0 if xi <= 1.0 else 1
-        tv, te = tail_adaptive(xi, u0, cc, False, form, rx, rw, rn, tol)
-        a1 = w1(xi)
-        a2 = cc * w2(xi)
-        out_z[i] = a1 - a2 + s + tv
-        # rounding and function accuracy: compensated sum ~4e-16 sum|terms|; J0 ~1e-15 absolute; argument
-        # rounding of u x ~2e-16 u x |J0'|; w2 from the AGM ~3e-15 relative (times C: the cancellation
-        # between -C w2 and the remainder is where the digits go)
-        # (last terms: rounding of u x in J0, ~2e-16 sqrt(u x) |F|, and of the node positions,
-        # ~2e-16 u |dF/du| ~ 2e-16 u |F|)
-        rnd = (2e-15 * sa + 4e-16 * abs(tv) + 1e-16 * abs(a1) + 4e-15 * abs(a2) + 1e-15 * fabs
-               + 2e-16 * (math.sqrt(xi) * fabs_u + fabs_uu))
-        out_err[i] = te + egl + rnd + etrunc
+        out_z[i], out_err[i] = _point(x[i], u, f, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0, cc,
+                                      etrunc, rx, rw, rn, tol)
+
+
+@njit(cache=True)
+def profile_z_serial(x, u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc, rx, rw, rn, tol,
+                     out_z, out_err):
+    """``profile_z`` in one thread (a handful of points: waking the thread pool costs more)."""
+    hw_u = _max_hw(hws)
+    for i in range(x.size):
+        out_z[i], out_err[i] = _point(x[i], u, f, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0, cc,
+                                      etrunc, rx, rw, rn, tol)
 
 
 @njit(cache=True)
