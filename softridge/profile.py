@@ -214,7 +214,7 @@ class _Problem:
             self.etrunc = math.sqrt(2.0 / math.pi) * gdiff * u**-2.5 / (2.0 * m * self.eta) + 1e-300
 
 
-def _run(prob, x, sel, xmax, level, tol, z, err):
+def _run(prob, x, sel, xmax, level, tol, z, err, tol_tail=None):
     from . import profile_kernels as pk
 
     (gx, _), (rx, rw, rn) = _rules(level)
@@ -223,13 +223,13 @@ def _run(prob, x, sel, xmax, level, tol, z, err):
     ee = np.empty(sel.size)
     kernel = pk.profile_z if sel.size >= 64 else pk.profile_z_serial
     kernel(np.ascontiguousarray(x[sel]), u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, prob.u0,
-           prob.cc, prob.etrunc, rx, rw, rn, tol, zz, ee)
+           prob.cc, prob.etrunc, rx, rw, rn, tol if tol_tail is None else tol_tail, zz, ee)
     z[sel] = zz
     err[sel] = ee
     return u.size
 
 
-def _compute(prob: _Problem, x: np.ndarray, level: int, tol: float):
+def _compute(prob: _Problem, x: np.ndarray, level: int, tol: float, tol_tail: float | None = None):
     """Z and its error at all x: node sets per frequency class (x_max = 1, 2, 3, then x3 steps).
 
     Points with 3 < U0 x < 20 (near the axis) get U0 raised to 20 / x (in x1.5 classes), so that on the
@@ -250,7 +250,7 @@ def _compute(prob: _Problem, x: np.ndarray, level: int, tol: float):
         if sel.size:
             raised = copy.copy(prob)
             raised.u0 = X_ASYM / lo
-            nnodes = max(nnodes, _run(raised, x, sel, hi, level, tol, z, err))
+            nnodes = max(nnodes, _run(raised, x, sel, hi, level, tol, z, err, tol_tail))
             done[sel] = True
         lo = hi
     edges = [1.0, 2.0, 3.0]
@@ -262,7 +262,7 @@ def _compute(prob: _Problem, x: np.ndarray, level: int, tol: float):
         sel = np.flatnonzero((x > lo) & (x <= hi) & ~done)
         lo = hi
         if sel.size:
-            nnodes = max(nnodes, _run(prob, x, sel, hi, level, tol, z, err))
+            nnodes = max(nnodes, _run(prob, x, sel, hi, level, tol, z, err, tol_tail))
     return z, err, nnodes
 
 
@@ -322,9 +322,9 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
         zt, et, si, so, es = _tip(prob, level)
         # the bulk: tolerance from the tip value (the maximum of |zeta| in practice)
         bulk = _Problem(scene, half_space)
-        tol = (0.1 if level == 0 else 0.01) * rtol * abs(zt)
+        tol = (0.1 if level == 0 else 0.01) * rtol * abs(zt)  # real axis and U0
         bulk.relax_u0(tol)
-        z, ez, nnodes = _compute(bulk, x, level, tol)
+        z, ez, nnodes = _compute(bulk, x, level, tol, 5.0 * tol)  # the rotated tail gets half of rtol
         scale = max(abs(zt), float(np.max(np.abs(z))) if z.size else 0.0)
         worst = max(et, float(np.max(ez)) if z.size else 0.0)
         if worst <= rtol * scale:
