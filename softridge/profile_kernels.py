@@ -52,8 +52,8 @@ Why this and not the alternatives (measured on the paper's scene, rtol 1e-9)
 * Sidi's mW on Lucas's J J +- Y Y splitting needs Y0, Y1 and an extrapolation whose error is hard to
   bound, and the beat part at x -> 1 has intervals of length pi/|1-x| -> inf; the rotated contour
   has neither problem, and its error is estimated by comparing two Gauss rules.
-* Cost (benchmarks/profile_speed.py, 2 shared cores): ~0.1 ms per point, about half real axis, half
-  tail; the 20 ms / 2000 points goal is NOT met (see that script for the current numbers).
+* Cost (benchmarks/profile_speed.py, 2 shared cores): ~45-55 us per point (2000 points in ~90-110 ms
+  at rtol 1e-9), about half real axis, half tail; the 20 ms / 2000 points goal is NOT met.
 
 Error estimate (per point, absolute, on Z): |I_n - I_{n-4}| for the mapped Gauss rules of the tail
 (the n-point value is used, so this over-estimates 10-100 times); the Gauss-Legendre remainder bound
