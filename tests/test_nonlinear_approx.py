@@ -14,7 +14,13 @@ import pytest
 from softridge import BIOT_STRETCH, PAPER_SCENE
 from softridge import nonlinear_approx as na
 
-mp.mp.dps = 50
+DPS = 50  # each test sets it with mp.workdps: mpmath's precision is global and other modules change it
+
+
+@pytest.fixture(autouse=True)
+def _mpmath_precision():
+    with mp.workdps(DPS):
+        yield
 
 
 def paper_upsilon(lam, gamma_s, gamma_l, alpha):
