@@ -28,13 +28,14 @@ def row(res):
             "theta_10um": math.degrees(res.angle_at(1e-5)), "height_um": res.height * 1e6,
             "kink_mN_per_m": res.kink_force * 1e3, "ndofs": res.ndofs,
             "iters": sum(s["iterations"] for s in res.steps), "time": res.timings["total"],
-            "t_asm": res.timings["assembly"], "t_solve": res.timings["solve"]}
+            "t_asm": res.timings["assembly"], "t_solve": res.timings["solve"],
+            "h_min_ls": res.h_min / res.scene.elastocapillary_length, "notes": res.notes}
 
 
 def refinement_study(lam, levels):
     scene = PAPER_SCENE.replace(stretch=lam)
     print(f"\n== refinement study, lam = {lam}, gamma_l/2gamma_s = {scene.gamma_l / (2 * scene.gamma_s):.2f}, "
-          f"h_min = 1e-4 l_s ==")
+          f"default h_min (1e-4 l_s, with fallback) ==")
     print(f"{'ref':>3} {'ndofs':>7} {'theta_tip':>10} {'theta_1um':>10} {'theta_10um':>10} {'height_um':>11} "
           f"{'kink_mN/m':>10} {'iters':>5} {'time_s':>7} {'asm_s':>6} {'solve_s':>7}")
     rows = []
@@ -48,7 +49,9 @@ def refinement_study(lam, levels):
         rows.append((k, r))
         print(f"{k:>3} {r['ndofs']:>7} {r['theta']:>10.4f} {r['theta_1um']:>10.4f} {r['theta_10um']:>10.4f} "
               f"{r['height_um']:>11.5f} {r['kink_mN_per_m']:>10.5f} {r['iters']:>5} {r['time']:>7.1f} "
-              f"{r['t_asm']:>6.1f} {r['t_solve']:>7.1f}")
+              f"{r['t_asm']:>6.1f} {r['t_solve']:>7.1f}  h_min {r['h_min_ls']:.0e} l_s")
+        for note in r["notes"]:
+            print(f"      note: {note}")
     for key in ("theta", "theta_1um", "height_um"):
         d = [rows[i + 1][1][key] - rows[i][1][key] for i in range(len(rows) - 1)]
         txt = " ".join(f"{v:+.2e}" for v in d)

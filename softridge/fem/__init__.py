@@ -281,9 +281,9 @@ def solve(scene, *, progress=None, **options) -> FemResult:
                             laplace_pressure=o.laplace_pressure)
         t_setup = time.perf_counter()
         try:
-            # non-final attempts give up early (larger min_step) so that the fallback is cheap
-            opts_i = nopts if i == len(candidates) - 1 else dataclasses.replace(
-                nopts, min_step=max(nopts.min_step, 5e-3), max_iter=min(nopts.max_iter, 12))
+            # the first of several attempts gives up early (larger min_step) so that the fallback is cheap
+            opts_i = nopts if (i > 0 or len(candidates) == 1) else dataclasses.replace(
+                nopts, min_step=max(nopts.min_step, 3e-2), max_iter=min(nopts.max_iter, 10))
             x, stats, steps = continuation(asm, scene.gamma_l, opts_i, f_ref=f_ref, progress=progress)
             break
         except FemConvergenceError as exc:
