@@ -17,7 +17,6 @@ import argparse
 import math
 import time
 
-import numpy as np
 
 from softridge.fem import FemConvergenceError, solve
 from softridge.scene import PAPER_SCENE

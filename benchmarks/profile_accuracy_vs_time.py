@@ -436,7 +436,7 @@ def bench_one(scene, args):
 
 
 def print_table(rows, lam):
-    print(f"\n| method | setting | points | max err / max abs(zeta) | worst at r'/rho | near tip | time [s] | per point [us] |")
+    print("\n| method | setting | points | max err / max abs(zeta) | worst at r'/rho | near tip | time [s] | per point [us] |")
     print("|---|---|---:|---:|---:|---:|---:|---:|")
     for row in rows:
         tip = "n/a" if math.isnan(row["err_tip"]) else f"{row['err_tip']:.1e}"

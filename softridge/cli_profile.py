@@ -12,7 +12,6 @@ kernels and matplotlib are imported inside the command only.
 from __future__ import annotations
 
 import math
-from pathlib import Path
 from typing import Annotated, Optional
 
 import typer

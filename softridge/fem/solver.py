@@ -153,7 +153,7 @@ def continuation(asm, gamma_l, opts: NewtonOptions, *, f_ref, progress=None):
     stats = _Stats()
     x = asm.base_state()
     t, dt = 0.0, opts.initial_step
-    x_prev, t_prev = None, None
+    x_prev = None  # last converged state (the predictor needs one)
     steps = []
     use_predictor = True
     alt_opts = dataclasses.replace(opts, merit="normalised")
@@ -199,7 +199,7 @@ def continuation(asm, gamma_l, opts: NewtonOptions, *, f_ref, progress=None):
             continue
         stats.history.append({"load_fraction": t_new, "residuals": hist, "reason": "converged"})
         steps.append({"load_fraction": t_new, "iterations": it, "residuals": hist})
-        x_prev, t_prev, x, t = x, t, xn, t_new
+        x_prev, x, t = x, xn, t_new
         use_predictor = True
         if it <= 5:
             dt = min(dt * 1.5, opts.max_step)
