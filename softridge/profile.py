@@ -157,6 +157,9 @@ class _Problem:
         ginf = kernels.g_inf_scalar(lam)
         self.gfac = 2.0 * scene.shear_modulus * self.rho / scene.gamma_s
         self.cc = self.gfac * ginf
+        from .profile_kernels import SUB2_MAX_C
+
+        self.sub2 = self.cc <= SUB2_MAX_C  # stiff mode (no -C/u^2 closed form) above: module docstring
         self.pref = scene.gamma_l * math.sin(scene.contact_angle) * self.rho / scene.gamma_s
         if self.half:
             self.eta = math.inf
@@ -187,7 +190,8 @@ class _Problem:
         (gx, gw), _ = _rules(level)
         eta = self.eta if not self.half else 1.0
         for periods in pk.PANEL_PERIODS:
-            out = pk.real_nodes(self.u0, xmax, self.cc, self.gfac, eta, self.lam, self.half, gx, gw, periods)
+            out = pk.real_nodes(self.u0, xmax, self.cc, self.gfac, eta, self.lam, self.half, self.sub2, gx, gw,
+                                periods)
             if out[2] <= 0.25 * tol:
                 break
         return out
@@ -223,7 +227,7 @@ def _run(prob, x, sel, xmax, level, tol, z, err, tol_tail=None):
     ee = np.empty(sel.size)
     kernel = pk.profile_z if sel.size >= 64 else pk.profile_z_serial
     kernel(np.ascontiguousarray(x[sel]), u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, prob.u0,
-           prob.cc, prob.etrunc, rx, rw, rn, tol if tol_tail is None else tol_tail, zz, ee)
+           prob.cc, prob.etrunc, rx, rw, rn, tol if tol_tail is None else tol_tail, prob.sub2, zz, ee)
     z[sel] = zz
     err[sel] = ee
     return u.size
@@ -274,11 +278,10 @@ def _tip(prob: _Problem, level: int, slopes: bool = True):
     zt = np.empty(1)
     et = np.empty(1)
     pk.profile_z_serial(np.array([1.0]), u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, prob.u0, prob.cc,
-                 prob.etrunc, rx, rw, rn, 0.0,
-                 zt, et)
+                        prob.etrunc, rx, rw, rn, 0.0, prob.sub2, zt, et)
     if not slopes:
         return zt[0], et[0], math.nan, math.nan, math.nan
-    si, so, ei, eo = pk.tip_slopes_z(u, f, egl * prob.u0, prob.u0, prob.cc, rx, rw, rn)
+    si, so, ei, eo = pk.tip_slopes_z(u, f, egl * prob.u0, prob.u0, prob.cc, rx, rw, rn, prob.sub2)
     return zt[0], et[0], si, so, max(ei, eo)
 
 

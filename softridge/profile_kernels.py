@@ -78,6 +78,8 @@ from .kernels import g_scalar
 
 PANEL_PERIODS = (10.0, 8.0, 6.0, 4.0, 3.0)  # real-axis panel lengths tried (periods of the fastest beat)
 U_MIN = 30.0  # smallest U0 (keeps |u| >= 30 on the rotated line: Hankel expansions exact to 1e-20)
+SUB2_MAX_C = 0.0  # the -C/u^2 closed form w2 is subtracted only for C <= this (legacy mode; see docstring)
+_EULER_GAMMA = 0.5772156649015329
 _TWO_9PI = 2.0 / (9.0 * math.pi)
 _FOUR_9PI = 4.0 / (9.0 * math.pi)
 
@@ -144,8 +146,11 @@ def w2_tip_slope():
 
 # ---- the remainder kernel on the real axis ---------------------------------------------------------
 @njit(cache=True)
-def rhat(u, cc, gfac, eta, lam, half):
-    """Rh(u) = k(u) - 1/u + C/u^2 (module docstring), u > 0."""
+def rhat(u, cc, gfac, eta, lam, half, sub2):
+    """Rh(u) = k(u) - 1/u + C/u^2 (sub2) or k(u) - 1/u = -G/(u (u + G)) (stiff mode), u > 0."""
+    if not sub2:
+        gg = cc if half else gfac * g_scalar(eta * u, lam)
+        return -gg / (u * (u + gg))
     base = cc * cc / (u * u * (u + cc))
     if half:
         return base
@@ -165,7 +170,7 @@ def _gl_exp_error(sigma, n):
 
 
 @njit(cache=True)
-def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods):
+def real_nodes(u0, xmax, cc, gfac, eta, lam, half, sub2, gx, gw, periods):
     """Nodes u_j, weights F_j = w_j J2(u_j) Rh(u_j) on [0, u0]; also the GL error estimate and sums.
 
     Returns (u, F, egl, sum|F|, sum|F| sqrt(u), sum|F| u, panel mids, panel half-widths); the full-length
@@ -217,7 +222,7 @@ def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods):
         for k in range(n):
             uk = mid + half_w * gx[k]
             _, _, jj2 = j012(uk)
-            rr = rhat(uk, cc, gfac, eta, lam, half)
+            rr = rhat(uk, cc, gfac, eta, lam, half, sub2)
             v = gw[k] * half_w * jj2 * rr
             u[p * n + k] = uk
             f[p * n + k] = v
@@ -234,7 +239,59 @@ def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods):
 
 # ---- the rotated tail ------------------------------------------------------------------------------
 @njit(cache=True)
-def _part(t, x, u0, cc, form, which, deriv):
+def cos_integral(a):
+    """Cosine integral Ci(a), a > 0: the power series for a <= 2, else -Re E1(i a) by its continued
+    fraction (modified Lentz, as in Numerical Recipes' cisi); ~1e-16 absolute."""
+    if a > 2.0:
+        b = complex(1.0, a)
+        c = 1e300 + 0j
+        d = 1.0 / b
+        h = d
+        for i in range(2, 200):
+            aa = -float((i - 1) * (i - 1))
+            b += 2.0
+            d = 1.0 / (aa * d + b)
+            c = b + aa / c
+            de = c * d
+            h *= de
+            if abs(de.real - 1.0) + abs(de.imag) < 1e-16:
+                break
+        h = complex(math.cos(a), -math.sin(a)) * h
+        return -h.real
+    term = 1.0
+    acc = 0.0
+    a2 = a * a
+    for k in range(1, 60):
+        term *= -a2 / ((2.0 * k - 1.0) * (2.0 * k))
+        d = term / (2.0 * k)
+        acc += d
+        if abs(d) < 1e-18 * (1.0 + abs(acc)):
+            break
+    return _EULER_GAMMA + math.log(a) + acc
+
+
+@njit(cache=True)
+def _beat_lead(eps, u0, cc, x):
+    """(C / (pi sqrt x)) int_U0^inf cos(eps u) / u^3 du, the leading beat term removed in ``_part``:
+    cos(a) / (2 U0^2) - eps sin(a) / (2 U0) + eps^2 Ci(a) / 2, a = eps U0 (closed form).
+
+    Returns (value, rounding bound): the three terms cancel for large a (the value is ~ 1/(eps U0^3)),
+    so the bound is 1e-15 times the sum of their sizes (still ~1e-16 a / C of Z, negligible)."""
+    s = 0.5 / (u0 * u0)
+    size = s
+    if eps > 0.0:
+        a = eps * u0
+        t1 = math.cos(a) * s
+        t2 = 0.5 * eps * math.sin(a) / u0
+        t3 = 0.5 * eps * eps * cos_integral(a)
+        s = t1 - t2 + t3
+        size = abs(t1) + abs(t2) + abs(t3)
+    fac = cc / (math.pi * math.sqrt(x))
+    return fac * s, 1e-15 * fac * size
+
+
+@njit(cache=True)
+def _part(t, x, u0, cc, form, which, deriv, sub2):
     """One exponential part of the tail integrand at z = u0 + i t (real part of i P Rh_inf).
 
     which 0: the fast part ~exp(i (1 + x) z); 1: the slow (beat) part ~exp(i (1 - x) z) or
@@ -242,7 +299,7 @@ def _part(t, x, u0, cc, form, which, deriv):
     """
     na = 1 if deriv else 0
     z = u0 + 1j * t
-    rinf = cc * cc / (z * z * (z + cc))
+    rinf = cc * cc / (z * z * (z + cc)) if sub2 else -cc / (z * (z + cc))
     zx = z * x
     if which == 2:
         s1b, _ = _hankel_sums(2, z)
@@ -265,22 +322,26 @@ def _part(t, x, u0, cc, form, which, deriv):
                 p = pref * s1a * s2b * np.exp(1j * (pa - pb))
     if deriv:
         p = -z * p
-    return (1j * p * rinf).real
+    val = (1j * p * rinf).real
+    if which == 1 and not sub2 and not deriv:
+        # subtract the leading beat term i C exp(i |1-x| z) / (pi sqrt(x) z^3); added back by _beat_lead
+        val -= (1j * cc * np.exp(1j * abs(1.0 - x) * z) / (math.pi * math.sqrt(x) * z * z * z)).real
+    return val
 
 
 @njit(cache=True)
-def _mapped(ell, x, u0, cc, form, which, deriv, gx, gw):
+def _mapped(ell, x, u0, cc, form, which, deriv, sub2, gx, gw):
     """int_0^inf part(t) dt with t = ell v / (1 - v), Gauss-Legendre in v on [0, 1]."""
     acc = 0.0
     for k in range(gx.size):
         v = 0.5 * (1.0 + gx[k])
         om = 1.0 - v
-        acc += gw[k] * _part(ell * v / om, x, u0, cc, form, which, deriv) * ell / (om * om)
+        acc += gw[k] * _part(ell * v / om, x, u0, cc, form, which, deriv, sub2) * ell / (om * om)
     return 0.5 * acc
 
 
 @njit(cache=True)
-def tail_adaptive(x, u0, cc, deriv, form, rx, rw, rn, tol):
+def tail_adaptive(x, u0, cc, deriv, form, rx, rw, rn, tol, sub2):
     """Tail on the rotated line, each exponential part on its own mapped Gauss rule; (value, error).
 
     Rules k = 0, 1, ... of increasing order are tried (pairs (rule 2k+1, rule 2k) = (n, n - 4)
@@ -297,20 +358,24 @@ def tail_adaptive(x, u0, cc, deriv, form, rx, rw, rn, tol):
         nc = rn[ic]
         if form == 0 and u0 * x < X_ASYM:
             ell = 1.0 / (1.0 - x)
-            v1 = _mapped(ell, x, u0, cc, form, 2, deriv, rx[im, :nm], rw[im, :nm])
-            v2 = _mapped(ell, x, u0, cc, form, 2, deriv, rx[ic, :nc], rw[ic, :nc])
+            v1 = _mapped(ell, x, u0, cc, form, 2, deriv, sub2, rx[im, :nm], rw[im, :nm])
+            v2 = _mapped(ell, x, u0, cc, form, 2, deriv, sub2, rx[ic, :nc], rw[ic, :nc])
             val = v1
             err = abs(v1 - v2)
         else:
             rs = abs(1.0 - x)
             ell_s = u0 if rs * u0 < 1.0 else 1.0 / rs
             ell_f = 1.0 / (1.0 + x)
-            f1 = _mapped(ell_f, x, u0, cc, form, 0, deriv, rx[im, :nm], rw[im, :nm])
-            f2 = _mapped(ell_f, x, u0, cc, form, 0, deriv, rx[ic, :nc], rw[ic, :nc])
-            s1 = _mapped(ell_s, x, u0, cc, form, 1, deriv, rx[im, :nm], rw[im, :nm])
-            s2 = _mapped(ell_s, x, u0, cc, form, 1, deriv, rx[ic, :nc], rw[ic, :nc])
+            f1 = _mapped(ell_f, x, u0, cc, form, 0, deriv, sub2, rx[im, :nm], rw[im, :nm])
+            f2 = _mapped(ell_f, x, u0, cc, form, 0, deriv, sub2, rx[ic, :nc], rw[ic, :nc])
+            s1 = _mapped(ell_s, x, u0, cc, form, 1, deriv, sub2, rx[im, :nm], rw[im, :nm])
+            s2 = _mapped(ell_s, x, u0, cc, form, 1, deriv, sub2, rx[ic, :nc], rw[ic, :nc])
             val = f1 + s1
             err = abs(f1 - f2) + abs(s1 - s2)
+            if not sub2 and not deriv:
+                bl, be = _beat_lead(rs, u0, cc, x)
+                val += bl
+                err += be
         if err <= tol:
             break
     return val, err
@@ -318,7 +383,7 @@ def tail_adaptive(x, u0, cc, deriv, form, rx, rw, rn, tol):
 
 # ---- the profile -----------------------------------------------------------------------------------
 @njit(cache=True)
-def _point(xi, u, f, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc, rx, rw, rn, tol):
+def _point(xi, u, f, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc, rx, rw, rn, tol, sub2):
     """(Z(xi), error estimate) for one point; see ``profile_z``."""
     npan = mids.size
     ng = gx.size
@@ -358,9 +423,9 @@ def _point(xi, u, f, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, et
             sa += abs(v)
     s += comp
     form = 0 if xi <= 1.0 else 1
-    tv, te = tail_adaptive(xi, u0, cc, False, form, rx, rw, rn, tol)
+    tv, te = tail_adaptive(xi, u0, cc, False, form, rx, rw, rn, tol, sub2)
     a1 = w1(xi)
-    a2 = cc * w2(xi)
+    a2 = cc * w2(xi) if sub2 else 0.0
     # rounding and function accuracy: compensated sum, J0 ~1e-15 absolute, w2 from the AGM ~3e-15
     # relative (times C: the cancellation between -C w2 and the remainder is where the digits go),
     # rounding of u x in J0 (~2e-16 sqrt(u x) |F|) and of the node positions (~2e-16 u |F|)
@@ -379,7 +444,7 @@ def _max_hw(hws):
 
 
 @njit(cache=True, parallel=True)
-def profile_z(x, u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc, rx, rw, rn, tol,
+def profile_z(x, u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc, rx, rw, rn, tol, sub2,
               out_z, out_err):
     """Z(x_i) and its absolute error estimate for every x_i (nodes u, f, panels from ``real_nodes``).
 
@@ -390,21 +455,21 @@ def profile_z(x, u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc
     hw_u = _max_hw(hws)
     for i in prange(x.size):
         out_z[i], out_err[i] = _point(x[i], u, f, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0, cc,
-                                      etrunc, rx, rw, rn, tol)
+                                      etrunc, rx, rw, rn, tol, sub2)
 
 
 @njit(cache=True)
 def profile_z_serial(x, u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc, rx, rw, rn, tol,
-                     out_z, out_err):
+                     sub2, out_z, out_err):
     """``profile_z`` in one thread (a handful of points: waking the thread pool costs more)."""
     hw_u = _max_hw(hws)
     for i in range(x.size):
         out_z[i], out_err[i] = _point(x[i], u, f, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0, cc,
-                                      etrunc, rx, rw, rn, tol)
+                                      etrunc, rx, rw, rn, tol, sub2)
 
 
 @njit(cache=True)
-def tip_slopes_z(u, f, egl_d, u0, cc, rx, rw, rn):
+def tip_slopes_z(u, f, egl_d, u0, cc, rx, rw, rn, sub2):
     """dZ/dx at x = 1- and 1+ (w1' = -1 | 0, w2' = -2/(3 pi), remainder derivative from both tail forms).
 
     Returns (inner, outer, err_inner, err_outer).
@@ -416,9 +481,9 @@ def tip_slopes_z(u, f, egl_d, u0, cc, rx, rw, rn):
         v = -f[j] * u[j] * jj1
         s += v
         sa += abs(v)
-    t_in, e_in = tail_adaptive(1.0, u0, cc, True, 0, rx, rw, rn, 0.0)
-    t_out, e_out = tail_adaptive(1.0, u0, cc, True, 1, rx, rw, rn, 0.0)
-    d2 = cc * w2_tip_slope()
+    t_in, e_in = tail_adaptive(1.0, u0, cc, True, 0, rx, rw, rn, 0.0, sub2)
+    t_out, e_out = tail_adaptive(1.0, u0, cc, True, 1, rx, rw, rn, 0.0, sub2)
+    d2 = cc * w2_tip_slope() if sub2 else 0.0
     rnd = 4e-16 * (sa + abs(d2) + 1.0) + 1e-15 * sa
     return -1.0 - d2 + s + t_in, -d2 + s + t_out, e_in + egl_d + rnd, e_out + egl_d + rnd
 

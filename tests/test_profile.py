@@ -56,6 +56,27 @@ def test_weber_schafheitlin_forms_vs_mpmath():
         assert abs(float(d) - pk.w2_tip_slope()) <= 1e-12
 
 
+def test_cosine_integral_and_beat_closed_form_vs_mpmath():
+    """Reference: mpmath.ci, and mpmath.quadosc of C/(pi sqrt x) int_U^inf cos(eps u) / u^3 du (the
+    leading beat term the rotated tail subtracts and adds back in closed form)."""
+    from softridge import profile_kernels as pk
+
+    mp.mp.dps = 30
+    for a in (1e-9, 0.1, 1.0, 1.999, 2.0, 2.001, 3.7, 10.0, 47.0, 1e3, 1e5):
+        assert abs(pk.cos_integral(a) - float(mp.ci(a))) <= 1e-15 * max(1.0, abs(math.log(a))), a
+    for eps, u0, cc, x in ((0.0, 30.0, 1.0, 1.0), (1e-6, 178.2, 89.1, 1.0 - 1e-6), (0.1, 1782.0, 891.0, 1.1),
+                           (0.7, 60.0, 30.0, 0.3)):
+        if eps >= 0.1:
+            ref = mp.quadosc(lambda u: mp.cos(eps * u) / u**3, [u0, mp.inf], omega=eps)
+        else:  # slow: dominated by u ~ u0; panels doubling in u
+            ref = mp.quad(lambda u: mp.cos(eps * u) / u**3, [u0 * 2**k for k in range(40)] + [mp.inf])
+        ref = cc / (mp.pi * mp.sqrt(x)) * ref
+        val, bound = pk._beat_lead(eps, u0, cc, x)
+        assert abs(val - float(ref)) <= max(1e-14 * abs(float(ref)), bound), (eps, u0)
+        assert bound <= 1e-12 * cc / u0**2  # the rounding bound stays small on the scale of Z
+    mp.mp.dps = 15
+
+
 # ---- the mpmath reference table ---------------------------------------------------------------------
 @pytest.mark.parametrize("name", sorted(REF["cases"]))
 def test_profile_vs_mpmath_reference(name):

@@ -45,6 +45,8 @@ CASES = {
     "lam3": (1e3, 80e-6, 30e-3, 48e-3, None, 3.0),
     "thin": (1e3, 2e-6, 30e-3, 48e-3, 0.1e-3, 1.0),  # H = l_s / 7.5; small drop keeps rho/h modest
     "thick": (1e3, 20e-3, 30e-3, 48e-3, None, 1.0),
+    "stiff_mu1e4": (1e4, 80e-6, 30e-3, 48e-3, None, 1.0),  # C = rho g_inf / l_s ~ 890 (common PDMS)
+    "stiff_mu1e5": (1e5, 80e-6, 30e-3, 48e-3, None, 1.0),  # C ~ 8900
 }
 X_FULL = ["0", "0.3", "0.9", "0.999999", "1", "1.000001", "1.1", "2", "3"]
 X_SHORT = ["0.5", "0.999999", "1", "1.000001", "2.5"]
