@@ -45,6 +45,15 @@ def test_large_arguments_vs_mpmath():
             assert abs(f(x) - float(mp.besselj(n, x))) <= 2e-15 * env, (n, x)
 
 
+def test_j0_taylor_pieces_vs_mpmath():
+    """Reference: mpmath.besselj(0, x) at 30 digits on a dense grid of [0, 20) (the unit-width Taylor
+    pieces of j0, including their ends)."""
+    mp.mp.dps = 30
+    xs = np.concatenate([np.linspace(0.0, 20.0, 801)[:-1], np.arange(1, 20) - 1e-12, [2.404825557695773]])
+    err = max(abs(b.j0(x) - float(mp.besselj(0, x))) for x in xs)
+    assert err <= 5e-16, err
+
+
 def test_small_argument_relative_accuracy():
     """Reference: mpmath; J2 ~ x^2/8 must be RELATIVELY accurate (the profile divides by s^2)."""
     mp.mp.dps = 30
