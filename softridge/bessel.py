@@ -252,19 +252,19 @@ def _coeffs(nu):
 def _hankel_sums(nu, z):
     """(sum_k i^k a_k / z^k, sum_k (-i)^k a_k / z^k) for |z| >= X_ASYM."""
     a = _coeffs(nu)
-    iz = 1.0 / z
+    w = 1j / z
     s1 = 0.0 + 0.0j
     s2 = 0.0 + 0.0j
-    t = 1.0 + 0.0j  # z^-k
-    ik = 1.0 + 0.0j  # i^k
-    for k in range(a.size):
-        term = a[k] * t
-        s1 += ik * term
-        s2 += ik.conjugate() * term
-        if abs(term) < 1e-17:
+    t = 1.0 + 0.0j  # (i/z)^k; (-i/z)^k = (-1)^k (i/z)^k
+    for k in range(0, a.size - 1, 2):
+        te = a[k] * t
+        t *= w
+        to = a[k + 1] * t
+        t *= w
+        s1 += te + to
+        s2 += te - to
+        if to.real * to.real + to.imag * to.imag < 1e-34:
             break
-        t *= iz
-        ik *= 1j
     return s1, s2
 
 
