@@ -299,7 +299,8 @@ def _part(t, x, u0, cc, form, which, deriv, sub2):
     """
     na = 1 if deriv else 0
     z = u0 + 1j * t
-    rinf = cc * cc / (z * z * (z + cc)) if sub2 else -cc / (z * (z + cc))
+    iz = 1.0 / z
+    rinf = cc * cc * iz * iz / (z + cc) if sub2 else -cc * iz / (z + cc)
     zx = z * x
     if which == 2:
         s1b, _ = _hankel_sums(2, z)
@@ -307,26 +308,22 @@ def _part(t, x, u0, cc, form, which, deriv, sub2):
     else:
         s1a, s2a = _hankel_sums(na, zx)
         s1b, s2b = _hankel_sums(2, z)
-        pa = zx - (0.5 * na + 0.25) * math.pi
-        pb = z - 1.25 * math.pi
-        pref = (1.0 / math.pi) / (z * math.sqrt(x))
-        if form == 0:
-            if which == 0:
-                p = pref * s1b * s1a * np.exp(1j * (pa + pb))
-            else:
-                p = pref * s1b * s2a * np.exp(1j * (pb - pa))
+        pref = ((1.0 / math.pi) / math.sqrt(x)) * iz
+        if which == 0:  # exp(i (pa + pb)), pa = z x - (na/2 + 1/4) pi, pb = z - 5 pi / 4
+            p = pref * s1b * s1a * np.exp(1j * ((1.0 + x) * z - (0.5 * na + 1.5) * math.pi))
         else:
-            if which == 0:
-                p = pref * s1a * s1b * np.exp(1j * (pa + pb))
-            else:
-                p = pref * s1a * s2b * np.exp(1j * (pa - pb))
+            # exp(i (pb - pa)) (form 0) = exp(i (pa - pb)) (form 1) = -e (na = 0), -i e (form 0, na = 1),
+            # i e (form 1, na = 1), with e = exp(i |1 - x| z)
+            e = np.exp(1j * abs(1.0 - x) * z)
+            ph = -e if na == 0 else (-1j * e if form == 0 else 1j * e)
+            p = pref * (s1b * s2a if form == 0 else s1a * s2b) * ph
+            if not sub2 and not deriv:
+                # minus the leading beat term i C e / (pi sqrt(x) z^3), added back by _beat_lead:
+                # i (p rinf - C e / (pi sqrt(x) z^3))
+                return (1j * (p * rinf - (cc / math.pi / math.sqrt(x)) * e * (iz * iz * iz))).real
     if deriv:
         p = -z * p
-    val = (1j * p * rinf).real
-    if which == 1 and not sub2 and not deriv:
-        # subtract the leading beat term i C exp(i |1-x| z) / (pi sqrt(x) z^3); added back by _beat_lead
-        val -= (1j * cc * np.exp(1j * abs(1.0 - x) * z) / (math.pi * math.sqrt(x) * z * z * z)).real
-    return val
+    return (1j * p * rinf).real
 
 
 @njit(cache=True)
