@@ -127,7 +127,7 @@ def _gauss(n):
 
 _RULES = {}
 # (check, main) Gauss-Legendre pairs for the rotated tail, tried in order until they agree
-_TAIL_PAIRS = ((20, 24), (28, 32), (40, 48), (56, 64))
+_TAIL_PAIRS = ((8, 12), (12, 16), (20, 24), (28, 32), (40, 48), (56, 64))  # profile_kernels.TAIL_SLOW_START
 
 
 def _rules(level):

@@ -78,6 +78,7 @@ from .kernels import g_scalar
 
 PANEL_PERIODS = (10.0, 8.0, 6.0, 4.0, 3.0)  # real-axis panel lengths tried (periods of the fastest beat)
 U_MIN = 30.0  # smallest U0 (keeps |u| >= 30 on the rotated line: Hankel expansions exact to 1e-20)
+TAIL_SLOW_START = 2  # index in profile._TAIL_PAIRS of the first pair tried for the slow part
 SUB2_MAX_C = 0.0  # the -C/u^2 closed form w2 is subtracted only for C <= this (legacy mode; see docstring)
 _EULER_GAMMA = 0.5772156649015329
 _TWO_9PI = 2.0 / (9.0 * math.pi)
@@ -338,43 +339,46 @@ def _mapped(ell, x, u0, cc, form, which, deriv, sub2, gx, gw):
 
 
 @njit(cache=True)
+def _adaptive_part(ell, x, u0, cc, form, which, deriv, sub2, rx, rw, rn, k0, tol):
+    """One part on pairs k = k0, k0 + 1, ... (rules 2k + 1, 2k: (n, n - 4) points) until
+    |I_n - I_(n-4)| <= tol; (I_n, |I_n - I_(n-4)|) of the last pair tried."""
+    val = 0.0
+    err = 0.0
+    for k in range(k0, rn.size // 2):
+        im = 2 * k + 1
+        ic = 2 * k
+        v1 = _mapped(ell, x, u0, cc, form, which, deriv, sub2, rx[im, :rn[im]], rw[im, :rn[im]])
+        v2 = _mapped(ell, x, u0, cc, form, which, deriv, sub2, rx[ic, :rn[ic]], rw[ic, :rn[ic]])
+        val = v1
+        err = abs(v1 - v2)
+        if err <= tol:
+            break
+    return val, err
+
+
+@njit(cache=True)
 def tail_adaptive(x, u0, cc, deriv, form, rx, rw, rn, tol, sub2):
     """Tail on the rotated line, each exponential part on its own mapped Gauss rule; (value, error).
 
-    Rules k = 0, 1, ... of increasing order are tried (pairs (rule 2k+1, rule 2k) = (n, n - 4)
-    points) until |I_n - I_{n-4}| <= tol; the n-point value is returned with that difference as its
-    error (an over-estimate: measured errors are 10-100 times smaller).
+    Each part is refined on its own (``_adaptive_part``) to half of tol: the fast part from the
+    cheapest pair (TAIL_PAIRS[0]: it is small and smooth), the slow part and the unsplit product from
+    TAIL_SLOW_START.  The n-point values are returned with the differences as their error (an
+    over-estimate: measured errors are 10-100 times smaller).
     """
-    npair = rn.size // 2
-    val = 0.0
-    err = 0.0
-    for k in range(npair):
-        im = 2 * k + 1
-        ic = 2 * k
-        nm = rn[im]
-        nc = rn[ic]
-        if form == 0 and u0 * x < X_ASYM:
-            ell = 1.0 / (1.0 - x)
-            v1 = _mapped(ell, x, u0, cc, form, 2, deriv, sub2, rx[im, :nm], rw[im, :nm])
-            v2 = _mapped(ell, x, u0, cc, form, 2, deriv, sub2, rx[ic, :nc], rw[ic, :nc])
-            val = v1
-            err = abs(v1 - v2)
-        else:
-            rs = abs(1.0 - x)
-            ell_s = u0 if rs * u0 < 1.0 else 1.0 / rs
-            ell_f = 1.0 / (1.0 + x)
-            f1 = _mapped(ell_f, x, u0, cc, form, 0, deriv, sub2, rx[im, :nm], rw[im, :nm])
-            f2 = _mapped(ell_f, x, u0, cc, form, 0, deriv, sub2, rx[ic, :nc], rw[ic, :nc])
-            s1 = _mapped(ell_s, x, u0, cc, form, 1, deriv, sub2, rx[im, :nm], rw[im, :nm])
-            s2 = _mapped(ell_s, x, u0, cc, form, 1, deriv, sub2, rx[ic, :nc], rw[ic, :nc])
-            val = f1 + s1
-            err = abs(f1 - f2) + abs(s1 - s2)
-            if not sub2 and not deriv:
-                bl, be = _beat_lead(rs, u0, cc, x)
-                val += bl
-                err += be
-        if err <= tol:
-            break
+    if form == 0 and u0 * x < X_ASYM:
+        return _adaptive_part(1.0 / (1.0 - x), x, u0, cc, form, 2, deriv, sub2, rx, rw, rn,
+                              TAIL_SLOW_START, tol)
+    rs = abs(1.0 - x)
+    ell_s = u0 if rs * u0 < 1.0 else 1.0 / rs
+    ell_f = 1.0 / (1.0 + x)
+    fv, fe = _adaptive_part(ell_f, x, u0, cc, form, 0, deriv, sub2, rx, rw, rn, 0, 0.5 * tol)
+    sv, se = _adaptive_part(ell_s, x, u0, cc, form, 1, deriv, sub2, rx, rw, rn, TAIL_SLOW_START, 0.5 * tol)
+    val = fv + sv
+    err = fe + se
+    if not sub2 and not deriv:
+        bl, be = _beat_lead(rs, u0, cc, x)
+        val += bl
+        err += be
     return val, err
 
 
