@@ -298,9 +298,9 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
         Target accuracy relative to max |zeta| (over the points and the tip), in [1e-14, 1e-2].  If the
         error estimate exceeds the target the quadrature is refined once, and if it still does a
         RuntimeError is raised.  The floor of the estimate is set by rounding through the cancellation
-        between the closed-form part and the remainder: ~1e-10 for the paper's scene (actual errors
-        against the mpmath references are ~1e-11), ~1e-9 for a layer 100 times thinner than l_s,
-        growing like C^2 as gamma_s -> 0.
+        between the closed-form part w1 and the remainder, ~C/log(C) (C = rho g_inf / l_s): estimates
+        ~1e-10 and actual errors <= 7e-11 against the mpmath references for the paper's scene and for
+        stiff layers (mu = 1e4, 1e5 Pa); rtol 1e-9 also holds for H = 0.1 um << l_s.
     half_space : bool
         Use the half-space kernel g_inf(lam) whatever the thickness.
 
@@ -336,8 +336,8 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
         raise RuntimeError(
             f"profile: estimated error {worst * prob.pref:.3e} m exceeds rtol * max|zeta| = "
             f"{rtol * scale * prob.pref:.3e} m after refinement (C = rho g_inf / l_s = {prob.cc:.4g}, "
-            f"U0 = {prob.u0:.4g}): the closed-form subtraction cancels ~log10(C) digits, so small gamma_s "
-            f"(zeta(rho) grows like log(rho/l_s)) or very thin layers limit the accuracy; ask a larger rtol")
+            f"U0 = {prob.u0:.4g}): the closed-form subtraction cancels ~log10(C / log C) digits, so very small "
+            f"gamma_s (zeta(rho) grows like log(rho/l_s)) limits the accuracy; ask a larger rtol")
     pref = prob.pref
     zeta = (-pref * z).reshape(ra.shape)
     error = (pref * ez).reshape(ra.shape)
@@ -353,10 +353,11 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
                              and not scene.half_space else ())
     meta = MappingProxyType({
         "equation": "eq. (solution), normal load only",
-        "method": "Weber-Schafheitlin closed forms for the 1/s and 1/s^2 parts; Gauss-Legendre on the "
+        "method": "Weber-Schafheitlin closed form for the 1/s part; Gauss-Legendre on the "
                   "real axis up to U0; half-space tail on the rotated line U0 + i t (softridge.profile_kernels)",
         "C": prob.cc, "U0": bulk.u0, "U0_tip": prob.u0, "eta": prob.eta, "x_h": prob.xh, "real_nodes": nnodes,
         "refinement_level": level, "g_inf": g_inf(scene.stretch), "angle_scale": "linear theory: at the tip",
+        "w2_subtracted": prob.sub2,
         "tangential_load_neglected": scene.gamma_l * math.cos(scene.contact_angle),
     })
     return ProfileResult(

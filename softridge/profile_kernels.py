@@ -6,11 +6,20 @@ With u = s rho, x = r'/rho, C = 2 mu g_inf rho / gamma_s (= rho / l_s at lam = 1
 G(u) = (2 mu rho / gamma_s) g(eta u, lam), eq. (solution) reads (rho J0 - 2 J1/s = -rho J2)
 
     zeta(r') = -(gamma_l sin(alpha) rho / gamma_s) Z(x),     Z(x) = int_0^inf J0(u x) J2(u) k(u) du,
-    k(u) = 1 / (u + G(u)) = 1/u - C/u^2 + Rh(u),
-    Rh(u) = C^2 / (u^2 (u + C)) + (C - G) / ((u + G)(u + C))      (no cancellation in either term).
+    k(u) = 1 / (u + G(u)) = 1/u + Rh(u),     Rh(u) = -G / (u (u + G))   (no cancellation),
 
-The first two terms are Weber-Schafheitlin integrals in closed form (checked against mpmath in
-tests/test_profile.py):
+and Z = w1 + int J0(ux) J2(u) Rh(u) du.  Only the 1/u part is subtracted in closed form.  The
+earlier split k = 1/u - C/u^2 + Rh2, Rh2 = C^2/(u^2 (u + C)) + (C - G)/((u + G)(u + C)), with the
+closed form w2 below for the C/u^2 part (``SUB2_MAX_C``: kept, off by default) made Z the difference
+of C w2 ~ C and a remainder of the same size, while Z ~ log(C)/C for a stiff layer: ~2 log10(C)
+digits were lost (mu = 1e4-1e5 Pa, C ~ 900-9000, failed rtol 1e-9; so did layers much thinner than
+l_s).  Now the only closed-form part is w1 = O(1), and the log-singular curvature at the tip, which
+w2 used to carry, comes from the rotated tail, where the leading beat term of J0 H2 (-C/u^2) is
+removed from the integrand and added back in closed form (``_beat_lead``: int_U0^inf cos(eps u)/u^3
+du with the cosine integral Ci), so that the remainder decays like t^-4 as before.  Losses are now
+~log10(C / log C) digits (~1e-13 at C ~ 1e4).
+
+The two Weber-Schafheitlin integrals in closed form (checked against mpmath in tests/test_profile.py):
 
     w1(x) = int J0(ux) J2(u) / u du   = (1 - x^2)/2 for x < 1, 0 for x >= 1          (the corner)
     w2(x) = int J0(ux) J2(u) / u^2 du = (1/3) 2F1(1/2, -3/2; 1; x^2)
@@ -21,7 +30,7 @@ tests/test_profile.py):
 
 (both 4/(9 pi) at x = 1, log-singular curvature; K, E by the AGM with 1 - m formed as (1-x)(1+x), so
 they stay accurate as m -> 1; the 2F1 series replaces the elliptic form for m < 1/2, where that form
-cancels).  Z = w1 - C w2 + int J0(ux) J2(u) Rh(u) du, and the remainder integral is split at U0:
+cancels).  The remainder integral is split at U0:
 
 * [0, U0] on the real axis: composite Gauss-Legendre (32 points), panels graded geometrically from
   min(C, 1/eta)/2 near u = 0, then of fixed length: the longest of PANEL_PERIODS periods of the
@@ -31,13 +40,15 @@ cancels).  Z = w1 - C w2 + int J0(ux) J2(u) Rh(u) du, and the remainder integral
   (Neumaier-compensated sum: with ~1e3-1e6 nodes a plain sum loses 1e-12 relative).
 * [U0, inf): U0 is where g(eta u) = g_inf to rounding (g - g_inf ~ (eta u)^2 exp(-2 eta u min(1,
   lam^3))), lowered for the bulk of the points while a bound on the neglected g - g_inf stays below
-  the tolerance, and >= max(30, 2C).  There Rh = C^2 / (u^2 (u + C)) is rational, and the integrand is
+  the tolerance, and >= max(30, 2C).  There Rh = -C / (u (u + C)) is rational, and the integrand is
   Re[J0(ux) H2^(1)(u) Rh(u)] (x <= 1) or Re[H0^(1)(ux) J2(u) Rh(u)] (x > 1): both are analytic and
   decay in Im u > 0, so the ray is rotated to the vertical line u = U0 + i t.  With Hankel's
   expansions the product splits into a fast part ~exp(-(1 + x) t) and a slow (beat) part
   ~exp(-|1 - x| t); each is integrated with Gauss-Legendre after t = L v / (1 - v), L its own decay
   length (the slow part's L is capped at U0, so at the tip, x = 1, where only the algebraic t^-4
-  decay is left, the map handles it).  No oscillation, no extrapolation; the exponentials are
+  decay is left, the map handles it; minus the leading beat term, see above).  Each part is refined
+  on its own: the fast part (small and smooth) from 8/12-point rules, the slow one from 20/24.  No
+  oscillation, no extrapolation; the exponentials are
   combined analytically, so exp(+t x) exp(-t) never overflows.  Points with 3 < U0 x < 20 (near the
   axis) get U0 raised to 20/x so that J0(zx) is either Hankel's expansion or (U0 x <= 3) a short
   power series.
@@ -52,18 +63,22 @@ Why this and not the alternatives (measured on the paper's scene, rtol 1e-9)
 * Sidi's mW on Lucas's J J +- Y Y splitting needs Y0, Y1 and an extrapolation whose error is hard to
   bound, and the beat part at x -> 1 has intervals of length pi/|1-x| -> inf; the rotated contour
   has neither problem, and its error is estimated by comparing two Gauss rules.
-* Cost (benchmarks/profile_speed.py, 2 shared cores): ~45-55 us per point (2000 points in ~90-110 ms
-  at rtol 1e-9), about half real axis, half tail; the 20 ms / 2000 points goal is NOT met.
+* Cost (benchmarks/profile_speed.py --compare 53beb28, 2 shared cores, both in one run): ~12 us per
+  point (2000 points in ~23-25 ms at rtol 1e-9, lam = 1 and 1.5; the previous version: ~41 ms in the
+  same run), ~40% real axis, ~60% tail; the 20 ms / 2000 points goal is NOT quite met.  What made it
+  faster: J0 below 20 by unit-width Taylor pieces (bessel.py, 9 ns instead of 50-200 ns), Hankel
+  sums with one complex product per term (3x), one complex exp per tail evaluation, the fast tail
+  part on 8/12-point rules.  Stiff layers cost more: U0 >= 2C gives ~5e3 real-axis nodes at mu = 1e4
+  (~150 ms for 2000 points) and ~4.5e4 at mu = 1e5 (~0.7 s).
 
 Error estimate (per point, absolute, on Z): |I_n - I_{n-4}| for the mapped Gauss rules of the tail
 (the n-point value is used, so this over-estimates 10-100 times); the Gauss-Legendre remainder bound
 for exp(i sigma t) at the largest panel frequency times the panel envelope of J2 Rh on the real
 axis; rounding (compensated sums; 2e-15 times the sum of |terms|); the Bessel-function accuracy
-(1e-15 absolute); rounding of u x and of the node positions; 4e-15 C w2 for the elliptic closed form
-(the cancellation between -C w2 and the remainder is where digits go: ~3 of them in the paper's
-scene, ~5 for a layer much thinner than l_s, ~log10(C^2) as gamma_s -> 0); and a bound on the
-neglected g - g_inf beyond U0.  Tested against the mpmath table: deviations are 0.4-1.0 times the
-estimate.
+(1e-15 absolute); rounding of u x and of the node positions; 1e-15 times the size of the terms of
+the beat closed form (they cancel for large |1 - x| U0); 4e-15 C w2 in the legacy mode; and a bound
+on the neglected g - g_inf beyond U0.  Tested against the mpmath table (8 scenes, mu = 1e3-1e5):
+deviations <= 7e-11 of max|zeta|, at most 0.3 times the estimate.
 """
 
 from __future__ import annotations
