@@ -399,7 +399,39 @@ def tail_adaptive(x, u0, cc, deriv, form, rx, rw, rn, tol, sub2):
 
 # ---- the profile -----------------------------------------------------------------------------------
 @njit(cache=True)
-def _point(xi, u, f, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc, rx, rw, rn, tol, sub2):
+def _pq_inv(a, ix):
+    """``bessel._pq`` given ix = 1/x (P, Q of Hankel's expansion, x >= X_ASYM)."""
+    p = 0.0
+    q = 0.0
+    t = 1.0  # ix^k
+    sgn = 1.0
+    for k in range(0, a.size - 1, 2):
+        tp = sgn * a[k] * t
+        t *= ix
+        tq = sgn * a[k + 1] * t
+        t *= ix
+        p += tp
+        q += tq
+        if abs(tq) < 1e-17:
+            break
+        sgn = -sgn
+    return p, q
+
+
+@njit(cache=True)
+def _node_factors(u, f):
+    """1/u_j and F_j sqrt(2/pi) / sqrt(2 u_j) (Hankel's form of F_j J0(u_j x) without the x parts)."""
+    iu = np.empty(u.size)
+    fs = np.empty(u.size)
+    for j in range(u.size):
+        iu[j] = 1.0 / u[j]
+        fs[j] = f[j] * (_SQRT_2_PI * _INV_SQRT2) / math.sqrt(u[j])
+    return iu, fs
+
+
+@njit(cache=True)
+def _point(xi, u, f, iu, fs, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc, rx, rw, rn,
+           tol, sub2):
     """(Z(xi), error estimate) for one point; see ``profile_z``."""
     npan = mids.size
     ng = gx.size
@@ -411,6 +443,8 @@ def _point(xi, u, f, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, et
     s = 0.0
     comp = 0.0  # Neumaier compensated sum: rounding ~1e-16 sum|terms| for any node count
     sa = 0.0
+    ixi = 1.0 / xi if xi > 0.0 else 0.0
+    sxi = math.sqrt(ixi)
     for p in range(npan):
         mid = mids[p]
         base = p * ng
@@ -425,9 +459,8 @@ def _point(xi, u, f, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, et
             if fast:
                 ca = cm * ck[k] - sm * sk[k]
                 sn = sm * ck[k] + cm * sk[k]
-                y = u[j] * xi
-                pp, qq = _pq(_A0, y)
-                v = f[j] * (_SQRT_2_PI / math.sqrt(y)) * (pp * (ca + sn) - qq * (sn - ca)) * _INV_SQRT2
+                pp, qq = _pq_inv(_A0, iu[j] * ixi)
+                v = (fs[j] * sxi) * (pp * (ca + sn) - qq * (sn - ca))
             else:
                 v = f[j] * j0(u[j] * xi)
             t = s + v
@@ -469,8 +502,9 @@ def profile_z(x, u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc
     once per point, so each node costs no trigonometric call.  Parallel over the points.
     """
     hw_u = _max_hw(hws)
+    iu, fs = _node_factors(u, f)
     for i in prange(x.size):
-        out_z[i], out_err[i] = _point(x[i], u, f, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0, cc,
+        out_z[i], out_err[i] = _point(x[i], u, f, iu, fs, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0, cc,
                                       etrunc, rx, rw, rn, tol, sub2)
 
 
@@ -479,8 +513,9 @@ def profile_z_serial(x, u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, u0, cc,
                      sub2, out_z, out_err):
     """``profile_z`` in one thread (a handful of points: waking the thread pool costs more)."""
     hw_u = _max_hw(hws)
+    iu, fs = _node_factors(u, f)
     for i in range(x.size):
-        out_z[i], out_err[i] = _point(x[i], u, f, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0, cc,
+        out_z[i], out_err[i] = _point(x[i], u, f, iu, fs, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0, cc,
                                       etrunc, rx, rw, rn, tol, sub2)
 
 
