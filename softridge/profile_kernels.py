@@ -63,9 +63,12 @@ Why this and not the alternatives (measured on the paper's scene, rtol 1e-9)
 * Sidi's mW on Lucas's J J +- Y Y splitting needs Y0, Y1 and an extrapolation whose error is hard to
   bound, and the beat part at x -> 1 has intervals of length pi/|1-x| -> inf; the rotated contour
   has neither problem, and its error is estimated by comparing two Gauss rules.
-* Cost (benchmarks/profile_speed.py --compare 53beb28, 2 shared cores, both in one run): ~12 us per
-  point (2000 points in ~23-25 ms at rtol 1e-9, lam = 1 and 1.5; the previous version: ~41 ms in the
-  same run), ~40% real axis, ~60% tail; the 20 ms / 2000 points goal is NOT quite met.  What made it
+* Cost (benchmarks/profile_speed.py --compare 53beb28, 2 shared cores, load ~1, both in one run):
+  ~11 us per point (2000 points in 22.2 ms at rtol 1e-9, lam = 1 and 1.5; the previous version:
+  41.5 ms in the same run), ~40% real axis, ~60% tail; the 20 ms / 2000 points goal is NOT quite
+  met.  A second process loads the Numba cache: first profile() 0.5 s (cold cache: 14 s).  Numba's
+  cache does not notice edits to bessel.py or kernels.py (only this file's): after changing them,
+  touch this file or delete its __pycache__/profile_kernels.*.nb[ic].  What made it
   faster: J0 below 20 by unit-width Taylor pieces (bessel.py, 9 ns instead of 50-200 ns), Hankel
   sums with one complex product per term (3x), one complex exp per tail evaluation, the fast tail
   part on 8/12-point rules.  Stiff layers cost more: U0 >= 2C gives ~5e3 real-axis nodes at mu = 1e4
