@@ -21,6 +21,7 @@ from .cli import (
     SceneFileOpt, ThicknessOpt, VolumeOpt, app, build_scene, cli_errors, describe_scene, emit,
     output_format, register_theta_column, variadic_command,
 )
+from .inverse import incremental_height, surface_energy_from_height
 from .units import parse_quantity
 
 __all__ = ["parse_range", "parse_points", "profile_command", "DEFAULT_RANGE"]
@@ -208,74 +209,12 @@ def profile_command(
         plot_profile(plot, rp, resp.zeta, scene, height=res.height, theta=res.theta, window=half)
 
 
-def _height_column(scene):
-    from .incremental import ridge_height
-
-    try:
-        return ridge_height(scene, rtol=1e-7)  # 1e-9 is not resolved once rho/l_s > ~900 (stiff layers)
-    except RuntimeError as exc:
-        raise ValueError(str(exc)) from None
-
-
-register_theta_column("height", _height_column, label="height", quantity="length", unit="um", scale=1e6,
+register_theta_column("height", incremental_height, label="height", quantity="length", unit="um", scale=1e6,
                       decimals=4, default=False,
                       description="incremental ridge height zeta(rho), eq. (solution) (opt-in: needs Numba)")
 
 
 # ---- softridge invert --height: gamma_s from a measured ridge height ----------------------------------------
-def surface_energy_from_height(height: float, scene, *, rtol: float = 1e-7, bracket=(1e-5, 10.0)) -> float:
-    """gamma_s (N/m) for which the incremental ridge height zeta(rho), eq. (solution), equals ``height`` (m).
-
-    The other fields of ``scene`` are kept.  The height decreases monotonically with gamma_s (surface
-    tension flattens the ridge; it diverges logarithmically as gamma_s -> 0), so the root is bracketed in
-    ``bracket`` (N/m) and found by Brent's method on ln gamma_s to a relative tolerance of 1e-9; the heights
-    are computed at ``rtol`` (1e-7: the double-precision quadrature stops resolving the tip at 1e-9 once
-    rho/l_s exceeds ~900).
-    A scene whose tip is not resolved at small gamma_s counts as "higher than any height".
-
-    Raises
-    ------
-    ValueError
-        If ``height`` is not finite and > 0, or no gamma_s in ``bracket`` gives it.
-    """
-    from scipy.optimize import brentq
-
-    from .incremental import ridge_height
-
-    if not (math.isfinite(height) and height > 0.0):
-        raise ValueError(f"--height must be finite and > 0, got {height!r}")
-
-    def excess(log_gs):
-        try:
-            return ridge_height(scene.replace(gamma_s=math.exp(log_gs)), rtol=rtol) / height - 1.0
-        except RuntimeError:
-            return math.inf
-
-    lo, hi = math.log(bracket[0]), math.log(bracket[1])
-    f_lo, f_hi = excess(lo), excess(hi)
-    if f_hi > 0.0:
-        raise ValueError(f"--height {height * 1e6:.4g} um is too small for this scene: it needs gamma_s > "
-                         f"{bracket[1]:g} N/m")
-    if f_lo < 0.0:
-        raise ValueError(f"--height {height * 1e6:.4g} um is too large for this scene: it needs gamma_s < "
-                         f"{bracket[0]:g} N/m")
-    if math.isinf(f_lo):
-        # shrink the bracket from below until the tip is resolved
-        for _ in range(60):
-            mid = 0.5 * (lo + hi)
-            f_mid = excess(mid)
-            if f_mid < 0.0:
-                hi, f_hi = mid, f_mid
-            else:
-                lo, f_lo = mid, f_mid
-                if math.isfinite(f_mid):
-                    break
-        if math.isinf(f_lo):
-            raise ValueError(f"--height {height * 1e6:.4g} um: the incremental profile is not resolved at the "
-                             f"gamma_s it needs (below {math.exp(hi):.3g} N/m)")
-    return math.exp(brentq(excess, lo, hi, xtol=1e-11, rtol=1e-9))
-
-
 def invert_height(height_text: str, scene, lams, fmt: str) -> None:
     """The body of ``softridge invert --height``: one row per stretch, gamma_s in mN/m."""
     height = parse_quantity(height_text, "length", "--height")
@@ -284,7 +223,7 @@ def invert_height(height_text: str, scene, lams, fmt: str) -> None:
     scenes = [scene.replace(stretch=lam) for lam in lams]  # validates every stretch (Biot)
     rows = []
     for lam, s in zip(lams, scenes):
-        gs = surface_energy_from_height(height, s)
+        gs = surface_energy_from_height(height, s.gamma_l, s.stretch, s.contact_angle, model="incremental", scene=s)
         rows.append({"stretch": lam, "incremental": gs * 1e3,
                      "theta_linear": math.degrees(math.pi - s.gamma_l * math.sin(s.contact_angle) / gs)})
     columns = [OutputColumn("stretch", "stretch", "", 4), OutputColumn("incremental", "incremental", "mN/m", 3),

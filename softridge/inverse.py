@@ -18,8 +18,7 @@ Models whose angle depends on mu, H or rho (the FEM, the incremental profile) re
 ``scene`` argument of :func:`surface_energy_from_angle`; the closed forms ignore them.
 
 Height inversion (:func:`surface_energy_from_height`) uses a second registry, :data:`HEIGHT_MODELS`, with
-the same machinery (height decreases with gamma_s); it is empty until the incremental profile (issue 3)
-registers ``"incremental"`` with :func:`register_height_model`.
+the same machinery (height decreases with gamma_s); built in: ``"incremental"`` (eq. solution).
 """
 
 from __future__ import annotations
@@ -94,7 +93,7 @@ ANGLE_MODELS: dict[str, AngleModel] = {}
 """name -> AngleModel for the opening angle (rad)."""
 
 HEIGHT_MODELS: dict[str, AngleModel] = {}
-"""name -> AngleModel for the ridge height zeta(rho) - zeta(far) (m).  Empty until issue 3 registers one."""
+"""name -> AngleModel for the ridge height zeta(rho) - zeta(far) (m)."""
 
 
 def _register(registry, name, function, inverse, description, uses_scene, default, replace):
@@ -122,6 +121,24 @@ def get_angle_model(name: str) -> AngleModel:
         return ANGLE_MODELS[name]
     except KeyError:
         raise ValueError(f"unknown model {name!r} (known: {', '.join(ANGLE_MODELS)})") from None
+
+
+def incremental_height(scene: Scene) -> float:
+    """Incremental ridge height zeta(rho) of eq. (solution) (``softridge.incremental.ridge_height``, rtol 1e-9).
+
+    A scene the quadrature cannot resolve to that accuracy raises ValueError (outside the model's range), which
+    the root search of :func:`invert_monotone` treats as the edge of the model's domain.
+    """
+    from .incremental import ridge_height  # Numba: imported only when a height is asked for
+
+    try:
+        return ridge_height(scene)
+    except RuntimeError as exc:
+        raise ValueError(str(exc)) from None
+
+
+register_height_model("incremental", incremental_height,
+                      description="incremental ridge height zeta(rho), eq. (solution)")
 
 
 # ---- closed-form inverses of the built-in models ------------------------------------------------------
@@ -314,8 +331,8 @@ def surface_energy_from_height(height: float, gamma_l: float, stretch: float = 1
     """The gamma_s (N/m) for which a height model (:data:`HEIGHT_MODELS`) predicts the ridge height ``height`` (m).
 
     Same conventions as :func:`surface_energy_from_angle` (``scene`` supplies mu, H, rho); the height is
-    assumed to decrease with gamma_s.  No height model is built in: the incremental profile (issue 3)
-    registers ``"incremental"`` with :func:`register_height_model`.
+    assumed to decrease with gamma_s (surface tension flattens the ridge).  Built in: ``"incremental"``
+    (:func:`incremental_height`).
     """
     if model not in HEIGHT_MODELS:
         known = ", ".join(HEIGHT_MODELS) or "none registered yet"

@@ -153,7 +153,8 @@ def test_invert_height_round_trip():
         data = read_csv(ok("invert", "--height", f"{d * 1e6!r}um", "--stretch", lam, "--csv"))
         assert data["incremental_mNperm"][0] == pytest.approx(30.0, rel=1e-6)
         assert data["theta_linear_deg"][0] == pytest.approx(math.degrees(math.pi - 48 / 30), rel=1e-6)
-    for args in (("--height", "3um", "--theta", "90deg"), ("--height", "1nm"), ("--height", "-3um"),
+    # 100 um needs gamma_s below what the quadrature resolves (the height grows only like log(1/gamma_s))
+    for args in (("--height", "3um", "--theta", "90deg"), ("--height", "100um"), ("--height", "-3um"),
                  ("--height", "3kPa"), ("--height", "3um", "--model", "linear")):
         result = run("invert", *args)
         assert result.exit_code == 2 and len(result.stderr.splitlines()) == 1, (args, result.stderr)

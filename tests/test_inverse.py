@@ -119,10 +119,10 @@ def test_registered_model_uses_the_scene(registry):
 
 
 def test_height_inversion_registry(registry):
-    """No height model is built in (issue 3 adds one); a registered toy height a gamma_l/(mu + gamma_s/rho) (decreasing
-    in gamma_s) inverts to gamma_s = rho (a gamma_l/h - mu)."""
-    with pytest.raises(ValueError, match="unknown height model"):
-        inv.surface_energy_from_height(10e-6, 41e-3)
+    """An unknown height model is an error naming the known ones; a registered toy height a gamma_l/(mu + gamma_s/rho)
+    (decreasing in gamma_s) inverts to gamma_s = rho (a gamma_l/h - mu)."""
+    with pytest.raises(ValueError, match="unknown height model 'nope'.*incremental"):
+        inv.surface_energy_from_height(10e-6, 41e-3, model="nope")
 
     def toy(scene):
         return 0.25 * scene.gamma_l / (scene.shear_modulus + scene.gamma_s / scene.drop_radius)
