@@ -65,7 +65,12 @@ _INV_SQRT2 = 1.0 / math.sqrt(2.0)
 @njit(cache=True)
 def _pq(a, x):
     """P, Q of Hankel's expansion for real x >= X_ASYM with coefficients a (a[k] ~ a_k(nu))."""
-    ix = 1.0 / x
+    return _pq_inv(a, 1.0 / x)
+
+
+@njit(cache=True)
+def _pq_inv(a, ix):
+    """:func:`_pq` given ix = 1/x (callers that already hold 1/x save a division)."""
     p = 0.0
     q = 0.0
     t = 1.0  # ix^k

@@ -50,7 +50,8 @@ def plot_fem(path, result, *, incremental=None) -> Path:
     import matplotlib.pyplot as plt
     from matplotlib.tri import Triangulation
 
-    path = Path(path)
+    from .plotting import save_figure
+
     s, mesh = result.scene, result.mesh
     ls = s.elastocapillary_length
     rho_m = mesh.drop_radius
@@ -106,6 +107,4 @@ def plot_fem(path, result, *, incremental=None) -> Path:
     fig.suptitle(f"FEM: lam={s.stretch:g}, gamma_l/2gamma_s={s.gamma_l / (2 * s.gamma_s):.3g}, "
                  f"l_s={ls * 1e6:.3g} um, height={result.height * 1e6:.4g} um", fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, dpi=130)

@@ -50,8 +50,7 @@ def plot_profile(path: str | Path, r, zeta, scene, *, height: float | None = Non
         Total width of the inset in units of l_s (the paper uses 1).
     title : str
     """
-    from .plotting import new_figure
-    import matplotlib.pyplot as plt
+    from .plotting import new_figure, save_figure
 
     r = np.asarray(r, float)
     zeta = np.asarray(zeta, float)
@@ -96,10 +95,4 @@ def plot_profile(path: str | Path, r, zeta, scene, *, height: float | None = Non
     ins.tick_params(labelsize=6, length=2, pad=1)
     ins.set_title("tip, true aspect ratio", fontsize=7, pad=2)
     ins.grid(True, alpha=0.25)
-
-    path = Path(path)
-    try:
-        fig.savefig(path, dpi=150)
-    finally:
-        plt.close(fig)
-    return path
+    return save_figure(fig, path)

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Mapping, Sequence
 
-__all__ = ["new_figure", "plot_theta"]
+__all__ = ["new_figure", "save_figure", "plot_theta"]
 
 
 def new_figure(figsize=(6.0, 4.2)):
@@ -16,6 +16,18 @@ def new_figure(figsize=(6.0, 4.2)):
     import matplotlib.pyplot as plt
 
     return plt.subplots(figsize=figsize, layout="constrained")
+
+
+def save_figure(fig, path: str | Path, dpi: int = 150) -> Path:
+    """Write ``fig`` to ``path`` (format from the suffix) and close it, also when writing fails."""
+    import matplotlib.pyplot as plt
+
+    path = Path(path)
+    try:
+        fig.savefig(path, dpi=dpi)
+    finally:
+        plt.close(fig)
+    return path
 
 
 def plot_theta(path: str | Path, stretches: Sequence[float], series: Mapping[str, Sequence[float | None]], *,
@@ -32,8 +44,6 @@ def plot_theta(path: str | Path, stretches: Sequence[float], series: Mapping[str
     title : str
         Small title (for example the scene's parameters).
     """
-    import matplotlib.pyplot as plt
-
     fig, ax = new_figure()
     styles = {"approx": dict(ls="-", marker="o"), "linear": dict(ls="--", marker="s"),
               "neumann": dict(ls=":", marker="^")}
@@ -51,10 +61,5 @@ def plot_theta(path: str | Path, stretches: Sequence[float], series: Mapping[str
         ax.set_title(textwrap.fill(title, 80), fontsize=8)
     ax.grid(True, alpha=0.3)
     ax.legend()
-    path = Path(path)
-    try:
-        fig.savefig(path, dpi=150)
-    finally:
-        plt.close(fig)
-    return path
+    return save_figure(fig, path)
 

@@ -91,7 +91,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .bessel import _A0, _INV_SQRT2, _SQRT_2_PI, X_ASYM, _hankel_sums, _pq, j0, j012, jn_complex
+from .bessel import _A0, _INV_SQRT2, _SQRT_2_PI, X_ASYM, _hankel_sums, _pq_inv, j0, j012, jn_complex
 from .kernels import g_scalar
 
 PANEL_PERIODS = (10.0, 8.0, 6.0, 4.0, 3.0)  # real-axis panel lengths tried (periods of the fastest beat)
@@ -401,26 +401,6 @@ def tail_adaptive(x, u0, cc, deriv, form, rx, rw, rn, tol, sub2):
 
 
 # ---- the profile -----------------------------------------------------------------------------------
-@njit(cache=True)
-def _pq_inv(a, ix):
-    """``bessel._pq`` given ix = 1/x (P, Q of Hankel's expansion, x >= X_ASYM)."""
-    p = 0.0
-    q = 0.0
-    t = 1.0  # ix^k
-    sgn = 1.0
-    for k in range(0, a.size - 1, 2):
-        tp = sgn * a[k] * t
-        t *= ix
-        tq = sgn * a[k + 1] * t
-        t *= ix
-        p += tp
-        q += tq
-        if abs(tq) < 1e-17:
-            break
-        sgn = -sgn
-    return p, q
-
-
 @njit(cache=True)
 def _node_factors(u, f):
     """1/u_j and F_j sqrt(2/pi) / sqrt(2 u_j) (Hankel's form of F_j J0(u_j x) without the x parts)."""
