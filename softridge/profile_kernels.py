@@ -47,9 +47,10 @@ cancels).  The remainder integral is split at U0:
   ~exp(-|1 - x| t); each is integrated with Gauss-Legendre after t = L v / (1 - v), L its own decay
   length (the slow part's L is capped at U0, so at the tip, x = 1, where only the algebraic t^-4
   decay is left, the map handles it; minus the leading beat term, see above).  Each part is refined
-  on its own: the fast part (small and smooth) from 8/12-point rules, the slow one from 20/24.  No
+  on its own, both from 20/24-point rules (``TAIL_FAST_START``, ``TAIL_SLOW_START``).  No
   oscillation, no extrapolation; the exponentials are
-  combined analytically, so exp(+t x) exp(-t) never overflows.  Points with 3 < U0 x < 20 (near the
+  combined analytically, so exp(+t x) exp(-t) never overflows (and the phase exp(i k U0) is taken
+  once per point: each node costs one real exp(-k t)).  Points with 3 < U0 x < 20 (near the
   axis) get U0 raised to 20/x so that J0(zx) is either Hankel's expansion or (U0 x <= 3) a short
   power series.
 
@@ -63,15 +64,17 @@ Why this and not the alternatives (measured on the paper's scene, rtol 1e-9)
 * Sidi's mW on Lucas's J J +- Y Y splitting needs Y0, Y1 and an extrapolation whose error is hard to
   bound, and the beat part at x -> 1 has intervals of length pi/|1-x| -> inf; the rotated contour
   has neither problem, and its error is estimated by comparing two Gauss rules.
-* Cost (benchmarks/profile_speed.py --compare 53beb28, 2 shared cores, load ~1, both in one run):
-  ~11 us per point (2000 points in 22.2 ms at rtol 1e-9, lam = 1 and 1.5; the previous version:
-  41.5 ms in the same run), ~40% real axis, ~60% tail; the 20 ms / 2000 points goal is NOT quite
-  met.  A second process loads the Numba cache: first profile() 0.5 s (cold cache: 14 s).  Numba's
+* Cost (benchmarks/profile_speed.py --compare HEAD, 2 cores, quiet machine, both in one run): 2000
+  points at rtol 1e-9 in 16.9 ms (lam = 1) and 18.8 ms (lam = 1.5), 8.5-9.4 us per point (96e484f:
+  22.2-22.6 ms in the same run; 53beb28: 41.5 ms).  At lam = 1.5 (U0 = 441) the real axis takes
+  ~8.7 ms and the tail ~7.8 ms; the rest is Python and node setup (~1-2 ms).  The 20 ms goal is met.
+  A second process loads the Numba cache: first profile() 0.5 s (cold cache: 14 s).  Numba's
   cache does not notice edits to bessel.py or kernels.py (only this file's): after changing them,
   touch this file or delete its __pycache__/profile_kernels.*.nb[ic].  What made it
   faster: J0 below 20 by unit-width Taylor pieces (bessel.py, 9 ns instead of 50-200 ns), Hankel
-  sums with one complex product per term (3x), one complex exp per tail evaluation, the fast tail
-  part on 8/12-point rules.  Stiff layers cost more: U0 >= 2C gives ~5e3 real-axis nodes at mu = 1e4
+  sums with one complex product per term (3x), one real exp per tail evaluation, the fast tail part
+  started at the 20/24-point pair (from 8/12, ~90% of the points went through 8/12, 12/16 and 20/24
+  at rtol 1e-9: -25% in total).  Stiff layers cost more: U0 >= 2C gives ~5e3 real-axis nodes at mu = 1e4
   (~150 ms for 2000 points) and ~4.5e4 at mu = 1e5 (~0.7 s).
 
 Error estimate (per point, absolute, on Z): |I_n - I_{n-4}| for the mapped Gauss rules of the tail
@@ -97,6 +100,7 @@ from .kernels import g_scalar
 PANEL_PERIODS = (10.0, 8.0, 6.0, 4.0, 3.0)  # real-axis panel lengths tried (periods of the fastest beat)
 U_MIN = 30.0  # smallest U0 (keeps |u| >= 30 on the rotated line: Hankel expansions exact to 1e-20)
 TAIL_SLOW_START = 2  # index in profile._TAIL_PAIRS of the first pair tried for the slow part
+TAIL_FAST_START = 2  # the same for the fast part (from pair 0, ~90% of the points needed 0, 1 and 2)
 SUB2_MAX_C = 0.0  # the -C/u^2 closed form w2 is subtracted only for C <= this (legacy mode; see docstring)
 _EULER_GAMMA = 0.5772156649015329
 _TWO_9PI = 2.0 / (9.0 * math.pi)
@@ -310,11 +314,13 @@ def _beat_lead(eps, u0, cc, x):
 
 
 @njit(cache=True)
-def _part(t, x, u0, cc, form, which, deriv, sub2):
+def _part(t, x, u0, cc, form, which, deriv, sub2, ph0=1.0 + 0.0j):
     """One exponential part of the tail integrand at z = u0 + i t (real part of i P Rh_inf).
 
     which 0: the fast part ~exp(i (1 + x) z); 1: the slow (beat) part ~exp(i (1 - x) z) or
     exp(i (x - 1) z); 2: the whole product (form 0 with |z x| < X_ASYM, where J0(zx) is not split).
+    ph0 (``_part_phase``): the t-independent factor of that exponential, so that each node costs one
+    real exp instead of a complex one.
     """
     na = 1 if deriv else 0
     z = u0 + 1j * t
@@ -329,11 +335,11 @@ def _part(t, x, u0, cc, form, which, deriv, sub2):
         s1b, s2b = _hankel_sums(2, z)
         pref = ((1.0 / math.pi) / math.sqrt(x)) * iz
         if which == 0:  # exp(i (pa + pb)), pa = z x - (na/2 + 1/4) pi, pb = z - 5 pi / 4
-            p = pref * s1b * s1a * np.exp(1j * ((1.0 + x) * z - (0.5 * na + 1.5) * math.pi))
+            p = pref * s1b * s1a * (ph0 * math.exp(-(1.0 + x) * t))
         else:
             # exp(i (pb - pa)) (form 0) = exp(i (pa - pb)) (form 1) = -e (na = 0), -i e (form 0, na = 1),
             # i e (form 1, na = 1), with e = exp(i |1 - x| z)
-            e = np.exp(1j * abs(1.0 - x) * z)
+            e = ph0 * math.exp(-abs(1.0 - x) * t)
             ph = -e if na == 0 else (-1j * e if form == 0 else 1j * e)
             p = pref * (s1b * s2a if form == 0 else s1a * s2b) * ph
             if not sub2 and not deriv:
@@ -346,13 +352,26 @@ def _part(t, x, u0, cc, form, which, deriv, sub2):
 
 
 @njit(cache=True)
+def _part_phase(x, u0, which, deriv):
+    """exp(i (1 + x) u0 - i (na/2 + 3/2) pi) (which 0) or exp(i |1 - x| u0) (which 1): the phase of the
+    part's exponential at t = 0 (times exp(-(1 + x) t) or exp(-|1 - x| t) at z = u0 + i t)."""
+    na = 1 if deriv else 0
+    if which == 0:
+        a = (1.0 + x) * u0 - (0.5 * na + 1.5) * math.pi
+    else:
+        a = abs(1.0 - x) * u0
+    return complex(math.cos(a), math.sin(a))
+
+
+@njit(cache=True)
 def _mapped(ell, x, u0, cc, form, which, deriv, sub2, gx, gw):
     """int_0^inf part(t) dt with t = ell v / (1 - v), Gauss-Legendre in v on [0, 1]."""
     acc = 0.0
+    ph0 = _part_phase(x, u0, which, deriv)
     for k in range(gx.size):
         v = 0.5 * (1.0 + gx[k])
         om = 1.0 - v
-        acc += gw[k] * _part(ell * v / om, x, u0, cc, form, which, deriv, sub2) * ell / (om * om)
+        acc += gw[k] * _part(ell * v / om, x, u0, cc, form, which, deriv, sub2, ph0) * ell / (om * om)
     return 0.5 * acc
 
 
@@ -378,9 +397,9 @@ def _adaptive_part(ell, x, u0, cc, form, which, deriv, sub2, rx, rw, rn, k0, tol
 def tail_adaptive(x, u0, cc, deriv, form, rx, rw, rn, tol, sub2):
     """Tail on the rotated line, each exponential part on its own mapped Gauss rule; (value, error).
 
-    Each part is refined on its own (``_adaptive_part``) to half of tol: the fast part from the
-    cheapest pair (TAIL_PAIRS[0]: it is small and smooth), the slow part and the unsplit product from
-    TAIL_SLOW_START.  The n-point values are returned with the differences as their error (an
+    Each part is refined on its own (``_adaptive_part``) to half of tol: the fast part from
+    TAIL_FAST_START, the slow part and the unsplit product from TAIL_SLOW_START.  The n-point values
+    are returned with the differences as their error (an
     over-estimate: measured errors are 10-100 times smaller).
     """
     if form == 0 and u0 * x < X_ASYM:
@@ -389,7 +408,7 @@ def tail_adaptive(x, u0, cc, deriv, form, rx, rw, rn, tol, sub2):
     rs = abs(1.0 - x)
     ell_s = u0 if rs * u0 < 1.0 else 1.0 / rs
     ell_f = 1.0 / (1.0 + x)
-    fv, fe = _adaptive_part(ell_f, x, u0, cc, form, 0, deriv, sub2, rx, rw, rn, 0, 0.5 * tol)
+    fv, fe = _adaptive_part(ell_f, x, u0, cc, form, 0, deriv, sub2, rx, rw, rn, TAIL_FAST_START, 0.5 * tol)
     sv, se = _adaptive_part(ell_s, x, u0, cc, form, 1, deriv, sub2, rx, rw, rn, TAIL_SLOW_START, 0.5 * tol)
     val = fv + sv
     err = fe + se
