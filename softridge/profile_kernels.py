@@ -64,17 +64,18 @@ Why this and not the alternatives (measured on the paper's scene, rtol 1e-9)
 * Sidi's mW on Lucas's J J +- Y Y splitting needs Y0, Y1 and an extrapolation whose error is hard to
   bound, and the beat part at x -> 1 has intervals of length pi/|1-x| -> inf; the rotated contour
   has neither problem, and its error is estimated by comparing two Gauss rules.
-* Cost (benchmarks/profile_speed.py --compare HEAD, 2 cores, quiet machine, both in one run): 2000
-  points at rtol 1e-9 in 16.9 ms (lam = 1) and 18.8 ms (lam = 1.5), 8.5-9.4 us per point (96e484f:
-  22.2-22.6 ms in the same run; 53beb28: 41.5 ms).  At lam = 1.5 (U0 = 441) the real axis takes
-  ~8.7 ms and the tail ~7.8 ms; the rest is Python and node setup (~1-2 ms).  The 20 ms goal is met.
+* Cost (benchmarks/profile_speed.py --compare, 2 cores, quiet machine, interleaved in one run): 2000
+  points at rtol 1e-9 in 16.2-16.3 ms (lam = 1) and 17.6-17.9 ms (lam = 1.5), 8-9 us per point
+  (96e484f: 22.2-22.6 ms; 53beb28: 41.5 ms).  At lam = 1.5 (U0 = 441) the real axis takes ~8 ms and
+  the tail ~7.7 ms; the rest is Python and node setup (~1-2 ms).  The 20 ms goal is met.
   A second process loads the Numba cache: first profile() 0.5 s (cold cache: 14 s).  Numba's
   cache does not notice edits to bessel.py or kernels.py (only this file's): after changing them,
   touch this file or delete its __pycache__/profile_kernels.*.nb[ic].  What made it
   faster: J0 below 20 by unit-width Taylor pieces (bessel.py, 9 ns instead of 50-200 ns), Hankel
   sums with one complex product per term (3x), one real exp per tail evaluation, the fast tail part
   started at the 20/24-point pair (from 8/12, ~90% of the points went through 8/12, 12/16 and 20/24
-  at rtol 1e-9: -25% in total).  Stiff layers cost more: U0 >= 2C gives ~5e3 real-axis nodes at mu = 1e4
+  at rtol 1e-9: -25% in total), plain 32-term panel sums compensated across panels (instead of
+  Neumaier per node), 1/z and 1/(z + C) in the tail from one real division.  Stiff layers cost more: U0 >= 2C gives ~5e3 real-axis nodes at mu = 1e4
   (~150 ms for 2000 points) and ~4.5e4 at mu = 1e5 (~0.7 s).
 
 Error estimate (per point, absolute, on Z): |I_n - I_{n-4}| for the mapped Gauss rules of the tail
@@ -314,18 +315,22 @@ def _beat_lead(eps, u0, cc, x):
 
 
 @njit(cache=True)
-def _part(t, x, u0, cc, form, which, deriv, sub2, ph0=1.0 + 0.0j):
+def _part(t, x, u0, cc, form, which, deriv, sub2, ph0=1.0 + 0.0j, ipsx=-1.0):
     """One exponential part of the tail integrand at z = u0 + i t (real part of i P Rh_inf).
 
     which 0: the fast part ~exp(i (1 + x) z); 1: the slow (beat) part ~exp(i (1 - x) z) or
     exp(i (x - 1) z); 2: the whole product (form 0 with |z x| < X_ASYM, where J0(zx) is not split).
     ph0 (``_part_phase``): the t-independent factor of that exponential, so that each node costs one
-    real exp instead of a complex one.
+    real exp instead of a complex one; ipsx = 1 / (pi sqrt(x)) (computed here if < 0).
     """
     na = 1 if deriv else 0
     z = u0 + 1j * t
-    iz = 1.0 / z
-    rinf = cc * cc * iz * iz / (z + cc) if sub2 else -cc * iz / (z + cc)
+    # 1/z and 1/(z + C) from one real division: w = z (z + C), 1/w = conj(w) / |w|^2 (|z| >= 30)
+    zc = z + cc
+    w = z * zc
+    iw = w.conjugate() * (1.0 / (w.real * w.real + w.imag * w.imag))
+    iz = zc * iw
+    rinf = cc * cc * iz * iw if sub2 else -cc * iw
     zx = z * x
     if which == 2:
         s1b, _ = _hankel_sums(2, z)
@@ -333,7 +338,9 @@ def _part(t, x, u0, cc, form, which, deriv, sub2, ph0=1.0 + 0.0j):
     else:
         s1a, s2a = _hankel_sums(na, zx)
         s1b, s2b = _hankel_sums(2, z)
-        pref = ((1.0 / math.pi) / math.sqrt(x)) * iz
+        if ipsx < 0.0:
+            ipsx = (1.0 / math.pi) / math.sqrt(x)
+        pref = ipsx * iz
         if which == 0:  # exp(i (pa + pb)), pa = z x - (na/2 + 1/4) pi, pb = z - 5 pi / 4
             p = pref * s1b * s1a * (ph0 * math.exp(-(1.0 + x) * t))
         else:
@@ -345,7 +352,7 @@ def _part(t, x, u0, cc, form, which, deriv, sub2, ph0=1.0 + 0.0j):
             if not sub2 and not deriv:
                 # minus the leading beat term i C e / (pi sqrt(x) z^3), added back by _beat_lead:
                 # i (p rinf - C e / (pi sqrt(x) z^3))
-                return (1j * (p * rinf - (cc / math.pi / math.sqrt(x)) * e * (iz * iz * iz))).real
+                return (1j * (p * rinf - (cc * ipsx) * e * (iz * iz * iz))).real
     if deriv:
         p = -z * p
     return (1j * p * rinf).real
@@ -368,10 +375,11 @@ def _mapped(ell, x, u0, cc, form, which, deriv, sub2, gx, gw):
     """int_0^inf part(t) dt with t = ell v / (1 - v), Gauss-Legendre in v on [0, 1]."""
     acc = 0.0
     ph0 = _part_phase(x, u0, which, deriv)
+    ipsx = (1.0 / math.pi) / math.sqrt(x) if x > 0.0 else 0.0
     for k in range(gx.size):
         v = 0.5 * (1.0 + gx[k])
         om = 1.0 - v
-        acc += gw[k] * _part(ell * v / om, x, u0, cc, form, which, deriv, sub2, ph0) * ell / (om * om)
+        acc += gw[k] * _part(ell * v / om, x, u0, cc, form, which, deriv, sub2, ph0, ipsx) * ell / (om * om)
     return 0.5 * acc
 
 
@@ -443,7 +451,7 @@ def _point(xi, u, f, iu, fs, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0
         ck[k] = math.cos(hw_u * gx[k] * xi)
         sk[k] = math.sin(hw_u * gx[k] * xi)
     s = 0.0
-    comp = 0.0  # Neumaier compensated sum: rounding ~1e-16 sum|terms| for any node count
+    comp = 0.0  # Neumaier compensated sum of the panel sums: rounding independent of the panel count
     sa = 0.0
     ixi = 1.0 / xi if xi > 0.0 else 0.0
     sxi = math.sqrt(ixi)
@@ -451,36 +459,40 @@ def _point(xi, u, f, iu, fs, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0
         mid = mids[p]
         base = p * ng
         fast = hws[p] == hw_u and (mid - hw_u) * xi >= X_ASYM
-        cm = 0.0
-        sm = 0.0
+        sp = 0.0  # plain sum over the panel's ng nodes (rounding <= (ng - 1) eps sum|terms|)
         if fast:
             cm = math.cos(mid * xi)
             sm = math.sin(mid * xi)
-        for k in range(ng):
-            j = base + k
-            if fast:
+            for k in range(ng):
+                j = base + k
                 ca = cm * ck[k] - sm * sk[k]
                 sn = sm * ck[k] + cm * sk[k]
                 pp, qq = _pq_inv(_A0, iu[j] * ixi)
                 v = (fs[j] * sxi) * (pp * (ca + sn) - qq * (sn - ca))
-            else:
+                sp += v
+                sa += abs(v)
+        else:
+            for k in range(ng):
+                j = base + k
                 v = f[j] * j0(u[j] * xi)
-            t = s + v
-            if abs(s) >= abs(v):
-                comp += (s - t) + v
-            else:
-                comp += (v - t) + s
-            s = t
-            sa += abs(v)
+                sp += v
+                sa += abs(v)
+        t = s + sp
+        if abs(s) >= abs(sp):
+            comp += (s - t) + sp
+        else:
+            comp += (sp - t) + s
+        s = t
     s += comp
     form = 0 if xi <= 1.0 else 1
     tv, te = tail_adaptive(xi, u0, cc, False, form, rx, rw, rn, tol, sub2)
     a1 = w1(xi)
     a2 = cc * w2(xi) if sub2 else 0.0
-    # rounding and function accuracy: compensated sum, J0 ~1e-15 absolute, w2 from the AGM ~3e-15
+    # rounding and function accuracy: plain panel sums ((ng - 1) eps sum|v|) compensated across
+    # panels, J0 ~1e-15 absolute, w2 from the AGM ~3e-15
     # relative (times C: the cancellation between -C w2 and the remainder is where the digits go),
     # rounding of u x in J0 (~2e-16 sqrt(u x) |F|) and of the node positions (~2e-16 u |F|)
-    rnd = (2e-15 * sa + 4e-16 * abs(tv) + 1e-16 * abs(a1) + 4e-15 * abs(a2) + 1e-15 * fabs
+    rnd = ((2e-15 + (ng - 1) * 1.2e-16) * sa + 4e-16 * abs(tv) + 1e-16 * abs(a1) + 4e-15 * abs(a2) + 1e-15 * fabs
            + 2e-16 * (math.sqrt(xi) * fabs_u + fabs_uu))
     return a1 - a2 + s + tv, te + egl + rnd + etrunc
 
