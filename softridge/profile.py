@@ -189,7 +189,9 @@ class _Problem:
 
         (gx, gw), _ = _rules(level)
         eta = self.eta if not self.half else 1.0
-        for periods in pk.PANEL_PERIODS:
+        # tol = 0 (the tip): no panel length meets a zero bound (egl > 0), the loop would end at the
+        # shortest after building all the others
+        for periods in (pk.PANEL_PERIODS if tol > 0.0 else pk.PANEL_PERIODS[-1:]):
             out = pk.real_nodes(self.u0, xmax, self.cc, self.gfac, eta, self.lam, self.half, self.sub2, gx, gw,
                                 periods)
             if out[2] <= 0.25 * tol:
