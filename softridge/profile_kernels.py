@@ -65,9 +65,10 @@ Why this and not the alternatives (measured on the paper's scene, rtol 1e-9)
   bound, and the beat part at x -> 1 has intervals of length pi/|1-x| -> inf; the rotated contour
   has neither problem, and its error is estimated by comparing two Gauss rules.
 * Cost (benchmarks/profile_speed.py --compare, 2 cores, quiet machine, interleaved in one run): 2000
-  points at rtol 1e-9 in 16.2-16.3 ms (lam = 1) and 17.6-17.9 ms (lam = 1.5), 8-9 us per point
-  (96e484f: 22.2-22.6 ms; 53beb28: 41.5 ms).  At lam = 1.5 (U0 = 441) the real axis takes ~8 ms and
-  the tail ~7.7 ms; the rest is Python and node setup (~1-2 ms).  The 20 ms goal is met.
+  points at rtol 1e-9 in 15.8-16.0 ms (lam = 1) and 17.2-17.4 ms (lam = 1.5), 8-9 us per point
+  (96e484f: 22.4-23.9 ms in the same run; 53beb28: 41.5 ms).  At lam = 1.5 (U0 = 441) the real axis
+  takes ~8 ms and the tail ~7.7 ms; the rest is Python, node setup and the tip (~1.5 ms).  The 20 ms
+  goal is met.
   A second process loads the Numba cache: first profile() 0.5 s (cold cache: 14 s).  Numba's
   cache does not notice edits to bessel.py or kernels.py (only this file's): after changing them,
   touch this file or delete its __pycache__/profile_kernels.*.nb[ic].  What made it
