@@ -453,6 +453,21 @@ def _scene_meta(scene: Scene) -> dict:
     return {"scene": {k: _jsonable(v) for k, v in fields.items()}}
 
 
+def _stretches(stretch, scene_file, scene, default):
+    """The --stretch values; without them the scene file's stretch if it sets one, else ``default``."""
+    if not stretch and scene_file is not None and "stretch" in _scene_file_fields(scene_file):
+        default = (repr(scene.stretch),)
+    return parse_stretches(stretch, default)
+
+
+def _model_names(model, registry):
+    """(names, explicit): the --model names, or the registry's default ones when none was given."""
+    names = parse_models(model, list(registry))
+    if names:
+        return names, True
+    return [n for n, entry in registry.items() if entry.default], False
+
+
 # ---- commands -------------------------------------------------------------------------------------------
 @app.command(cls=variadic_command("--stretch", "--model"))
 @cli_errors
@@ -482,14 +497,8 @@ def theta(
         raise ValueError(f"--plot: directory {plot.resolve().parent} does not exist")
     scene = build_scene(scene_file, gamma_l=gamma_l, gamma_s=gamma_s, mu=mu, thickness=thickness,
                         radius=radius, volume=volume, contact_angle=contact_angle)
-    default = DEFAULT_STRETCHES
-    if not stretch and scene_file is not None and "stretch" in _scene_file_fields(scene_file):
-        default = (repr(scene.stretch),)
-    lams = parse_stretches(stretch, default)
-    names = parse_models(model, list(THETA_COLUMNS))
-    explicit = bool(names)
-    if not names:
-        names = [n for n, c in THETA_COLUMNS.items() if c.default]
+    lams = _stretches(stretch, scene_file, scene, DEFAULT_STRETCHES)
+    names, explicit = _model_names(model, THETA_COLUMNS)
     scenes = [scene.replace(stretch=lam) for lam in lams]  # Scene validates each stretch (Biot)
     angle_unit = "rad" if radians else "deg"
     cols = [THETA_COLUMNS[n] for n in names]
@@ -564,14 +573,8 @@ def invert(
                         contact_angle=contact_angle)
     if not scene.gamma_l > 0.0:
         raise ValueError("--gamma-l must be > 0 to infer gamma_s from an angle")
-    default = ("1",)
-    if not stretch and scene_file is not None and "stretch" in _scene_file_fields(scene_file):
-        default = (repr(scene.stretch),)
-    lams = parse_stretches(stretch, default)
-    names = parse_models(model, list(ANGLE_MODELS))
-    explicit = bool(names)
-    if not names:
-        names = [n for n, m in ANGLE_MODELS.items() if m.default]
+    lams = _stretches(stretch, scene_file, scene, ("1",))
+    names, explicit = _model_names(model, ANGLE_MODELS)
     for lam in lams:
         scene.replace(stretch=lam)  # validate every stretch first (Biot)
 

@@ -99,6 +99,16 @@ def g_inf_scalar(lam):
 
 
 @njit(cache=True, error_model="numpy")
+def _exp_neg(z):
+    """(e^{-z}, e^{-z} - 1) for z >= 0, each to full relative accuracy."""
+    if z < 0.5:
+        t = math.expm1(-z)
+        return 1.0 + t, t
+    e = math.exp(-z)
+    return e, e - 1.0
+
+
+@njit(cache=True, error_model="numpy")
 def g_scalar(x, lam):
     """The appendix kernel g(x, lam) of eq. (solution) for one x > 0 (or +inf) and lam > Biot stretch.
 
@@ -127,19 +137,9 @@ def g_scalar(x, lam):
 
     # t = e^{-z} - 1 and e = e^{-z} for z = b x and z = s x, each to full relative accuracy
     bx = b * x
-    if bx < 0.5:
-        t1 = math.expm1(-bx)
-        eb = 1.0 + t1
-    else:
-        eb = math.exp(-bx)
-        t1 = eb - 1.0
+    eb, t1 = _exp_neg(bx)
     sx = s * x
-    if sx < 0.5:
-        t2 = math.expm1(-sx)
-        es = 1.0 + t2
-    else:
-        es = math.exp(-sx)
-        t2 = es - 1.0
+    es, t2 = _exp_neg(sx)
     ec = eb * es  # e^{-c x}
     ea = ec * es  # e^{-a x}
     if bx > 0.0:

@@ -13,24 +13,14 @@ import sys
 
 import numpy as np
 import pytest
-from typer.testing import CliRunner
 
 from softridge import PAPER_SCENE
 from softridge import nonlinear_approx as na
-from softridge.cli import app, expand_variadic, parse_stretches
+from softridge.cli import expand_variadic, parse_stretches
 from softridge.inverse import surface_energy_from_angle
 
-runner = CliRunner()
+from cli_helpers import ok, run
 
-
-def run(*args):
-    return runner.invoke(app, [str(a) for a in args])
-
-
-def ok(*args):
-    result = run(*args)
-    assert result.exit_code == 0, (result.output, result.exception)
-    return result.stdout
 
 
 def api_row(scene, lam):

@@ -15,24 +15,13 @@ import math
 
 import numpy as np
 import pytest
-from typer.testing import CliRunner
 
 from softridge import PAPER_SCENE
-from softridge.cli import app
 from softridge.incremental import profile, ridge_height
 
-runner = CliRunner()
+from cli_helpers import ok, run
+
 RHO = PAPER_SCENE.drop_radius
-
-
-def run(*args):
-    return runner.invoke(app, [str(a) for a in args])
-
-
-def ok(*args):
-    result = run(*args)
-    assert result.exit_code == 0, (result.output, result.exception)
-    return result.stdout
 
 
 def read_csv(text):
