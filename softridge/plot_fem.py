@@ -54,14 +54,14 @@ def plot_fem(path, result, *, incremental=None) -> Path:
 
     s, mesh = result.scene, result.mesh
     ls = s.elastocapillary_length
-    rho_m = mesh.drop_radius
-    tip_c = mesh.nodes[mesh.tip] + result.u[mesh.tip]
+    i_tip = int(np.argmin(np.abs(result.r - s.drop_radius)))
+    tip_c = np.array([result.r_current[i_tip], result.z_current[i_tip]])
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11.0, 4.6))
 
     # ---- surface near the tip, true aspect ratio --------------------------------------------------------
     x = result.r_current - tip_c[0]
     z = result.z_current - tip_c[1]
-    sel = np.abs(result.r - rho_m) <= ls
+    sel = np.abs(result.r - s.drop_radius) <= ls
     ax1.plot(x[sel] / ls, z[sel] / ls, "-", color="C0", lw=2, label=f"FEM (tip theta {math.degrees(result.theta):.2f} deg)")
     note = ""
     if incremental is None and getattr(result.options, "geometry", "axi") == "axi":
@@ -92,8 +92,9 @@ def plot_fem(path, result, *, incremental=None) -> Path:
     trz, xy = shear_stress(result)
     X = mesh.nodes[mesh.triangles[:, :3]]
     cen = X.mean(axis=1)
-    win = (np.abs(cen[:, 0] - rho_m) <= 1.05 * ls) & (cen[:, 1] >= mesh.thickness - 2.1 * ls)
-    tri = Triangulation((xy[:, 0] - tip_c[0]) / ls, (xy[:, 1] - tip_c[1]) / ls, mesh.triangles[:, :3])
+    tip_m = mesh.nodes[mesh.tip] + result.u[mesh.tip]  # mesh frame (the plane model's r is shifted)
+    win = (np.abs(cen[:, 0] - mesh.nodes[mesh.tip, 0]) <= 1.05 * ls) & (cen[:, 1] >= mesh.thickness - 2.1 * ls)
+    tri = Triangulation((xy[:, 0] - tip_m[0]) / ls, (xy[:, 1] - tip_m[1]) / ls, mesh.triangles[:, :3])
     tri.set_mask(~win)
     vmax = float(np.percentile(np.abs(trz[win]), 98)) if np.any(win) else 1.0
     pc = ax2.tripcolor(tri, facecolors=trz, cmap="RdBu_r", vmin=-vmax, vmax=vmax, shading="flat")

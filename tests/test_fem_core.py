@@ -72,14 +72,14 @@ def test_base_state_is_exact_equilibrium(lam):
     assert res.height == 0.0 and res.theta == pytest.approx(math.pi, abs=1e-15)
 
 
-@pytest.mark.parametrize("tip", ["sliding", "material"])
-def test_tangent_matches_central_differences(tip):
+@pytest.mark.parametrize("tip, tie", [("sliding", False), ("sliding", True), ("material", False)])
+def test_tangent_matches_central_differences(tip, tie):
     """K v against (R(x + e v) - R(x - e v)) / 2e at a random admissible state; the error must fall
-    like e^2 (consistent tangent), both tip models."""
+    like e^2 (consistent tangent), both tip models and the tied sliding tip."""
     lam = 1.3
     m = _small_mesh(lam, h_min_ratio=20)
     h = m.thickness
-    asm = Assembler(m, PAPER_SCENE.shear_modulus, lam, PAPER_SCENE.gamma_s, 1.2, tip=tip)
+    asm = Assembler(m, PAPER_SCENE.shear_modulus, lam, PAPER_SCENE.gamma_s, 1.2, tip=tip, tip_tie=tie)
     rng = np.random.default_rng(1)
     x = asm.base_state()
     x[: asm.n_u] += 1e-3 * h * rng.standard_normal(asm.n_u)
@@ -142,11 +142,33 @@ def test_small_load_profile_matches_incremental_solution(lam, refinement):
     assert np.max(np.abs(z0 - ref)) <= 2e-3 * peak
 
 
+def test_tied_tip_follows_its_neighbours_and_changes_only_the_tip_scale():
+    """The tip tie (FemOptions.tip_tie) holds u_r(tip) at the distance-weighted mean of its two surface
+    neighbours (penalty violation < 1e-6 h_min) and changes nothing else measurably.  Reference: the untied
+    solve on the same mesh (lam = 1.5, gamma_l/2gamma_s = 0.3, refinement 1, where both converge; measured:
+    violation 2e-8 h_min tied vs 5e-3 h_min untied, angles at h_min, 10 h_min, 1 um within 6e-7 deg, tip
+    angle 8e-7 deg, height 1.4e-8 relative, kink force 3.4e-5 relative)."""
+    scene = PAPER_SCENE.replace(stretch=1.5, gamma_l=2 * PAPER_SCENE.gamma_s * 0.3)
+    free, tied = (solve(scene, refinement=1, tip_tie=t) for t in (False, True))
+    assert (free.tip_tie, tied.tip_tie) == (False, True)
+    m = tied.mesh
+    a, b = m.top_edges[m.tip_edge - 1, 0], m.top_edges[m.tip_edge, 1]
+    assert abs(tied.u[m.tip, 0] - 0.5 * (tied.u[a, 0] + tied.u[b, 0])) <= 1e-6 * m.h_min
+    assert abs(free.u[m.tip, 0] - 0.5 * (free.u[a, 0] + free.u[b, 0])) > 1e-4 * m.h_min  # a real constraint
+    d = 10 * m.h_min
+    assert abs(math.degrees(tied.angle_at(d) - free.angle_at(d))) < 1e-4
+    assert abs(math.degrees(tied.theta - free.theta)) < 1e-4
+    assert tied.height == pytest.approx(free.height, rel=1e-6)
+    assert tied.kink_force == pytest.approx(free.kink_force, rel=1e-3)
+
+
 def test_bad_options_raise_value_error():
     with pytest.raises(ValueError, match="refinement"):
         solve(PAPER_SCENE, refinement=0)
     with pytest.raises(ValueError, match="tip"):
         solve(PAPER_SCENE, tip="glued")
+    with pytest.raises(ValueError, match="tip_tie"):
+        solve(PAPER_SCENE, tip="material", tip_tie=True)
     with pytest.raises(ValueError, match="unknown FEM option"):
         solve(PAPER_SCENE, refinment=2)
     with pytest.raises(ValueError, match="thickness"):

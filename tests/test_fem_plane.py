@@ -110,7 +110,7 @@ def test_plane_profile_matches_the_incremental_solution_at_small_load(lam):
     within 0.1 % of the peak at the tip, at +-l_s and at +-h/2 (measured: 1e-5..3e-4 at refinement 2)."""
     s = _scene(lam, 0.002)
     r = fem.solve(s, refinement=2, geometry="plane", laplace_pressure=False)
-    x = r.r - r.mesh.drop_radius
+    x = r.r - s.drop_radius
     ls, h = s.elastocapillary_length, s.prestretched_thickness
     picks = [int(np.argmin(np.abs(x - t))) for t in (0.0, ls, -ls, h / 2, -h / 2)]
     zf = r.zeta[picks] - r.zeta[-1]
@@ -126,6 +126,10 @@ def test_plane_vs_axisymmetric_on_the_paper_scene():
     s = _scene(1.0, 0.2)
     ra = fem.solve(s, refinement=1)
     rp = fem.solve(s, refinement=1, geometry="plane")
+    for res in (ra, rp):  # both report the free surface in r' with the tip at r' = rho
+        i_tip = int(np.flatnonzero(res.mesh.top_nodes == res.mesh.tip)[0])
+        assert res.r[i_tip] == pytest.approx(s.drop_radius, rel=1e-12)
+    assert rp.r[0] == pytest.approx(s.drop_radius - 40 * s.prestretched_thickness, rel=1e-12)
     dth = math.degrees(rp.theta - ra.theta)
     dh = rp.height / ra.height - 1.0
     print(f"plane - axi: theta {dth:+.4f} deg, height {100 * dh:+.3f} %, theta(1um) "

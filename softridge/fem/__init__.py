@@ -55,12 +55,17 @@ class FemOptions:
         Mesh level >= 1: n = 4 * 2**refinement divisions per half-ring around the tip, ring ratio
         ~ 1 + 4/n, n/4 rows over the thickness far from the tip.
     h_min : float or None
-        Smallest edge (m).  Default (None): 1e-4 * gamma_s / (2 mu); if the continuation then stalls
-        (FemConvergenceError), the solve is repeated with 3e-4 and then 1e-3 gamma_s / (2 mu) and the
-        result says so in ``notes`` (with prestretch, the material in the nm-sized elements on the
-        compressed side of the tip is crushed - surface stretch ~0.1 - and the branch followed turns back
-        near gamma_l/2gamma_s = 0.5 at lam = 1.5; theta seen at >= 10 nm and the height do not depend on
-        h_min, see benchmarks/fem_convergence.py).
+        Smallest edge (m).  Default (None): 1e-4 * gamma_s / (2 mu); should every tip variant stall there
+        (see ``tip_tie``), the solve is repeated with 3e-4 and then 1e-3 gamma_s / (2 mu) and the result
+        says so in ``notes`` (theta seen at >= 10 nm and the height do not depend on h_min, see
+        benchmarks/fem_convergence.py).
+    tip_tie : bool or None
+        Sliding tip only: tie the tip node's horizontal displacement to its two surface neighbours
+        (``softridge.fem.assembly``).  Default (None): solve untied and, if the continuation stalls, again
+        tied at the same h_min (recorded in ``notes`` and ``FemResult.tip_tie``).  With prestretch the
+        untied tip region can shear sideways on nm elements (measured at lam = 1.5, h_min = 1e-4 l_s: a
+        stall near gamma_l/2gamma_s = 0.6); the tied solve converges there and changes theta at >= 10 nm
+        and the height by < 1e-4 deg / 1e-5 relative where both converge.
     far_gap : float or None
         L - rho (m); default 40 h (h the prestretched thickness).
     tip : {"sliding", "material"}
@@ -82,6 +87,7 @@ class FemOptions:
     h_min: float | None = None
     far_gap: float | None = None
     tip: str = "sliding"
+    tip_tie: bool | None = None
     geometry: str = "axi"
     rtol: float = 1e-9
     laplace_pressure: bool = True
@@ -106,9 +112,10 @@ class FemResult:
     p : ndarray (n_vertices,)
         Pressure P (Lagrange multiplier of det F = 1) at the vertices, Pa (P1).
     r, zeta : ndarray
-        Free-surface nodes (vertices and mid nodes), prestretched r' (m) sorted, and u_z (m).
+        Free-surface nodes (vertices and mid nodes), prestretched r' (m) sorted, and u_z (m).  The tip is at
+        r' = rho in both geometries (plane: r' = rho + x', x' the distance from the contact line).
     r_current, z_current : ndarray
-        Their current positions (m).
+        Their current positions (m), in the same frame (``mesh.nodes`` of the plane model are not shifted).
     theta, theta_minus, theta_plus : float
         Opening angle at the tip pi - theta_minus - theta_plus and the two face angles from the horizontal
         (rad), from the P2 tangents at the tip (scale: the smallest element, ``h_min``).
@@ -130,6 +137,8 @@ class FemResult:
         reaction + applied, ``scale`` = 2 pi rho gamma_l sin(alpha).
     min_angle_deg, h_min : float
         Mesh quality: smallest triangle angle (deg), smallest edge (m).
+    tip_tie : bool
+        Whether the sliding tip's horizontal displacement was tied to its neighbours (FemOptions.tip_tie).
     ndofs : int
         Total number of unknowns (2 per P2 node + 1 per vertex), before Dirichlet conditions.
     newton_history : list of list of float
@@ -165,6 +174,7 @@ class FemResult:
     force_balance: dict
     min_angle_deg: float
     h_min: float
+    tip_tie: bool
     ndofs: int
     newton_history: list
     steps: list
@@ -199,7 +209,8 @@ class FemResult:
         return {"theta": self.theta, "theta_minus": self.theta_minus, "theta_plus": self.theta_plus,
                 "height": self.height, "kink_force": self.kink_force, "kink_force_total": self.kink_force_total,
                 "tip_force_withheld": self.tip_force_withheld,
-                "min_angle_deg": self.min_angle_deg, "h_min": self.h_min, "ndofs": self.ndofs,
+                "min_angle_deg": self.min_angle_deg, "h_min": self.h_min, "tip_tie": self.tip_tie,
+                "ndofs": self.ndofs,
                 "n_steps": len(self.steps), "newton_iterations": sum(s["iterations"] for s in self.steps),
                 "force_balance_residual": self.force_balance["residual_z"] / self.force_balance["scale"]
                 if self.force_balance["scale"] else self.force_balance["residual_z"],
@@ -214,6 +225,8 @@ def _options(kwargs) -> FemOptions:
     o = FemOptions(**kwargs)
     if o.tip not in TIP_MODELS:
         raise ValueError(f"tip must be one of {TIP_MODELS}, got {o.tip!r}")
+    if o.tip_tie and o.tip != "sliding":
+        raise ValueError("tip_tie applies to tip='sliding' only")
     if o.geometry not in ("axi", "plane"):
         raise ValueError(f"geometry must be 'axi' or 'plane', got {o.geometry!r}")
     if not (o.rtol > 0 and o.rtol < 1e-3):
@@ -225,6 +238,10 @@ def _options(kwargs) -> FemOptions:
     if not (0 < o.min_step <= o.initial_step <= 1 and o.initial_step <= o.max_step <= 1):
         raise ValueError("steps must satisfy 0 < min_step <= initial_step <= max_step <= 1")
     return o
+
+
+def _tie_text(tie) -> str:
+    return ", tip tied" if tie else ""
 
 
 def solve(scene, *, progress=None, **options) -> FemResult:
@@ -258,7 +275,9 @@ def solve(scene, *, progress=None, **options) -> FemResult:
     h = scene.prestretched_thickness
     rho = scene.drop_radius
     ls = scene.elastocapillary_length
-    candidates = [o.h_min] if o.h_min is not None else [f * ls for f in _H_MIN_FALLBACK]
+    sizes = [o.h_min] if o.h_min is not None else [f * ls for f in _H_MIN_FALLBACK]
+    ties = [o.tip_tie] if o.tip_tie is not None else ([False, True] if o.tip == "sliding" else [False])
+    candidates = [(h_min, tie) for h_min in sizes for tie in ties]
     far_gap = o.far_gap if o.far_gap is not None else 40.0 * h
     plane = o.geometry == "plane"
     m_tip = 1.0 if plane else 2.0 * math.pi * rho  # contact-line length (plane: per unit length)
@@ -266,7 +285,7 @@ def solve(scene, *, progress=None, **options) -> FemResult:
                           max_step=o.max_step)
     f_ref = m_tip * scene.gamma_s
     notes = []
-    for i, h_min in enumerate(candidates):
+    for i, (h_min, tie) in enumerate(candidates):
         t_try = time.perf_counter()
         mesh = build_mesh(far_gap if plane else rho, h, (far_gap if plane else rho) + far_gap,
                           refinement=o.refinement, h_min=h_min)
@@ -275,9 +294,9 @@ def solve(scene, *, progress=None, **options) -> FemResult:
             from .forms_plane import PlaneAssembler
 
             asm = PlaneAssembler(mesh, mu, lam, scene.gamma_s, scene.contact_angle, drop_radius=rho, tip=o.tip,
-                                 laplace_pressure=o.laplace_pressure)
+                                 tip_tie=tie, laplace_pressure=o.laplace_pressure)
         else:
-            asm = Assembler(mesh, mu, lam, scene.gamma_s, scene.contact_angle, tip=o.tip,
+            asm = Assembler(mesh, mu, lam, scene.gamma_s, scene.contact_angle, tip=o.tip, tip_tie=tie,
                             laplace_pressure=o.laplace_pressure)
         t_setup = time.perf_counter()
         try:
@@ -291,9 +310,11 @@ def solve(scene, *, progress=None, **options) -> FemResult:
                 if notes:
                     exc.args = (exc.args[0] + " [" + "; ".join(notes) + "]",)
                 raise
-            notes.append(f"h_min = {h_min / ls:.0e} l_s: continuation stalled at gamma_l fraction "
+            nxt = candidates[i + 1]
+            notes.append(f"h_min = {h_min / ls:.0e} l_s{_tie_text(tie)}: continuation stalled at gamma_l fraction "
                          f"{getattr(exc, 'load_fraction', float('nan')):.4g} after "
-                         f"{time.perf_counter() - t_try:.1f} s; retried with h_min = {candidates[i + 1] / ls:.0e} l_s")
+                         f"{time.perf_counter() - t_try:.1f} s; retried with h_min = {nxt[0] / ls:.0e} l_s"
+                         f"{_tie_text(nxt[1])}")
     t_start_try = t_try
     load = scene.gamma_l
     R, _, parts = asm.evaluate(x, load, tangent=False)
@@ -305,6 +326,8 @@ def solve(scene, *, progress=None, **options) -> FemResult:
         kf_total = kf
     reaction, applied = vertical_force_balance(mesh, parts["f_int"], load * asm.f_unit[1: asm.n_u: 2].sum())
     r, zeta, rc, zc = _surface(mesh, u)
+    if plane:  # the plane model's mesh has its tip at x' = far_gap; report r' = rho + x' as the axi model does
+        r, rc = r + (rho - far_gap), rc + (rho - far_gap)
     t_end = time.perf_counter()
     timings = {"mesh": t_mesh - t_start_try, "failed_attempts": t_start_try - t_start, "setup": t_setup - t_mesh, "assembly": asm.timings["assembly"],
                "solve": stats.solve, "total": t_end - t_start, "n_assembly": asm.timings["n_assembly"],
@@ -317,6 +340,6 @@ def solve(scene, *, progress=None, **options) -> FemResult:
                             else 0.0),
         force_balance={"reaction_z": reaction, "applied_z": applied, "residual_z": reaction + applied,
                        "scale": m_tip * load * math.sin(scene.contact_angle)},
-        min_angle_deg=mesh.min_angle_deg, h_min=mesh.h_min, ndofs=asm.ndof,
+        min_angle_deg=mesh.min_angle_deg, h_min=mesh.h_min, tip_tie=asm.tip_tie, ndofs=asm.ndof,
         newton_history=[s["residuals"] for s in steps], steps=steps, attempts=stats.history, timings=timings,
         notes=notes + list(stats.notes))

@@ -18,6 +18,15 @@ gamma_l/2gamma_s = 0.04 on the paper's scene with h_min = 1e-4 l_s; an alpha != 
 material node fails at once).  Vertically nothing changes: the ring force acts on the tip node.
 ``tip="material"``: plain stationarity of eq. (1), kink force and the whole ring force on the tip node.
 
+Tip tie (``tip_tie=True``, sliding tip only): the tip node's horizontal displacement is tied to the
+distance-weighted mean of its two surface neighbours' by a stiff penalty (``TIE_STIFFNESS`` gamma_s / h_min
+per unit contact-line length; violation ~ 1e-8 h_min).  Without it, the tip node's horizontal position is
+held by the elastic stiffness alone (~mu) while the surface terms next to it are ~gamma_s / h_min, 2 l_s /
+h_min times stiffer; with prestretch this lets the tip region shear sideways (measured at lam = 1.5,
+h_min = 1e-4 l_s: surface stretches 1.54 / 0.12 on the two sides of the tip at gamma_l/2gamma_s = 0.62, then a
+stall), which the tie removes.  At lam = 1 the untied model is the robust one (the tied one stalls near
+gamma_l/2gamma_s = 0.85 there), so :func:`softridge.fem.solve` starts untied and ties only on a stall.
+
 The tangent is assembled directly into the CSR matrix of the free dofs (Dirichlet dofs removed), through
 a scatter map computed once.
 """
@@ -37,6 +46,7 @@ from .mesh import AXIS, BASE, FAR, Mesh
 __all__ = ["Assembler", "TIP_MODELS"]
 
 TIP_MODELS = ("sliding", "material")
+TIE_STIFFNESS = 10.0  # tip-tie penalty, in units of gamma_s * (contact-line length) / h_min
 
 
 class Assembler:
@@ -49,16 +59,20 @@ class Assembler:
         Shear modulus (Pa), prestretch, solid surface energy (N/m), drop contact angle (rad).
     tip : {"sliding", "material"}
         Tip model, see the module docstring.
+    tip_tie : bool
+        Tie the sliding tip's horizontal displacement to its surface neighbours (module docstring).
     laplace_pressure : bool
         Apply the Laplace pressure under the drop (True for the physical problem).
     backend : {"numba", "numpy"}
         Bulk element loop: compiled kernel (``_numba_axi``) or the vectorised numpy reference.
     """
 
-    def __init__(self, mesh: Mesh, mu, lam, gamma_s, contact_angle, *, tip="sliding",
+    def __init__(self, mesh: Mesh, mu, lam, gamma_s, contact_angle, *, tip="sliding", tip_tie=False,
                  laplace_pressure=True, backend="numba"):
         if tip not in TIP_MODELS:
             raise ValueError(f"tip must be one of {TIP_MODELS}, got {tip!r}")
+        if tip_tie and tip != "sliding":
+            raise ValueError("tip_tie applies to the sliding tip only")
         self.mesh, self.mu, self.lam, self.gamma_s = mesh, float(mu), float(lam), float(gamma_s)
         self.tip_model = tip
         if backend not in ("numba", "numpy"):
@@ -118,18 +132,25 @@ class Assembler:
         self.gidx = gidx
         self.nfree = len(self.free)
         self.tip_rdof = 2 * mesh.tip
+        self.tip_tie = bool(tip_tie)
+        self._tie_dofs, self._tie_c, self._tie_k = self._tip_tie_terms(mesh, gamma_s) if tip_tie else \
+            (np.zeros(0, dtype=np.int64), np.zeros(0), 0.0)
 
         # ---- sparsity and scatter map -------------------------------------------------------------
+        td = self._tie_dofs
         rows = np.concatenate([np.broadcast_to(self.edofs[:, :, None], (ne, 15, 15)).ravel(),
-                               np.broadcast_to(self.sdofs[:, :, None], (len(te), 6, 6)).ravel()])
+                               np.broadcast_to(self.sdofs[:, :, None], (len(te), 6, 6)).ravel(),
+                               np.repeat(td, len(td))])
         cols = np.concatenate([np.broadcast_to(self.edofs[:, None, :], (ne, 15, 15)).ravel(),
-                               np.broadcast_to(self.sdofs[:, None, :], (len(te), 6, 6)).ravel()])
+                               np.broadcast_to(self.sdofs[:, None, :], (len(te), 6, 6)).ravel(),
+                               np.tile(td, len(td))])
         self._n_bulk_entries = ne * 225
         keep = (gidx[rows] >= 0) & (gidx[cols] >= 0)
         # surface entries in the tip's horizontal row are dropped for the sliding tip
         self._surf_row_weight = np.ones(len(te) * 36)
         if tip == "sliding":
-            self._surf_row_weight[rows[self._n_bulk_entries:] == self.tip_rdof] = 0.0
+            self._surf_row_weight[rows[self._n_bulk_entries: self._n_bulk_entries + len(te) * 36]
+                                  == self.tip_rdof] = 0.0
         self._keep = np.nonzero(keep)[0]
         keys = gidx[rows[self._keep]] * self.nfree + gidx[cols[self._keep]]
         ukeys, self._scatter = np.unique(keys, return_inverse=True)
@@ -147,6 +168,16 @@ class Assembler:
             self.f_unit[self.tip_rdof] = 0.0
         self.timings = {"assembly": 0.0, "n_assembly": 0}
         self.surface_terms = surface_energy_terms  # (Xe, Ue, gamma_s, hessian) -> E, g, K; plane: forms_plane
+
+    @staticmethod
+    def _tip_tie_terms(mesh, gamma_s):
+        """Dofs (tip, left, right u_r), weights c (c . u = tie violation) and penalty stiffness (N/m)."""
+        te = mesh.top_edges
+        t, a, b = mesh.tip, te[mesh.tip_edge - 1, 0], te[mesh.tip_edge, 1]
+        da, db = (abs(mesh.nodes[n, 0] - mesh.nodes[t, 0]) for n in (a, b))
+        c = np.array([1.0, -db / (da + db), -da / (da + db)])
+        m_tip = 2.0 * math.pi * mesh.nodes[t, 0]
+        return 2 * np.array([t, a, b]), c, TIE_STIFFNESS * gamma_s * m_tip / min(da, db)
 
     # ---------------------------------------------------------------------------------------------
     def base_state(self) -> np.ndarray:
@@ -213,6 +244,8 @@ class Assembler:
         f_int = R.copy()
         if self.tip_model == "sliding":
             R[self.tip_rdof] -= Rs[self.tip_rdof]
+        if self.tip_tie:
+            R[self._tie_dofs] += self._tie_k * (self._tie_c @ x[self._tie_dofs]) * self._tie_c
         R -= load * self.f_unit
         K = None
         if tangent:
@@ -227,7 +260,8 @@ class Assembler:
                 Ke[:, :12, :12] = Kuu
                 Ke[:, :12, 12:] = Kup
                 Ke[:, 12:, :12] = Kup.transpose(0, 2, 1)
-            vals = np.concatenate([Ke.ravel(), Ks.ravel() * self._surf_row_weight])
+            vals = np.concatenate([Ke.ravel(), Ks.ravel() * self._surf_row_weight,
+                                   self._tie_k * np.outer(self._tie_c, self._tie_c).ravel()])
             data = np.bincount(self._scatter, weights=vals[self._keep], minlength=self._nnz)
             K = sp.csr_matrix((data, self._indices, self._indptr), shape=(self.nfree, self.nfree))
         self.timings["assembly"] += time.perf_counter() - t0

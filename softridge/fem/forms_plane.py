@@ -87,7 +87,7 @@ class PlaneAssembler(Assembler):
 
     Parameters
     ----------
-    mesh, mu, lam, gamma_s, contact_angle, tip, laplace_pressure
+    mesh, mu, lam, gamma_s, contact_angle, tip, tip_tie, laplace_pressure
         As :class:`softridge.fem.assembly.Assembler`.
     drop_radius : float
         The scene's rho (m), which sets the Laplace pressure 2 gamma_l sin(alpha) / rho.
@@ -95,9 +95,11 @@ class PlaneAssembler(Assembler):
 
     geometry = "plane"
 
-    def __init__(self, mesh, mu, lam, gamma_s, contact_angle, *, drop_radius, tip="sliding",
+    def __init__(self, mesh, mu, lam, gamma_s, contact_angle, *, drop_radius, tip="sliding", tip_tie=False,
                  laplace_pressure=True):
-        super().__init__(mesh, mu, lam, gamma_s, contact_angle, tip=tip, laplace_pressure=laplace_pressure)
+        super().__init__(mesh, mu, lam, gamma_s, contact_angle, tip=tip, tip_tie=tip_tie,
+                         laplace_pressure=laplace_pressure)
+        self._tie_k /= 2.0 * math.pi * mesh.nodes[mesh.tip, 0]  # per unit length of contact line
         self.wt = self.wt / (2.0 * math.pi * self.rq)  # dV' = dx' dz' per unit length
         # no hoop strain (F_yy = lam): w = u_r / r' -> 0 and the hoop row of B -> 0, in both of the core's
         # bulk backends (numpy: B and _fields; numba kernel: it divides by rq), by r' -> infinity
