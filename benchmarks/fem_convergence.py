@@ -1,11 +1,11 @@
 """Mesh convergence, domain length and tip-model study of softridge.fem on the paper's scene.
 
 Prints, for lam in {1, 1.5} at gamma_l/(2 gamma_s) = 0.8 (PAPER_SCENE):
-  1. refinements (default 1..3): theta at the tip, theta at delta = 1 um and 10 um, height, kink force, dofs,
+  1. refinements (default 1..3): theta at the tip, theta at delta = 5 h_min, 1 um and 10 um, height, kink force, dofs,
      Newton iterations, wall time (assembly / linear solve), differences between successive levels and the
      observed order p = log2(|d_{k-1}| / |d_k|) (the refinement halves the element size);
   2. far_gap L - rho = 40 h vs 80 h at the default refinement (theta change must be < 0.01 deg);
-  3. h_min = 1e-3, 1e-4, 1e-5 l_s at the default refinement (the tip angle is measured at the scale h_min);
+  3. h_min = 1e-3, 1e-4, 3e-5, 1e-5 l_s at the default refinement (the tip angle is measured at the scale h_min);
   4. tip="material" against tip="sliding" at small loads on a coarse and a fine h_min (the tip spike).
 
 Usage: python benchmarks/fem_convergence.py [--levels 1 2 3] [--stretch 1 1.5] [--quick]
@@ -23,19 +23,20 @@ from softridge.scene import PAPER_SCENE
 
 
 def row(res):
-    return {"theta": math.degrees(res.theta), "theta_1um": math.degrees(res.angle_at(1e-6)),
+    return {"theta": math.degrees(res.theta), "theta_5h": math.degrees(res.angle_at(5 * res.h_min)),
+            "theta_1um": math.degrees(res.angle_at(1e-6)),
             "theta_10um": math.degrees(res.angle_at(1e-5)), "height_um": res.height * 1e6,
             "kink_mN_per_m": res.kink_force * 1e3, "ndofs": res.ndofs,
             "iters": sum(s["iterations"] for s in res.steps), "time": res.timings["total"],
             "t_asm": res.timings["assembly"], "t_solve": res.timings["solve"],
-            "h_min_ls": res.h_min / res.scene.elastocapillary_length, "notes": res.notes}
+            "h_min_ls": res.h_min / res.scene.elastocapillary_length, "tie": res.tip_tie, "notes": res.notes}
 
 
 def refinement_study(lam, levels):
     scene = PAPER_SCENE.replace(stretch=lam)
     print(f"\n== refinement study, lam = {lam}, gamma_l/2gamma_s = {scene.gamma_l / (2 * scene.gamma_s):.2f}, "
-          f"default h_min (1e-4 l_s, with fallback) ==")
-    print(f"{'ref':>3} {'ndofs':>7} {'theta_tip':>10} {'theta_1um':>10} {'theta_10um':>10} {'height_um':>11} "
+          f"default h_min (1e-4 l_s) and tip tie (on a stall) ==")
+    print(f"{'ref':>3} {'ndofs':>7} {'theta_tip':>10} {'theta_5h':>10} {'theta_1um':>10} {'theta_10um':>10} {'height_um':>11} "
           f"{'kink_mN/m':>10} {'iters':>5} {'time_s':>7} {'asm_s':>6} {'solve_s':>7}")
     rows = []
     for k in levels:
@@ -46,12 +47,12 @@ def refinement_study(lam, levels):
             continue
         r = row(res)
         rows.append((k, r))
-        print(f"{k:>3} {r['ndofs']:>7} {r['theta']:>10.4f} {r['theta_1um']:>10.4f} {r['theta_10um']:>10.4f} "
+        print(f"{k:>3} {r['ndofs']:>7} {r['theta']:>10.4f} {r['theta_5h']:>10.4f} {r['theta_1um']:>10.4f} {r['theta_10um']:>10.4f} "
               f"{r['height_um']:>11.5f} {r['kink_mN_per_m']:>10.5f} {r['iters']:>5} {r['time']:>7.1f} "
-              f"{r['t_asm']:>6.1f} {r['t_solve']:>7.1f}  h_min {r['h_min_ls']:.0e} l_s")
+              f"{r['t_asm']:>6.1f} {r['t_solve']:>7.1f}  h_min {r['h_min_ls']:.0e} l_s{', tied' if r['tie'] else ''}")
         for note in r["notes"]:
             print(f"      note: {note}")
-    for key in ("theta", "theta_1um", "height_um"):
+    for key in ("theta", "theta_5h", "theta_1um", "height_um"):
         d = [rows[i + 1][1][key] - rows[i][1][key] for i in range(len(rows) - 1)]
         txt = " ".join(f"{v:+.2e}" for v in d)
         order = ""
@@ -81,14 +82,14 @@ def hmin_study(lam, refinement):
     scene = PAPER_SCENE.replace(stretch=lam)
     ls = scene.elastocapillary_length
     print(f"\n== smallest element, lam = {lam}, refinement {refinement} ==")
-    for f in (1e-3, 1e-4, 1e-5):
+    for f in (1e-3, 1e-4, 3e-5, 1e-5):
         try:
             res = solve(scene, refinement=refinement, h_min=f * ls)
         except FemConvergenceError as exc:
             print(f"  h_min = {f:g} l_s: FAILED {exc}")
             continue
         r = row(res)
-        print(f"  h_min = {f:g} l_s: theta_tip {r['theta']:.4f}  theta(10 h_min) "
+        print(f"  h_min = {f:g} l_s{', tied' if r['tie'] else ''}: theta_tip {r['theta']:.4f}  theta(10 h_min) "
               f"{math.degrees(res.angle_at(10 * f * ls)):.4f}  theta_1um {r['theta_1um']:.4f}  "
               f"height {r['height_um']:.5f} um  kink {r['kink_mN_per_m']:.5f} mN/m")
 

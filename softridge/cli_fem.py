@@ -116,6 +116,7 @@ def _result_rows(result, deltas, balances):
     rows += [
         ("ndofs", "unknowns", result.ndofs, ""),
         ("h_min", "smallest edge", result.h_min * 1e9, "nm"),
+        ("tip_tie", "tip u_r tied to its neighbours (1 = yes)", int(result.tip_tie), ""),
         ("min_angle", "smallest triangle angle", result.min_angle_deg, "deg"),
         ("steps", "continuation steps", len(result.steps), ""),
         ("newton_iterations", "Newton iterations", sum(s["iterations"] for s in result.steps), ""),
@@ -189,7 +190,7 @@ def fem_command(
                "results": {key: value for key, _, value, _ in rows},
                "units": {key: unit for key, _, _, unit in rows},
                "theta_profile_deg": {f"{d:g}": math.degrees(result.angle_at(d)) for d in deltas},
-               "newton_history": result.newton_history, "timings": result.timings}
+               "newton_history": result.newton_history, "timings": result.timings, "notes": list(result.notes)}
         if balances is not None:
             doc["balances"] = balances
         typer.echo(_json.dumps(doc, indent=2, default=float))
@@ -200,7 +201,8 @@ def fem_command(
              title=f"FEM ({result.options.geometry}, tip={result.options.tip}, refinement "
                    f"{result.options.refinement}); {describe_scene(scene, stretch=True)}",
              notes=["theta_tip is the angle between the P2 tangents at the tip (scale h_min); theta at delta "
-                    "is between chords to the surface points at that distance (current configuration)."])
+                    "is between chords to the surface points at that distance (current configuration)."]
+             + list(result.notes))
     if plot is not None:
         from .plot_fem import plot_fem
 

@@ -64,8 +64,9 @@ class FemOptions:
         (``softridge.fem.assembly``).  Default (None): solve untied and, if the continuation stalls, again
         tied at the same h_min (recorded in ``notes`` and ``FemResult.tip_tie``).  With prestretch the
         untied tip region can shear sideways on nm elements (measured at lam = 1.5, h_min = 1e-4 l_s: a
-        stall near gamma_l/2gamma_s = 0.6); the tied solve converges there and changes theta at >= 10 nm
-        and the height by < 1e-4 deg / 1e-5 relative where both converge.
+        stall near gamma_l/2gamma_s = 0.6); the tied solve converges there.  Where both converge (lam = 1.5,
+        gamma_l/2gamma_s = 0.3, tests/test_fem_core.py) they differ by < 1e-6 deg in every angle and 1.4e-8
+        in the height.  Neither converges at h_min = 3e-5 l_s on the paper's scene.
     far_gap : float or None
         L - rho (m); default 40 h (h the prestretched thickness).
     tip : {"sliding", "material"}
