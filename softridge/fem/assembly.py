@@ -24,8 +24,9 @@ per unit contact-line length; violation ~ 1e-8 h_min).  Without it, the tip node
 held by the elastic stiffness alone (~mu) while the surface terms next to it are ~gamma_s / h_min, 2 l_s /
 h_min times stiffer; with prestretch this lets the tip region shear sideways (measured at lam = 1.5,
 h_min = 1e-4 l_s: surface stretches 1.54 / 0.12 on the two sides of the tip at gamma_l/2gamma_s = 0.62, then a
-stall), which the tie removes.  At lam = 1 the untied model is the robust one (the tied one stalls near
-gamma_l/2gamma_s = 0.85 there), so :func:`softridge.fem.solve` starts untied and ties only on a stall.
+stall), which the tie removes.  At lam = 1, gamma_l/2gamma_s = 0.8 the untied model is the robust one (the
+tied one stalled near gamma_l/2gamma_s = 0.7 at refinements 1 and 2), so :func:`softridge.fem.solve` starts
+untied and ties only on a stall.
 
 The tangent is assembled directly into the CSR matrix of the free dofs (Dirichlet dofs removed), through
 a scatter map computed once.
