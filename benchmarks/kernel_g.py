@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import sys
 import time
+from pathlib import Path
 
 import mpmath as mp
 import numpy as np
@@ -22,18 +23,8 @@ import numpy as np
 from softridge.incremental import BIOT_STRETCH
 from softridge.kernels import g, g_array
 
-
-def g_appendix_mp(x: float, lam: float, dps: int = 200):
-    """The paper's appendix formula at ``dps`` digits (lam = 1: its limit, the classical layer kernel)."""
-    with mp.workdps(dps):
-        X, L = mp.mpf(x), mp.mpf(lam)
-        if L == 1:
-            return (mp.cosh(2 * X) + 2 * X**2 + 1) / (mp.sinh(2 * X) - 2 * X)
-        k = L**3
-        sx, cx, skx, ckx = mp.sinh(X), mp.cosh(X), mp.sinh(k * X), mp.cosh(k * X)
-        num = -(k**4 + 6 * k**2 + 1) * sx * skx + (k**4 + 2 * k**2 + 5) * k * cx * ckx - 4 * (k**3 + k)
-        den = 2 * L**4 * (k**2 - 1) * (k * sx * ckx - cx * skx)
-        return num / den
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))  # the tests' appendix formula
+from mp_appendix import g_appendix  # noqa: E402
 
 
 def g_naive(x, lam):
@@ -58,7 +49,7 @@ def accuracy(n_x: int, n_random: int) -> None:
     L = np.concatenate([np.repeat(np.array(lams)[:, None], n_x, 1).ravel(), lr])
     t0 = time.perf_counter()
     G = g(X, L)
-    ref = [g_appendix_mp(float(a), float(b)) for a, b in zip(X, L)]
+    ref = [g_appendix(float(a), float(b)) for a, b in zip(X, L)]
     err = np.array([float(abs(mp.mpf(v) - r) / r) for v, r in zip(G, ref)])
     dt = time.perf_counter() - t0
     i = int(err.argmax())

@@ -21,25 +21,13 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from mp_appendix import g_appendix
 
 from softridge.incremental import BIOT_STRETCH, biot_stretch, g_inf
 from softridge.kernels import g, g_inf_scalar, g_scalar
 
 DPS = 200
 BIOT_UP = float(np.nextafter(BIOT_STRETCH, 2.0))  # smallest accepted stretch
-
-
-def g_appendix(x, lam):
-    """The appendix formula at 200 digits (mpmath); lam = 1 exactly: its limit (see module docstring)."""
-    with mp.workdps(DPS):
-        X, L = mp.mpf(x), mp.mpf(lam)
-        if L == 1:
-            return (mp.cosh(2 * X) + 2 * X**2 + 1) / (mp.sinh(2 * X) - 2 * X)
-        k = L**3
-        sx, cx, skx, ckx = mp.sinh(X), mp.cosh(X), mp.sinh(k * X), mp.cosh(k * X)
-        num = -(k**4 + 6 * k**2 + 1) * sx * skx + (k**4 + 2 * k**2 + 5) * k * cx * ckx - 4 * (k**3 + k)
-        den = 2 * L**4 * (k**2 - 1) * (k * sx * ckx - cx * skx)
-        return num / den
 
 
 def g_inf_poly(lam):

@@ -33,6 +33,9 @@ from pathlib import Path
 import mpmath as mp
 from mpmath.calculus.quadrature import GaussLegendre
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # tests/: the shared appendix formula
+from mp_appendix import g_appendix as _g_appendix  # noqa: E402
+
 mp.mp.dps = 20
 GDPS = 50  # digits for g (the appendix formula cancels at small h s and near lam = 1)
 
@@ -57,17 +60,8 @@ def hemisphere_radius(volume):
 
 
 def g_appendix(x, lam):
-    """Paper appendix g(x, lam) at GDPS digits (lam = 1: the classical limit)."""
-    with mp.workdps(GDPS):
-        x = mp.mpf(x)
-        lam = mp.mpf(lam)
-        if lam == 1:
-            return (mp.cosh(2 * x) + 2 * x * x + 1) / (mp.sinh(2 * x) - 2 * x)
-        k = lam**3
-        num = (-(lam**12 + 6 * lam**6 + 1) * mp.sinh(x) * mp.sinh(k * x)
-               + (lam**12 + 2 * lam**6 + 5) * k * mp.cosh(x) * mp.cosh(k * x) - 4 * (lam**9 + lam**3))
-        den = 2 * lam**4 * (lam**6 - 1) * (k * mp.sinh(x) * mp.cosh(k * x) - mp.cosh(x) * mp.sinh(k * x))
-        return num / den
+    """Paper appendix g(x, lam) at GDPS digits (tests/mp_appendix.py)."""
+    return _g_appendix(x, lam, GDPS)
 
 
 def g_inf_exact(lam):
