@@ -20,7 +20,7 @@ from pathlib import Path
 import mpmath as mp
 import numpy as np
 
-from softridge.incremental import BIOT_STRETCH
+from softridge.material import BIOT_STRETCH
 from softridge.kernels import g, g_array
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))  # the tests' appendix formula

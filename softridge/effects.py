@@ -61,7 +61,7 @@ from dataclasses import dataclass, field
 
 from . import nonlinear_approx as na
 from .scene import Scene
-from .tip_integrals import plane_strain_height, tangential_coupling_half_space, tip_parts
+from .incremental import plane_strain_height, tangential_coupling_half_space, tip_parts
 
 __all__ = [
     "Effect", "ModelEstimate", "Assessment", "assess", "EFFECT_NAMES", "MODEL_LADDER",

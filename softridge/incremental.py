@@ -1,90 +1,212 @@
-"""The incremental (linearised about the prestretch) theory: kernel limits and the Biot point.
+"""The incremental theory (linearised about the prestretch): the public API.
 
-This module stays light (no Numba at import) so that quick predictions can use ``g_inf`` and
-``biot_stretch``; the profile quadrature imports the compiled kernels only when called.
+* :func:`profile`, :func:`ridge_height`: the ridge profile zeta(r') of the paper's eq. (solution) for the
+  normal part of the drop's load (ring force gamma_l sin(alpha) at r' = rho and Laplace pressure
+  2 gamma_l sin(alpha)/rho under the drop) on a prestretched layer of thickness h = H/lam^2 (or a
+  half-space), in the prestretched coordinates r', with a per-point error estimate;
+* :func:`tip_parts`, :func:`plane_strain_height`, :func:`tangential_coupling`,
+  :func:`tangential_coupling_half_space`: the tip height split by load, the straight-contact-line height
+  and the tangential coupling of the layer;
+* :func:`g_inf`, :func:`biot_stretch`, ``BIOT_STRETCH`` (from :mod:`softridge.material`).
+
+Light at import (numpy only): the Numba quadrature (:mod:`softridge._hankel`, method and error estimate
+in its docstring) is imported when a function that needs it is first called.
 """
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass, field
+from types import MappingProxyType
+
 import numpy as np
 
-__all__ = ["g_inf", "biot_stretch", "BIOT_STRETCH", "profile", "ridge_height"]
+from .material import BIOT_STRETCH, biot_stretch, g_inf
+from .scene import Scene
+
+__all__ = ["profile", "ridge_height", "ProfileResult", "NEGLECTED", "tip_parts", "plane_strain_height",
+           "tangential_coupling", "tangential_coupling_half_space", "g_inf", "biot_stretch", "BIOT_STRETCH",
+           "RTOL_MIN", "RTOL_MAX"]
+
+RTOL_MIN = 1e-14
+RTOL_MAX = 1e-2
+
+NEGLECTED = (
+    "tangential ring force gamma_l cos(alpha) (eq. solution keeps only the normal load gamma_l sin(alpha); "
+    "nonzero for alpha != pi/2)",
+    "nonlinearity: eq. (solution) is linearised about the prestretched state, valid for small "
+    "gamma_l/(2 gamma_s) (the paper's Fig. 2 shows departures already at 0.02 for lam = 1.5)",
+)
+
+# public names implemented in the private numerics, imported on first access (PEP 562)
+_LAZY = {
+    "tip_parts": "softridge._hankel.tip",
+    "plane_strain_height": "softridge._hankel.tip",
+    "tangential_coupling": "softridge._hankel.coupling",
+    "tangential_coupling_half_space": "softridge._hankel.coupling",
+}
 
 
-def g_inf(lam):
-    """Half-space limit of the kernel, g_inf(lam) = lim_{x->inf} g(x, lam).
+def __getattr__(name):
+    if name in _LAZY:
+        import importlib
 
-    Implements the paper's expression below eq. (solution):
-    ``g_inf = (lam^9 + lam^6 + 3 lam^3 - 1) / (2 (lam^7 + lam^4))``.
+        value = getattr(importlib.import_module(_LAZY[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))
+
+
+@dataclass(frozen=True)
+class ProfileResult:
+    """The incremental profile, eq. (solution), at prestretched radii ``r`` (all SI).
+
+    Attributes
+    ----------
+    r : ndarray
+        Prestretched radii r' (m), as given (shape kept; read-only).
+    zeta : ndarray
+        Vertical surface displacement zeta(r') (m); zeta -> 0 as r' -> inf.
+    error : ndarray
+        Estimated absolute error of ``zeta`` at each point (m), an upper estimate.
+    height, height_error : float
+        Ridge height zeta(rho) - zeta(inf) = zeta(rho) (m) and its error.
+    slope_inner, slope_outer : float
+        d zeta / dr' at r' = rho- and rho+ (dimensionless); ``slope_error`` bounds both.
+    theta : float
+        Linear opening angle pi - (slope_inner - slope_outer) (rad), computed from the slopes; the
+        theory says pi - gamma_l sin(alpha)/gamma_s (``theta_expected``).
+    scene : Scene
+    rtol : float
+    half_space : bool
+        True if g_inf (half-space) was used.
+    neglected : tuple of str
+        What eq. (solution) leaves out for this scene.
+    metadata : mapping
+        Method, internal parameters (C = rho/l_s*g_inf, U0, node count), equation label.
+    """
+
+    r: np.ndarray
+    zeta: np.ndarray
+    error: np.ndarray
+    height: float
+    height_error: float
+    slope_inner: float
+    slope_outer: float
+    slope_error: float
+    theta: float
+    theta_expected: float
+    scene: Scene
+    rtol: float
+    half_space: bool
+    neglected: tuple
+    metadata: MappingProxyType = field(repr=False)
+
+    @property
+    def max_error(self) -> float:
+        """Largest estimated absolute error over the points (m)."""
+        return float(np.max(self.error)) if self.error.size else 0.0
+
+
+def _validate(scene, rtol):
+    if not isinstance(scene, Scene):
+        raise ValueError(f"scene must be a softridge.Scene, got {type(scene).__name__}")
+    if isinstance(rtol, bool) or not isinstance(rtol, (int, float, np.floating)):
+        raise ValueError(f"rtol must be a real number in [{RTOL_MIN:g}, {RTOL_MAX:g}], got {rtol!r}")
+    rtol = float(rtol)
+    if not (RTOL_MIN <= rtol <= RTOL_MAX):
+        raise ValueError(f"rtol must be in [{RTOL_MIN:g}, {RTOL_MAX:g}], got {rtol!r}")
+    return rtol
+
+
+def _validate_r(r):
+    try:
+        ra = np.array(r, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"r must be a real number or an array of them (m), got {r!r}") from None
+    flat = ra.reshape(-1)
+    bad = ~(np.isfinite(flat) & (flat >= 0.0))
+    if bad.any():
+        raise ValueError(f"r must be finite and >= 0 (m), got {float(flat[bad][0])!r}")
+    return ra
+
+
+def _readonly(a):
+    a.flags.writeable = False
+    return a
+
+
+def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> ProfileResult:
+    """Incremental ridge profile zeta(r'), eq. (solution), with a per-point error estimate.
 
     Parameters
     ----------
-    lam : float or array_like
-        Equibiaxial prestretch (> 0).
+    scene : Scene
+        The drop and layer (SI).  ``scene.thickness = inf`` means a half-space.
+    r : float or array_like
+        Prestretched radii r' >= 0 (m), any shape.
+    rtol : float
+        Target accuracy relative to max |zeta| (over the points and the tip), in [1e-14, 1e-2].  If the
+        error estimate exceeds the target the quadrature is refined once, and if it still does a
+        RuntimeError is raised.  The floor of the estimate is set by rounding through the cancellation
+        between the closed-form part w1 and the remainder, ~C/log(C) (C = rho g_inf / l_s): estimates
+        ~1e-10 and actual errors <= 7e-11 against the mpmath references for the paper's scene and for
+        stiff layers (mu = 1e4, 1e5 Pa); rtol 1e-9 also holds for H = 0.1 um << l_s.
+    half_space : bool
+        Use the half-space kernel g_inf(lam) whatever the thickness.
 
     Returns
     -------
-    float or ndarray
-        Dimensionless effective stiffness; 1 at lam = 1, 0 at the Biot point.
+    ProfileResult
+        ``zeta`` (m) and ``error`` (m) at every r, the ridge height, tip slopes and linear opening angle.
+
+    Raises
+    ------
+    ValueError
+        Bad scene, r (must be finite and >= 0) or rtol.
+    RuntimeError
+        If the estimated error stays above rtol * max|zeta| (e.g. gamma_s so small that the ridge's
+        logarithmic tip singularity is not resolved in double precision).
     """
-    lam = np.asarray(lam, dtype=float)
-    k = lam**3
-    # The numerator vanishes at the Biot point; factored through the root (kept as a double-double) it
-    # keeps full relative accuracy up to it (the plain polynomial loses all digits within ~1e-16).
-    dl = (lam - _BIOT_HI) - _BIOT_LO
-    kb = _BIOT**3
-    near = dl * (lam * lam + lam * _BIOT + _BIOT**2) * ((k + kb + 1.0) * k + (kb * kb + kb + 3.0))
-    num = np.where(lam > 0.9, ((k + 1.0) * k + 3.0) * k - 1.0, near)
-    out = num / (2.0 * lam**4 * (k + 1.0))
-    return float(out) if out.ndim == 0 else out
+    rtol = _validate(scene, rtol)
+    ra = _validate_r(r)
+    from ._hankel.problem import solve_profile
+
+    sol = solve_profile(scene, ra.reshape(-1) / scene.drop_radius, rtol, half_space)
+    pref = sol["pref"]
+    slope_fac = -scene.gamma_l * math.sin(scene.contact_angle) / scene.gamma_s  # d zeta/dr' = fac * dZ/dx
+    slope_in = slope_fac * sol["slope_in"]
+    slope_out = slope_fac * sol["slope_out"]
+    neglected = NEGLECTED + (("finite thickness: the half-space kernel g_inf was used",) if sol["half"]
+                             and not scene.half_space else ())
+    meta = MappingProxyType({
+        "equation": "eq. (solution), normal load only",
+        "method": "Weber-Schafheitlin closed form for the 1/s part; Gauss-Legendre on the "
+                  "real axis up to U0; half-space tail on the rotated line U0 + i t (softridge._hankel)",
+        **{k: sol[k] for k in ("C", "U0", "U0_tip", "eta", "x_h", "real_nodes", "refinement_level")},
+        "g_inf": g_inf(scene.stretch), "angle_scale": "linear theory: at the tip",
+        "tangential_load_neglected": scene.gamma_l * math.cos(scene.contact_angle),
+    })
+    return ProfileResult(
+        r=_readonly(ra.copy()), zeta=_readonly((-pref * sol["z"]).reshape(ra.shape)),
+        error=_readonly((pref * sol["err"]).reshape(ra.shape)),
+        height=-pref * sol["z_tip"], height_error=pref * sol["err_tip"],
+        slope_inner=slope_in, slope_outer=slope_out, slope_error=abs(slope_fac) * sol["slope_err"],
+        theta=math.pi - (slope_in - slope_out),
+        theta_expected=math.pi - scene.gamma_l * math.sin(scene.contact_angle) / scene.gamma_s,
+        scene=scene, rtol=rtol, half_space=sol["half"], neglected=neglected, metadata=meta)
 
 
-# The Biot stretch as a double-double (root of lam^9 + lam^6 + 3 lam^3 - 1), from
-#   mpmath.mp.dps = 60; lb = mpmath.cbrt(mpmath.findroot(lambda k: k**3 + k**2 + 3*k - 1, 0.3))
-#   _BIOT_HI = float(lb); _BIOT_LO = float(lb - _BIOT_HI)
-_BIOT_HI = 0.666142339064968
-_BIOT_LO = 5.0537541630705594e-17
-_BIOT = _BIOT_HI + _BIOT_LO
+def ridge_height(scene: Scene, rtol: float = 1e-9, half_space: bool = False) -> float:
+    """Ridge height zeta(rho) - zeta(inf) = zeta(rho) of eq. (solution) (m), one tip evaluation.
 
-
-def _biot_cube() -> float:
-    """Real root k of k^3 + k^2 + 3k - 1 = 0 (k = lam^3), by Newton from a bracketing start."""
-    k = 0.3
-    for _ in range(60):
-        f = ((k + 1.0) * k + 3.0) * k - 1.0
-        step = f / ((3.0 * k + 2.0) * k + 3.0)
-        k -= step
-        if abs(step) <= 1e-17:
-            break
-    return k
-
-
-BIOT_STRETCH = _biot_cube() ** (1.0 / 3.0)
-
-
-def biot_stretch() -> float:
-    """The Biot stretch 0.66614..., where g_inf vanishes.
-
-    Root of lam^9 + lam^6 + 3 lam^3 - 1 (numerator of g_inf, paper below eq. (solution)): below it the
-    equibiaxially compressed half-space has no stable flat state (Biot surface instability).
+    Same quadrature, parameters and errors as :func:`profile` at the single point r' = rho.
     """
-    return BIOT_STRETCH
+    rtol = _validate(scene, rtol)
+    from ._hankel.problem import solve_height
 
-
-
-def profile(scene, r, rtol=1e-9, half_space=False):
-    """Incremental ridge profile zeta(r') of eq. (solution), with per-point error estimates.
-
-    Thin wrapper (imports the Numba quadrature only when called); see ``softridge.profile.profile``
-    for the parameters and the returned ``ProfileResult``.
-    """
-    from .profile import profile as _profile
-
-    return _profile(scene, r, rtol=rtol, half_space=half_space)
-
-
-def ridge_height(scene, rtol=1e-9, half_space=False):
-    """Ridge height zeta(rho) of eq. (solution) (m); see ``softridge.profile.ridge_height``."""
-    from .profile import ridge_height as _ridge_height
-
-    return _ridge_height(scene, rtol=rtol, half_space=half_space)
+    return solve_height(scene, rtol, half_space)

@@ -44,7 +44,7 @@ converted exactly) on 5426 points: 201 log-spaced x in [1e-8, 1e8] times 26 stre
 |lam - 1| from 1e-12 to 1e-3, 0.67 ... 3, and lam down to one ulp above the Biot point) plus 200 random
 points.  Worst relative error 3.4e-15, at x = 39.8, lam = Biot + 1e-12 (there g is dominated by
 x^2 exp(-2 lam^3 x), which amplifies the rounding of lam^3); for lam in [0.67, 3] it is below 1e-15.
-The tests assert <= 1e-12.  Cost: ~40 ns per element (about 2.4x faster than the naive formula in
+The tests assert <= 1e-14.  Cost: ~40 ns per element (about 2.4x faster than the naive formula in
 numpy, which is non-finite on 38% of the benchmark's points and off by up to 300% on others).
 """
 
@@ -55,17 +55,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .incremental import _BIOT_HI, _BIOT_LO, BIOT_STRETCH
-
-__all__ = ["g", "g_scalar", "g_inf_scalar", "g_array", "LAM_MAX", "SERIES_CX"]
-
-# The Biot stretch as a double-double (root of lam^9 + lam^6 + 3 lam^3 - 1; see softridge.incremental)
-_LB_HI = _BIOT_HI
-_LB_LO = _BIOT_LO
-_LB = _LB_HI + _LB_LO
-_KB = _LB * _LB * _LB
-_KB_C1 = _KB + 1.0
-_KB_C0 = _KB * _KB + _KB + 3.0
+from .material import BIOT_CUBE_C0, BIOT_CUBE_C1, BIOT_STRETCH, BIOT_STRETCH_LO
 
 # Largest stretch accepted by ``g`` (far beyond any physical stretch; keeps every polynomial finite).
 LAM_MAX = 1.0e6
@@ -83,8 +73,8 @@ def _p1(lam, lam2, k):
     """P1 = k^3 + k^2 + 3k - 1 (k = lam^3), factored through the Biot root: no cancellation near it."""
     if lam > 0.9:  # far from the root: plain Horner (exact at lam = 1)
         return ((k + 1.0) * k + 3.0) * k - 1.0
-    dl = (lam - _LB_HI) - _LB_LO
-    return dl * (lam2 + lam * _LB + _LB * _LB) * ((k + _KB_C1) * k + _KB_C0)
+    dl = (lam - BIOT_STRETCH) - BIOT_STRETCH_LO
+    return dl * (lam2 + lam * BIOT_STRETCH + BIOT_STRETCH * BIOT_STRETCH) * ((k + BIOT_CUBE_C1) * k + BIOT_CUBE_C0)
 
 
 @njit(cache=True, error_model="numpy")

@@ -46,7 +46,7 @@ import math
 
 import numpy as np
 
-from .incremental import BIOT_STRETCH, g_inf
+from .material import BIOT_STRETCH, g_inf
 from .scene import Scene
 
 __all__ = [

@@ -13,7 +13,7 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-from .incremental import BIOT_STRETCH
+from .material import BIOT_STRETCH
 from .units import parse_quantity
 
 __all__ = ["Scene", "PAPER_SCENE", "FIELD_KINDS"]

@@ -1,4 +1,4 @@
-"""softridge.bessel against scipy.special and mpmath (references named in each test).
+"""softridge._hankel.bessel against scipy.special and mpmath (references named in each test).
 
 Stated tolerances: absolute 1e-15 for x < 20; beyond, 2e-15 of the envelope sqrt(2/(pi x)) against
 mpmath, and against scipy 2e-15 + 2e-16 x of the envelope (scipy's own Cephes phase x - pi/4 is rounded,
@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 import scipy.special as sp
 
-from softridge import bessel as b
+from softridge._hankel import bessel as b
 
 XS = np.concatenate([[0.0, 1e-300, 1e-200, 1e-100, 1e-20, 1e-8], np.geomspace(1e-6, 3, 300),
                      np.linspace(2.9, 30.0, 6000), np.geomspace(30, 1e4, 3000)])

@@ -25,8 +25,9 @@ from typer.testing import CliRunner
 from softridge import nonlinear_approx as na
 from softridge.cli import app
 from softridge.effects import EFFECT_NAMES, MODEL_LADDER, assess, parse_tolerance
-from softridge.tip_integrals import (_Tip, plane_strain_height, tangential_coupling, tangential_coupling_half_space,
-                                     tip_parts)
+from softridge._hankel.tip import _Tip
+from softridge.incremental import (plane_strain_height, tangential_coupling, tangential_coupling_half_space,
+                                   tip_parts)
 from softridge.incremental import ridge_height
 from softridge.scene import PAPER_SCENE
 

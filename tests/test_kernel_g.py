@@ -67,14 +67,14 @@ def test_g_against_200_digit_appendix_formula():
             if e > worst[0]:
                 worst = (e, float(x), lam)
     assert len(LAMS) * len(XS) >= 200
-    assert worst[0] <= 1e-12, f"worst relative error {worst[0]:.3e} at x={worst[1]}, lam={worst[2]}"
+    assert worst[0] <= 1e-14, f"worst relative error {worst[0]:.3e} at x={worst[1]}, lam={worst[2]}"
 
 
 @settings(max_examples=60, deadline=None)
 @given(logx=st.floats(-8.0, 8.0), lam=st.floats(0.67, 3.0))
 def test_g_random_points_against_appendix(logx, lam):
     x = 10.0**logx
-    assert rel_err(g(x, lam), g_appendix(x, lam)) <= 1e-12
+    assert rel_err(g(x, lam), g_appendix(x, lam)) <= 1e-14
 
 
 @pytest.mark.parametrize("x", [1e-6, 0.1, 1.0, 2.0, 10.0, 1e3])

@@ -26,40 +26,21 @@ RHO = PAPER_SCENE.drop_radius
 
 
 # ---- closed forms ----------------------------------------------------------------------------------
-def test_weber_schafheitlin_forms_vs_mpmath():
-    """Reference: mpmath.quadosc of int J0(ux) J2(u) u^-n du (n = 1, 2) and mpmath.hyp2f1 forms."""
-    from softridge import profile_kernels as pk
+def test_weber_schafheitlin_form_vs_mpmath():
+    """Reference: mpmath.quadosc of int J0(ux) J2(u) / u du (the closed form w1 the quadrature subtracts)."""
+    from softridge._hankel import closed_form as cf
 
     mp.mp.dps = 15
-    for x, n, ours in ((0.0, 2, pk.w2), (0.5, 1, pk.w1), (0.5, 2, pk.w2), (2.0, 2, pk.w2)):
-        if True:
-            if x == 0.0:
-                ref = mp.quadosc(lambda u: mp.besselj(2, u) / u**n, [0, mp.inf], period=2 * mp.pi)
-            else:  # common period of the frequencies 1 + x and |1 - x|
-                ref = mp.quadosc(lambda u: mp.besselj(0, u * x) * mp.besselj(2, u) / u**n, [0, mp.inf],
-                                 period=4 * mp.pi if x == 0.5 else 2 * mp.pi)
-            assert abs(ours(x) - float(ref)) <= 1e-13, (n, x)
-    # near and at the tip, where the elliptic forms must stay accurate: the 2F1 forms at 40 digits
-    mp.mp.dps = 40
-    for x in (0.1, 0.7, 0.999, 1 - 1e-6, 1 - 1e-12, 1.0, 1 + 1e-12, 1 + 1e-6, 1.001, 1.3, 1.5, 3.0, 50.0):
-        xm = mp.mpf(x)
-        if x <= 1:
-            ref = mp.hyp2f1(0.5, -1.5, 1, xm**2) / 3
-        else:
-            ref = mp.hyp2f1(0.5, 0.5, 3, 1 / xm**2) / (8 * xm)
-        assert abs(pk.w2(x) - float(ref)) <= 1e-15, x  # E(m) = K (1 - sum) from the AGM loses a digit
-        assert pk.w1(x) == (0.5 * (1 - x) * (1 + x) if x < 1 else 0.0)
-    # slope of w2 at the tip, both sides: mpmath numerical derivative of the 2F1 forms
-    left = mp.diff(lambda t: mp.hyp2f1(0.5, -1.5, 1, t**2) / 3, mp.mpf(1) - mp.mpf(10) ** -20)
-    right = mp.diff(lambda t: mp.hyp2f1(0.5, 0.5, 3, 1 / t**2) / (8 * t), mp.mpf(1) + mp.mpf(10) ** -20)
-    for d in (left, right):
-        assert abs(float(d) - pk.w2_tip_slope()) <= 1e-12
+    ref = mp.quadosc(lambda u: mp.besselj(0, u * 0.5) * mp.besselj(2, u) / u, [0, mp.inf], period=4 * mp.pi)
+    assert abs(cf.w1(0.5) - float(ref)) <= 1e-13
+    for x in (0.0, 0.1, 0.7, 0.999, 1 - 1e-12, 1.0, 1 + 1e-12, 1.5, 50.0):
+        assert cf.w1(x) == (0.5 * (1 - x) * (1 + x) if x < 1 else 0.0)
 
 
 def test_cosine_integral_and_beat_closed_form_vs_mpmath():
     """Reference: mpmath.ci, and mpmath.quadosc of C/(pi sqrt x) int_U^inf cos(eps u) / u^3 du (the
     leading beat term the rotated tail subtracts and adds back in closed form)."""
-    from softridge import profile_kernels as pk
+    from softridge._hankel import closed_form as pk
 
     mp.mp.dps = 30
     for a in (1e-9, 0.1, 1.0, 1.999, 2.0, 2.001, 3.7, 10.0, 47.0, 1e3, 1e5):
@@ -71,7 +52,7 @@ def test_cosine_integral_and_beat_closed_form_vs_mpmath():
         else:  # slow: dominated by u ~ u0; panels doubling in u
             ref = mp.quad(lambda u: mp.cos(eps * u) / u**3, [u0 * 2**k for k in range(40)] + [mp.inf])
         ref = cc / (mp.pi * mp.sqrt(x)) * ref
-        val, bound = pk._beat_lead(eps, u0, cc, x)
+        val, bound = pk.beat_lead(eps, u0, cc, x)
         assert abs(val - float(ref)) <= max(1e-14 * abs(float(ref)), bound), (eps, u0)
         assert bound <= 1e-12 * cc / u0**2  # the rounding bound stays small on the scale of Z
     mp.mp.dps = 15
@@ -161,19 +142,20 @@ def test_small_gamma_s_tends_to_the_no_tension_half_space():
     assert devs[1] <= 1e-3 and devs[1] <= devs[0] / 5  # converges like 1/C
     slope = (heights[1] - heights[0]) / math.log(10)
     expected = base.gamma_l / (2 * math.pi * base.shear_modulus * g_inf(1.2))
-    assert abs(slope / expected - 1) <= 0.02
+    assert abs(slope / expected - 1) <= 0.005  # measured 1.2e-3
 
 
 def test_thick_layer_and_half_space_flag():
     """Reference: the same code's half-space (thickness = inf) result; a 1 m thick layer differs by
-    O(rho/H); half_space=True equals thickness=inf exactly."""
+    O((rho/H)^2) (the drop's net normal load is zero; measured 1e-9); half_space=True equals
+    thickness=inf exactly."""
     r = np.array([0.0, 0.5, 1.0, 1.5]) * RHO
     half = profile(PAPER_SCENE.replace(thickness=math.inf), r)
     flag = profile(PAPER_SCENE, r, half_space=True)
     assert np.array_equal(half.zeta, flag.zeta) and flag.half_space
     assert any("half-space" in s for s in flag.neglected)
     thick = profile(PAPER_SCENE.replace(thickness=1.0), r)
-    assert np.abs(thick.zeta - half.zeta).max() <= 1e-2 * half.height
+    assert np.abs(thick.zeta - half.zeta).max() <= (RHO / 1.0) ** 2 * half.height
 
 
 def test_lam_one_continuity():
@@ -181,8 +163,8 @@ def test_lam_one_continuity():
     r = np.array([0.0, 0.7, 1.0, 1.0 + 1e-6, 2.0]) * RHO
     z = [profile(PAPER_SCENE.replace(stretch=lam), r).zeta for lam in (1 - 1e-10, 1.0, 1 + 1e-10)]
     scale = np.abs(z[1]).max()
-    assert np.abs(z[0] - z[1]).max() <= 1e-9 * scale
-    assert np.abs(z[2] - z[1]).max() <= 1e-9 * scale
+    assert np.abs(z[0] - z[1]).max() <= 2e-10 * scale  # measured 2.8e-11 (|d ln zeta / d lam| ~ 0.3)
+    assert np.abs(z[2] - z[1]).max() <= 2e-10 * scale
 
 
 def test_contact_angle_scales_normal_load_and_metadata():

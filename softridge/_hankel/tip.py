@@ -1,6 +1,5 @@
-"""Incremental integrals at the tip used by :mod:`softridge.effects`: the ring, Laplace-pressure and
-tangential parts of the ridge height, the tangential coupling chi of the prestretched layer, and the
-plane-strain (straight contact line) height.
+"""Incremental integrals at the tip: the ring, Laplace-pressure and tangential parts of the ridge height
+(eq. (solution) split by load) and the plane-strain (straight contact line) height.
 
 The incremental tip integrals (why the quadrature is written here)
 -----------------------------------------------------------------
@@ -15,14 +14,13 @@ the ring-only, pressure-only and tangential parts.  With t = s rho and K = 1/(2 
 16-point Gauss-Legendre panels (graded geometrically toward 0 when rho g_inf/l_s or rho/h is below 1,
 width 0.5 up to t = 40, width 2 up to t_h = 25 rho/(h min(1, lam^3)), beyond which g - g_inf < 1e-16 g);
 for t > t_h the kernel is the half-space 1/(t + C) exactly and the Bessel products are replaced by their
-Hankel expansions (12 terms, error < 1e-15 for t >= 40), split into a smooth part and cos 2t, sin 2t
-the smooth part term by term in closed form, the oscillatory
-parts on a ray rotated into the upper half plane (t = t_h + i y: exponentially decaying; 48-point
-Gauss-Laguerre).
+Hankel expansions (12 terms, error < 1e-15 for t >= 40), split into a smooth part, integrated term by
+term in closed form, and cos 2t, sin 2t parts, integrated on a ray rotated into the upper half plane
+(t = t_h + i y: exponentially decaying; 48-point Gauss-Laguerre).
 Accuracy measured by ``tests/test_effects.py``: 1e-13 relative against the Struve-function closed forms
 (half-space ring, pressure and tangential parts), 1e-11 against ``softridge.incremental.ridge_height``
-(ring + pressure, paper's scene at lam = 1 and 1.5).  Cost (warm): ~10-30 ms for the paper's scene; it
-grows like rho/h (1.6 s at h/rho ~ 1e-3); 25 rho/(h min(1, lam^3)) > 1e6 is refused.
+(ring + pressure, paper's scene at lam = 1 and 1.5; another method).  Cost (warm): ~10-30 ms for the
+paper's scene; it grows like rho/h (1.6 s at h/rho ~ 1e-3); 25 rho/(h min(1, lam^3)) > 1e6 is refused.
 """
 
 from __future__ import annotations
@@ -31,108 +29,12 @@ import math
 
 import numpy as np
 
-from .incremental import g_inf
-from .scene import Scene
+from ..material import g_inf
+from .coupling import tangential_coupling, tangential_coupling_half_space
 
-__all__ = ["tangential_coupling", "tangential_coupling_half_space", "tip_parts", "plane_strain_height"]
-
-
-# ---- the tangential coupling of the incremental problem ------------------------------------------------
-def tangential_coupling_half_space(lam):
-    """chi_inf(lam) = (lam^3 - 1)/(lam^3 + 1): vertical response of the prestretched half-space to a
-    tangential surface load, relative to its response to a normal load (see :func:`tangential_coupling`).
-
-    Derived here from the incremental equations (module docstring of :func:`tangential_coupling`): with
-    k = lam^3 the two decaying modes e^{kz}, e^{lam^3 kz} give zeta = (q - i chi tau)/(2 mu g_inf k) for a
-    plane-wave load (q normal, tau tangential along the wavevector).  Zero at lam = 1 only (Cerruti's
-    incompressible result).
-    """
-    lam = np.asarray(lam, dtype=float)
-    k = lam**3
-    out = (lam - 1.0) * (lam * lam + lam + 1.0) / (k + 1.0)
-    return float(out) if out.ndim == 0 else out
+__all__ = ["tip_parts", "plane_strain_height"]
 
 
-def _em(eps, y):
-    """expm1(eps y)/eps, -> y as eps -> 0 (no cancellation)."""
-    if eps == 0.0:
-        return y
-    return np.expm1(eps * y) / eps
-
-
-def tangential_coupling(x, lam):
-    """chi(x, lam): vertical surface response of the prestretched layer to a tangential load, relative to
-    its response to a normal load, at dimensionless wavenumber x = h k.
-
-    The incremental problem (prestretched incompressible neo-Hookean layer, base bonded) for a plane-wave
-    surface load ``(tau, q) e^{i k x}`` (tangential along the wavevector, normal) gives
-
-        zeta = (q - i chi(hk, lam) tau) / (k (2 mu g(hk, lam) + k gamma_s)),
-
-    with the paper's g of eq. (solution) (reproduced by the same 4x4 system: a check made in
-    tests/test_effects.py).  Equations used (Ogden's incremental form, B = diag(lam^2, lam^2, lam^-4),
-    p* = mu/lam^4): ``mu (lam^2 d_xx + lam^-4 d_zz) u_i = d_i p``, ``div u = 0``; top tractions
-    ``t_x = mu lam^-4 (u_x,z + u_z,x)``, ``t_z = 2 mu lam^-4 u_z,z - p``; stream function with modes
-    e^{+-kz}, e^{+-lam^3 kz} (written as exponentials decaying from each face and divided differences in
-    lam^3 - 1, so lam = 1 needs no special case).
-
-    Limits: chi -> (lam^3 - 1)/(lam^3 + 1) for x -> inf (:func:`tangential_coupling_half_space`);
-    chi -> 3/(2x) for x -> 0 (thin film: the surface shear drives a flux h^2 tau lam^4/(2 mu)).  Used with
-    the leading term 3/(2x) below x = 1e-3 (relative error < 2e-5 for lam <= 3); elsewhere a 4x4 solve in
-    double precision (relative error < 1e-6 against 60-digit mpmath, checked in the tests).
-
-    Parameters
-    ----------
-    x : float or array_like
-        h k > 0.
-    lam : float
-        Stretch (> Biot).
-    """
-    xa = np.atleast_1d(np.asarray(x, dtype=float)).reshape(-1)
-    if not np.all(xa > 0.0):
-        raise ValueError("x must be > 0")
-    lam = float(lam)
-    L = lam**3
-    eps = (lam - 1.0) * (lam * lam + lam + 1.0)
-    lam4 = lam**4
-    out = np.empty_like(xa)
-    smin = min(1.0, L)
-    thin = xa < 1e-3
-    far = smin * xa > 40.0
-    mid = ~(thin | far)
-    out[thin] = 1.5 / xa[thin]
-    out[far] = tangential_coupling_half_space(lam)
-    if mid.any():
-        xm = xa[mid]
-
-        def basis(z, d):
-            w = z - xm
-            s_d = sum(L**j for j in range(d))  # (L^d - 1)/(L - 1)
-            sign = -1.0 if d % 2 else 1.0
-            p1 = np.exp(w)
-            p2 = sign * np.exp(-z)
-            p3 = s_d * np.exp(L * w) + np.exp(w) * _em(eps, w)
-            p4 = sign * (s_d * np.exp(-L * z) + np.exp(-z) * _em(eps, -z))
-            return np.stack([p1, p2, p3, p4], axis=-1)
-
-        z0 = np.zeros_like(xm)
-        m = np.empty((xm.size, 4, 4))
-        m[:, 0] = basis(z0, 0)                                  # psi(0) = 0
-        m[:, 1] = basis(z0, 1)                                  # psi'(0) = 0
-        m[:, 2] = basis(xm, 2) + basis(xm, 0)                     # lam^4 t_x / (i mu k^2)
-        m[:, 3] = (2.0 + L * L) * basis(xm, 1) - basis(xm, 3)     # lam^4 t_z / (mu k^2)
-        rhs = np.zeros((xm.size, 4, 2))
-        rhs[:, 3, 0] = lam4
-        rhs[:, 2, 1] = lam4
-        c = np.linalg.solve(m, rhs)
-        top = basis(xm, 0)
-        phi_n = np.einsum("nj,nj->n", top, c[:, :, 0])  # = 1/(2 g)
-        phi_t = np.einsum("nj,nj->n", top, c[:, :, 1])
-        out[mid] = phi_t / phi_n
-    return float(out[0]) if np.ndim(x) == 0 else out.reshape(np.shape(x))
-
-
-# ---- incremental tip integrals --------------------------------------------------------------------------
 _T0 = 40.0        # switch to the Bessel asymptotics
 _NTERMS = 12      # terms of the Hankel expansions
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(16)
@@ -191,7 +93,7 @@ class _Tip:
     """The kernel K(t) = 1/(2 mu g(h t/rho, lam) + t gamma_s/rho) of eq. (solution) in t = s rho, times
     gamma_s/rho (so that K -> 1/(t + C) at large t, C = rho 2 mu g_inf/gamma_s)."""
 
-    def __init__(self, scene: Scene, half_space: bool = False):
+    def __init__(self, scene, half_space: bool = False):
         self.scene = scene
         self.lam = scene.stretch
         self.rho = scene.drop_radius
@@ -201,7 +103,7 @@ class _Tip:
         self.cfac = 2.0 * scene.shear_modulus * self.rho / scene.gamma_s  # C = cfac * g
         self.C = self.cfac * self.ginf
         if not self.half:
-            from .kernels import g as _g  # Numba, compiled and cached on first use
+            from ..kernels import g as _g  # Numba, compiled and cached on first use
 
             self._g = _g
 
@@ -279,7 +181,7 @@ class _Tip:
         return head + tail
 
 
-def tip_parts(scene: Scene, half_space: bool = False) -> dict:
+def tip_parts(scene, half_space: bool = False) -> dict:
     """The incremental ridge height split by load: {"ring", "pressure", "tangential"} (m).
 
     ``ring`` + ``pressure`` is eq. (solution) at r' = rho (the height zeta(rho) - zeta(inf); zeta(inf) = 0);
@@ -308,7 +210,7 @@ def tip_parts(scene: Scene, half_space: bool = False) -> dict:
     return parts
 
 
-def plane_strain_height(scene: Scene) -> float:
+def plane_strain_height(scene) -> float:
     """Incremental ridge height of a straight contact line (plane strain) on the layer, zeta(0) - zeta(inf), m.
 
     The local model of the drop's edge: a line force gamma_l sin(alpha) per unit length at x = 0 and the
@@ -336,7 +238,7 @@ def plane_strain_height(scene: Scene) -> float:
     if scene.half_space:
         raise ValueError("thickness: the plane-strain height of a straight contact line on a half-space is "
                          "infinite (log-divergent far field); give a finite thickness")
-    from .kernels import g as _g
+    from ..kernels import g as _g
 
     lam = scene.stretch
     h = scene.prestretched_thickness

@@ -1,0 +1,60 @@
+"""Private quadrature of the incremental theory, eq. (solution) of the paper (public API:
+:mod:`softridge.incremental`).
+
+The integral
+------------
+With u = s rho, x = r'/rho, C = 2 mu g_inf rho / gamma_s (= rho / l_s at lam = 1), eta = h / rho and
+G(u) = (2 mu rho / gamma_s) g(eta u, lam), eq. (solution) reads (rho J0 - 2 J1/s = -rho J2)
+
+    zeta(r') = -(gamma_l sin(alpha) rho / gamma_s) Z(x),     Z(x) = int_0^inf J0(u x) J2(u) k(u) du,
+    k(u) = 1 / (u + G(u)) = 1/u + Rh(u),     Rh(u) = -G / (u (u + G))   (no cancellation),
+
+and Z = w1 + int J0(ux) J2(u) Rh(u) du, with the Weber-Schafheitlin closed form
+w1(x) = int J0(ux) J2(u)/u du = (1 - x^2)/2 (x < 1), 0 (x >= 1) (``closed_form``).  The remainder is
+split at U0:
+
+* [0, U0] on the real axis (``panels``): composite Gauss-Legendre (32 points), panels graded
+  geometrically from min(C, 1/eta)/2 near u = 0, then of fixed length: the longest of PANEL_PERIODS
+  periods of the fastest beat (frequency 1 + x_max per class of points) whose Gauss remainder bound
+  meets the tolerance.  The nodes do not depend on x, so w_j J2(u_j) Rh(u_j) is computed once per class
+  and each point costs one J0(u_j x) per node (``points``: plain 32-term panel sums, compensated across
+  panels).
+* [U0, inf) on the rotated line u = U0 + i t (``tail``): U0 is where g(eta u) = g_inf to rounding
+  (g - g_inf ~ (eta u)^2 exp(-2 eta u min(1, lam^3))), lowered for the bulk of the points while a bound
+  on the neglected g - g_inf stays below the tolerance, and >= max(U_MIN, min(2C, U_C_MAX)).  There
+  Rh = -C / (u (u + C)) is rational and the integrand is Re[J0(ux) H2^(1)(u) Rh(u)] (x <= 1) or
+  Re[H0^(1)(ux) J2(u) Rh(u)] (x > 1): both analytic and decaying in Im u > 0.  With Hankel's expansions
+  the product splits into a fast part ~exp(-(1 + x) t) and a slow (beat) part ~exp(-|1 - x| t); each is
+  integrated with Gauss-Legendre after t = L v / (1 - v), L its own decay length (the slow part's L is
+  capped at U0).  The leading beat term -C e / (pi sqrt(x) z^3) is removed from the integrand and added
+  back in closed form (``closed_form.beat_lead``, with the cosine integral), so the remainder decays like
+  t^-4 at the tip x = 1.  Points with 3 < U0 x < 20 get U0 raised to 20/x so that J0(zx) is either
+  Hankel's expansion or (U0 x <= 3) a short power series.
+* The finite-thickness part cannot be rotated: K(s) has poles in Re s > 0 near Re(h s) ~ log|h s|
+  (zeros of the numerator of g), so only the half-space rational tail goes to the complex line.
+
+Error estimate (per point, absolute, on Z; ``points._point``): |I_n - I_{n-4}| for the mapped Gauss rules
+of the tail (the n-point value is used); the Gauss-Legendre remainder bound for exp(i sigma t) at the
+largest panel frequency times the panel envelope of J2 Rh on the real axis; rounding (2e-15 times the sum
+of |terms|, plus the rounding of u x and of the node positions); the Bessel-function accuracy (1e-15
+absolute); 1e-15 times the size of the terms of the beat closed form; and a bound on the neglected
+g - g_inf beyond U0 (``problem.Problem.trunc_bound``).  Rounding through the subtraction of w1 costs
+~log10(C / log C) digits.
+
+Accuracy and cost: against the mpmath table (tests/data/profile_reference.json, 8 scenes, mu = 1e3-1e5
+Pa) the deviations are <= 7e-11 of max|zeta|, at most 0.3 times the estimate.  2000 points at rtol 1e-9
+take ~16 ms (paper scene, lam = 1) and ~17 ms (lam = 1.5) on 2 cores (benchmarks/profile_speed.py);
+stiff layers cost more (U0 >= 2C: ~5e3 real-axis nodes at mu = 1e4 Pa, ~4.5e4 at mu = 1e5 Pa).
+Alternatives measured on the paper's scene: plain real-axis quadrature to where the s^-3 tail of Rh is
+below 1e-9 needs u ~ 1e4 (thousands of oscillations per point); Sidi's mW on the J J +- Y Y splitting
+needs Y0, Y1 and an extrapolation whose error is hard to bound, and its beat part at x -> 1 has
+intervals of length pi/|1-x| -> inf.
+
+Modules: ``bessel`` (J0, J1, J2, complex Hankel functions), ``closed_form`` (w1, the beat term),
+``panels`` (real-axis nodes), ``tail`` (rotated tail), ``points`` (per-point sums and tip slopes),
+``problem`` (the dimensionless set-up and the driver), ``tip`` (ring / pressure / tangential parts of the
+tip height and the plane-strain height), ``coupling`` (the tangential coupling chi).
+
+Numba's cache (``cache=True``) is keyed on each function's own file: after editing ``bessel.py`` or
+``softridge/kernels.py``, touch the files that call them (or delete their ``__pycache__/*.nb[ic]``).
+"""

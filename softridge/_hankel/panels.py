@@ -1,0 +1,101 @@
+"""Real-axis part [0, U0] of eq. (solution)'s remainder integral (Numba): nodes, weights
+F_j = w_j J2(u_j) Rh(u_j) and the Gauss-Legendre remainder bound (package docstring)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from ..kernels import g_scalar
+from .bessel import j012
+
+PANEL_PERIODS = (10.0, 8.0, 6.0, 4.0, 3.0)  # real-axis panel lengths tried (periods of the fastest beat)
+
+
+@njit(cache=True)
+def rhat(u, cc, gfac, eta, lam, half):
+    """Rh(u) = k(u) - 1/u = -G/(u (u + G)), u > 0 (G = C on the half-space)."""
+    gg = cc if half else gfac * g_scalar(eta * u, lam)
+    return -gg / (u * (u + gg))
+
+
+@njit(cache=True)
+def gl_exp_error(sigma, n):
+    """Bound on |int_-1^1 exp(i sigma t) dt - GL_n|: 2^(2n+1) (n!)^4 / ((2n+1) ((2n)!)^3) sigma^(2n)
+    (the Gauss-Legendre remainder with |f^(2n)| <= sigma^(2n))."""
+    if sigma == 0.0:
+        return 0.0
+    lg = ((2 * n + 1) * math.log(2.0) + 4.0 * math.lgamma(n + 1.0) - math.log(2.0 * n + 1.0)
+          - 3.0 * math.lgamma(2.0 * n + 1.0) + 2.0 * n * math.log(sigma))
+    return math.exp(min(lg, 700.0))
+
+
+@njit(cache=True)
+def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods):
+    """Nodes u_j, weights F_j = w_j J2(u_j) Rh(u_j) on [0, u0]; also the GL error estimate and sums.
+
+    Returns (u, F, egl, sum|F|, sum|F| sqrt(u), sum|F| u, panel mids, panel half-widths); the full-length
+    panels all have the half-width lmax/2 exactly (``points.profile_z`` reuses cos/sin of hw t_k x for
+    them).
+    """
+    lmax = periods * 2.0 * math.pi / (1.0 + xmax)
+    ell = lmax
+    if 0.5 * cc < ell:
+        ell = 0.5 * cc
+    if not half and 0.5 / eta < ell:
+        ell = 0.5 / eta
+    # breakpoints
+    nb = 1
+    b = 0.0
+    while b < u0:
+        width = lmax if b > lmax else (b if b > ell else ell)
+        b = b + width
+        nb += 1
+    bps = np.empty(nb)
+    bps[0] = 0.0
+    b = 0.0
+    i = 1
+    while b < u0:
+        width = lmax if b > lmax else (b if b > ell else ell)
+        b = min(b + width, u0)
+        bps[i] = b
+        i += 1
+    npan = i - 1
+    n = gx.size
+    u = np.empty(npan * n)
+    f = np.empty(npan * n)
+    egl = 0.0
+    sabs = 0.0
+    sabs_u = 0.0
+    sabs_uu = 0.0
+    mids = np.empty(npan)
+    hws = np.empty(npan)
+    for p in range(npan):
+        a = bps[p]
+        bb = bps[p + 1]
+        half_w = 0.5 * (bb - a)
+        mid = 0.5 * (a + bb)
+        if a > lmax and bb < u0:  # a full-length panel: identical half-width
+            half_w = 0.5 * lmax
+            mid = a + half_w
+        mids[p] = mid
+        hws[p] = half_w
+        amp = 0.0
+        for k in range(n):
+            uk = mid + half_w * gx[k]
+            _, _, jj2 = j012(uk)
+            rr = rhat(uk, cc, gfac, eta, lam, half)
+            v = gw[k] * half_w * jj2 * rr
+            u[p * n + k] = uk
+            f[p * n + k] = v
+            sabs += abs(v)
+            sabs_u += abs(v) * math.sqrt(uk)
+            sabs_uu += abs(v) * uk
+            env = abs(rr) * min(0.125 * uk * uk, math.sqrt(2.0 / (math.pi * uk)))  # |J2(u)| bound
+            if env > amp:
+                amp = env
+        sigma = (1.0 + xmax) * half_w
+        egl += half_w * amp * 2.0 * gl_exp_error(sigma, n)
+    return u[: npan * n], f[: npan * n], egl, sabs, sabs_u, sabs_uu, mids, hws

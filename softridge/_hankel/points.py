@@ -1,0 +1,138 @@
+"""Per-point sums of eq. (solution)'s quadrature (Numba): Z(x) and its error estimate at each point from
+the real-axis nodes, the rotated tail and the closed form w1; the tip slopes dZ/dx at x = 1-+.  The error
+terms are listed in the package docstring."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from .bessel import _A0, _INV_SQRT2, _SQRT_2_PI, X_ASYM, _pq_inv, j0, j012
+from .closed_form import w1
+from .tail import tail_adaptive
+
+
+@njit(cache=True)
+def _node_factors(u, f):
+    """1/u_j and F_j sqrt(2/pi) / sqrt(2 u_j) (Hankel's form of F_j J0(u_j x) without the x parts)."""
+    iu = np.empty(u.size)
+    fs = np.empty(u.size)
+    for j in range(u.size):
+        iu[j] = 1.0 / u[j]
+        fs[j] = f[j] * (_SQRT_2_PI * _INV_SQRT2) / math.sqrt(u[j])
+    return iu, fs
+
+
+@njit(cache=True)
+def _point(xi, u, f, iu, fs, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc, rx, rw, rn,
+           tol):
+    """(Z(xi), error estimate) for one point; see ``profile_z``."""
+    npan = mids.size
+    ng = gx.size
+    ck = np.empty(ng)
+    sk = np.empty(ng)
+    for k in range(ng):
+        ck[k] = math.cos(hw_u * gx[k] * xi)
+        sk[k] = math.sin(hw_u * gx[k] * xi)
+    s = 0.0
+    comp = 0.0  # Neumaier compensated sum of the panel sums: rounding independent of the panel count
+    sa = 0.0
+    ixi = 1.0 / xi if xi > 0.0 else 0.0
+    sxi = math.sqrt(ixi)
+    for p in range(npan):
+        mid = mids[p]
+        base = p * ng
+        fast = hws[p] == hw_u and (mid - hw_u) * xi >= X_ASYM
+        sp = 0.0  # plain sum over the panel's ng nodes (rounding <= (ng - 1) eps sum|terms|)
+        if fast:
+            cm = math.cos(mid * xi)
+            sm = math.sin(mid * xi)
+            for k in range(ng):
+                j = base + k
+                ca = cm * ck[k] - sm * sk[k]
+                sn = sm * ck[k] + cm * sk[k]
+                pp, qq = _pq_inv(_A0, iu[j] * ixi)
+                v = (fs[j] * sxi) * (pp * (ca + sn) - qq * (sn - ca))
+                sp += v
+                sa += abs(v)
+        else:
+            for k in range(ng):
+                j = base + k
+                v = f[j] * j0(u[j] * xi)
+                sp += v
+                sa += abs(v)
+        t = s + sp
+        if abs(s) >= abs(sp):
+            comp += (s - t) + sp
+        else:
+            comp += (sp - t) + s
+        s = t
+    s += comp
+    form = 0 if xi <= 1.0 else 1
+    tv, te = tail_adaptive(xi, u0, cc, False, form, rx, rw, rn, tol)
+    a1 = w1(xi)
+    # rounding and function accuracy: plain panel sums ((ng - 1) eps sum|v|) compensated across
+    # panels, J0 ~1e-15 absolute, rounding of u x in J0 (~2e-16 sqrt(u x) |F|) and of the node
+    # positions (~2e-16 u |F|)
+    rnd = ((2e-15 + (ng - 1) * 1.2e-16) * sa + 4e-16 * abs(tv) + 1e-16 * abs(a1) + 1e-15 * fabs
+           + 2e-16 * (math.sqrt(xi) * fabs_u + fabs_uu))
+    return a1 + s + tv, te + egl + rnd + etrunc
+
+
+@njit(cache=True)
+def _max_hw(hws):
+    m = 0.0
+    for p in range(hws.size):
+        if hws[p] > m:
+            m = hws[p]
+    return m
+
+
+@njit(cache=True, parallel=True)
+def profile_z(x, u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc, rx, rw, rn, tol, out_z,
+              out_err):
+    """Z(x_i) and its absolute error estimate for every x_i (nodes u, f, panels from ``real_nodes``).
+
+    On full-length panels with (mid - hw) x >= X_ASYM, J0(u x) is Hankel's expansion with
+    cos(u x) = cos(mid x) cos(hw t_k x) - sin(mid x) sin(hw t_k x): the second factors are computed
+    once per point, so each node costs no trigonometric call.  Parallel over the points.
+    """
+    hw_u = _max_hw(hws)
+    iu, fs = _node_factors(u, f)
+    for i in prange(x.size):
+        out_z[i], out_err[i] = _point(x[i], u, f, iu, fs, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0, cc,
+                                      etrunc, rx, rw, rn, tol)
+
+
+@njit(cache=True)
+def profile_z_serial(x, u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc, rx, rw, rn, tol,
+                     out_z, out_err):
+    """``profile_z`` in one thread (a handful of points: waking the thread pool costs more)."""
+    hw_u = _max_hw(hws)
+    iu, fs = _node_factors(u, f)
+    for i in range(x.size):
+        out_z[i], out_err[i] = _point(x[i], u, f, iu, fs, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0, cc,
+                                      etrunc, rx, rw, rn, tol)
+
+
+@njit(cache=True)
+def tip_slopes_z(u, f, egl_d, u0, cc, rx, rw, rn):
+    """dZ/dx at x = 1- and 1+ (w1' = -1 | 0, the remainder derivative from both tail forms).
+
+    Returns (inner, outer, err_inner, err_outer).
+    """
+    s = 0.0
+    sa = 0.0
+    for j in range(u.size):
+        _, jj1, _ = j012(u[j])
+        v = -f[j] * u[j] * jj1
+        s += v
+        sa += abs(v)
+    t_in, e_in = tail_adaptive(1.0, u0, cc, True, 0, rx, rw, rn, 0.0)
+    t_out, e_out = tail_adaptive(1.0, u0, cc, True, 1, rx, rw, rn, 0.0)
+    rnd = 4e-16 * (sa + 1.0) + 1e-15 * sa
+    return -1.0 + s + t_in, s + t_out, e_in + egl_d + rnd, e_out + egl_d + rnd
+
+

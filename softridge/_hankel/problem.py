@@ -1,0 +1,220 @@
+"""Set-up and driver of eq. (solution)'s quadrature: the dimensionless problem of one scene (C, U0, the
+truncation bound), the Gauss rules, the node classes per point range and the refinement loop (package
+docstring).  Returns dimensionless Z and its error; :mod:`softridge.incremental` builds the result."""
+
+from __future__ import annotations
+
+import copy
+import math
+
+import numpy as np
+
+from ..kernels import g_inf_scalar, g_scalar
+from . import panels, points
+from .bessel import X_ASYM
+from .tail import TAIL_PAIRS, U_MIN
+
+U_C_MAX = 1e5  # U0 >= min(2C, U_C_MAX): the rotated tail starts beyond the pole u = -C's scale
+N_REAL = (32, 40)  # Gauss-Legendre points per real-axis panel at refinement level 0, 1
+
+
+def _gauss(n):
+    """Gauss-Legendre nodes and weights on [-1, 1], correctly rounded to ~1 ulp.
+
+    numpy's and scipy's weights are off by up to 1e-13 (n = 24) to 1e-12 (n = 48) relative, which
+    alone costs ~1e-9 of the profile; so the nodes are polished by Newton's method on P_n in extended
+    precision (np.longdouble; 80-bit on x86) and the weights 2 / ((1 - x)(1 + x) P_n'(x)^2) are formed
+    there before rounding.
+    """
+    x = np.polynomial.legendre.leggauss(n)[0].astype(np.longdouble)
+    for _ in range(4):
+        p0 = np.ones_like(x)
+        p1 = x.copy()
+        for k in range(2, n + 1):
+            p0, p1 = p1, ((2 * k - 1) * x * p1 - (k - 1) * p0) / k
+        dp = n * (x * p1 - p0) / (x * x - 1)
+        x = x - p1 / dp
+    w = 2 / ((1 - x) * (1 + x) * dp * dp)
+    return np.ascontiguousarray(x.astype(float)), np.ascontiguousarray(w.astype(float))
+
+
+_RULES = {}
+
+
+def _rules(level):
+    """(real-axis rule, tail rules (x, w, n) padded arrays) at refinement level 0 or 1."""
+    if level not in _RULES:
+        sizes = [n for pair in TAIL_PAIRS for n in pair]
+        rx = np.zeros((len(sizes), max(sizes)))
+        rw = np.zeros_like(rx)
+        for i, n in enumerate(sizes):
+            rx[i, :n], rw[i, :n] = _gauss(n)
+        _RULES[level] = (_gauss(N_REAL[level]), (rx, rw, np.array(sizes, dtype=np.int64)))
+    return _RULES[level]
+
+
+class Problem:
+    """Dimensionless parameters of one scene: C = 2 mu g_inf rho / gamma_s, eta = h / rho, U0 and the
+    bound on the neglected g - g_inf beyond U0 (package docstring)."""
+
+    def __init__(self, scene, half_space: bool):
+        self.scene = scene
+        self.rho = scene.drop_radius
+        lam = scene.stretch
+        self.lam = lam
+        self.half = bool(half_space or scene.half_space)
+        ginf = g_inf_scalar(lam)
+        self.gfac = 2.0 * scene.shear_modulus * self.rho / scene.gamma_s
+        self.cc = self.gfac * ginf
+        self.pref = scene.gamma_l * math.sin(scene.contact_angle) * self.rho / scene.gamma_s
+        self.u_floor = max(U_MIN, min(2.0 * self.cc, U_C_MAX))
+        if self.half:
+            self.eta = math.inf
+            self.u0 = self.u_floor
+            self.etrunc = 0.0
+            self.xh = math.inf
+        else:
+            self.eta = scene.prestretched_thickness / self.rho
+            # smallest x = h s beyond which g(x) = g_inf to rounding (g - g_inf ~ x^2 exp(-2 m x))
+            x = 1.0
+            while True:
+                if abs(g_scalar(x, lam) - ginf) <= 2e-16 * ginf and \
+                        abs(g_scalar(1.25 * x, lam) - ginf) <= 2e-16 * ginf:
+                    break
+                x *= 1.05
+                if x > 1e4:  # pragma: no cover - g_scalar always converges far earlier
+                    raise RuntimeError("g(x, lam) did not reach g_inf")
+            self.xh = x
+            self.u0 = max(self.u_floor, x / self.eta)
+            self.etrunc = self.trunc_bound(self.u0) + 1e-300
+
+    def trunc_bound(self, u):
+        """Estimated part of Z lost by taking g = g_inf beyond u: |Rh - Rh_inf| ~ |G - C| / u^2 with
+        |G - C| decaying like exp(-2 m eta u), m = min(1, lam^3), |J0| <= 1 and |J2(u)| <= sqrt(2/(pi u)):
+        sqrt(2/pi) |G(u) - C| u^-2.5 / (2 m eta)."""
+        m = min(1.0, self.lam**3)
+        gdiff = abs(self.gfac * g_scalar(self.eta * u, self.lam) - self.cc)
+        return math.sqrt(2.0 / math.pi) * gdiff * u**-2.5 / (2.0 * m * self.eta)
+
+    def nodes(self, xmax, level, tol=0.0):
+        """Real-axis nodes for points x <= xmax: the longest panels whose GL bound is <= tol/4."""
+        (gx, gw), _ = _rules(level)
+        eta = self.eta if not self.half else 1.0
+        # tol = 0 (the tip): no panel length meets a zero bound (egl > 0), so take the shortest at once
+        for periods in (panels.PANEL_PERIODS if tol > 0.0 else panels.PANEL_PERIODS[-1:]):
+            out = panels.real_nodes(self.u0, xmax, self.cc, self.gfac, eta, self.lam, self.half, gx, gw, periods)
+            if out[2] <= 0.25 * tol:
+                break
+        return out
+
+    def relax_u0(self, tol):
+        """Lower U0 (in steps of 5 %, not below ``u_floor``) while the truncation bound stays <= tol/4."""
+        if self.half:
+            return
+        u = self.u0
+        while u * 0.95 >= self.u_floor:
+            v = 0.95 * u
+            if self.trunc_bound(v) > 0.25 * tol:
+                break
+            u = v
+        if u < self.u0:
+            self.u0 = u
+            self.etrunc = self.trunc_bound(u) + 1e-300
+
+
+def _run(prob, x, sel, xmax, level, tol, z, err, tol_tail=None):
+    (gx, _), (rx, rw, rn) = _rules(level)
+    u, f, egl, fabs, fabs_u, fabs_uu, mids, hws = prob.nodes(xmax, level, tol)
+    zz = np.empty(sel.size)
+    ee = np.empty(sel.size)
+    kernel = points.profile_z if sel.size >= 64 else points.profile_z_serial
+    kernel(np.ascontiguousarray(x[sel]), u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, prob.u0,
+           prob.cc, prob.etrunc, rx, rw, rn, tol if tol_tail is None else tol_tail, zz, ee)
+    z[sel] = zz
+    err[sel] = ee
+    return u.size
+
+
+def _compute(prob: Problem, x: np.ndarray, level: int, tol: float, tol_tail: float | None = None):
+    """Z and its error at all x: node sets per frequency class (x_max = 1, 2, 3, then x3 steps).
+
+    Points with 3 < U0 x < X_ASYM (near the axis) get U0 raised to X_ASYM / x (in x1.5 classes), so that
+    on the rotated line J0(z x) is either a short power series (U0 x <= 3) or Hankel's expansion.
+    """
+    z = np.empty(x.size)
+    err = np.empty(x.size)
+    nnodes = 0
+    done = np.zeros(x.size, dtype=bool)
+    lo = 3.0 / prob.u0
+    while lo < X_ASYM / prob.u0:
+        hi = min(1.5 * lo, X_ASYM / prob.u0)
+        sel = np.flatnonzero((x > lo) & (x <= hi) & ~done)
+        if sel.size:
+            raised = copy.copy(prob)
+            raised.u0 = X_ASYM / lo
+            nnodes = max(nnodes, _run(raised, x, sel, hi, level, tol, z, err, tol_tail))
+            done[sel] = True
+        lo = hi
+    edges = [1.0, 2.0, 3.0]
+    xm = float(x.max()) if x.size else 0.0
+    while edges[-1] < xm:
+        edges.append(edges[-1] * 3.0)
+    lo = -1.0
+    for hi in edges:
+        sel = np.flatnonzero((x > lo) & (x <= hi) & ~done)
+        lo = hi
+        if sel.size:
+            nnodes = max(nnodes, _run(prob, x, sel, hi, level, tol, z, err, tol_tail))
+    return z, err, nnodes
+
+
+def _tip(prob: Problem, level: int, slopes: bool = True):
+    """(Z(1), error, dZ/dx at 1-, at 1+, slope error) at full accuracy (tol = 0: the finest rules)."""
+    (gx, _), (rx, rw, rn) = _rules(level)
+    u, f, egl, fabs, fabs_u, fabs_uu, mids, hws = prob.nodes(1.0, level)
+    zt = np.empty(1)
+    et = np.empty(1)
+    points.profile_z_serial(np.array([1.0]), u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, prob.u0, prob.cc,
+                            prob.etrunc, rx, rw, rn, 0.0, zt, et)
+    if not slopes:
+        return zt[0], et[0], math.nan, math.nan, math.nan
+    si, so, ei, eo = points.tip_slopes_z(u, f, egl * prob.u0, prob.u0, prob.cc, rx, rw, rn)
+    return zt[0], et[0], si, so, max(ei, eo)
+
+
+def solve_profile(scene, x: np.ndarray, rtol: float, half_space: bool) -> dict:
+    """Z(x), its error and the tip values for flat x = r'/rho (validated), refined once if the estimate
+    exceeds rtol * max|Z|; RuntimeError if it still does."""
+    prob = Problem(scene, half_space)
+    for level in (0, 1):
+        zt, et, si, so, es = _tip(prob, level)
+        # the bulk: tolerance from the tip value (the maximum of |zeta| in practice)
+        bulk = Problem(scene, half_space)
+        tol = (0.1 if level == 0 else 0.01) * rtol * abs(zt)  # real axis and U0
+        bulk.relax_u0(tol)
+        z, ez, nnodes = _compute(bulk, x, level, tol, 5.0 * tol)  # the rotated tail gets half of rtol
+        scale = max(abs(zt), float(np.max(np.abs(z))) if z.size else 0.0)
+        worst = max(et, float(np.max(ez)) if z.size else 0.0)
+        if worst <= rtol * scale:
+            break
+    else:
+        raise RuntimeError(
+            f"profile: estimated error {worst * prob.pref:.3e} m exceeds rtol * max|zeta| = "
+            f"{rtol * scale * prob.pref:.3e} m after refinement (C = rho g_inf / l_s = {prob.cc:.4g}, "
+            f"U0 = {prob.u0:.4g}): the closed-form subtraction cancels ~log10(C / log C) digits, so very small "
+            f"gamma_s (zeta(rho) grows like log(rho/l_s)) limits the accuracy; ask a larger rtol")
+    return {"z": z, "err": ez, "z_tip": zt, "err_tip": et, "slope_in": si, "slope_out": so, "slope_err": es,
+            "pref": prob.pref, "half": prob.half, "C": prob.cc, "U0": bulk.u0, "U0_tip": prob.u0,
+            "eta": prob.eta, "x_h": prob.xh, "real_nodes": nnodes, "refinement_level": level}
+
+
+def solve_height(scene, rtol: float, half_space: bool) -> float:
+    """Ridge height zeta(rho) (m) from the tip evaluation alone, refined once; RuntimeError if the
+    estimate stays above rtol * height."""
+    prob = Problem(scene, half_space)
+    for level in (0, 1):
+        zt, et, _, _, _ = _tip(prob, level, slopes=False)
+        if et <= rtol * abs(zt):
+            return -prob.pref * zt
+    raise RuntimeError(f"ridge_height: estimated error {et * prob.pref:.3e} m exceeds rtol * height "
+                       f"{rtol * abs(zt) * prob.pref:.3e} m")

@@ -1,0 +1,130 @@
+"""The rotated tail [U0, inf) of eq. (solution)'s remainder integral (Numba): on u = U0 + i t the
+half-space integrand splits into a fast and a slow (beat) exponential part, each on a mapped
+Gauss-Legendre rule refined on its own (package docstring)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .bessel import X_ASYM, _hankel_sums, jn_complex
+from .closed_form import beat_lead
+
+U_MIN = 30.0  # smallest U0 (keeps |u| >= 30 on the rotated line: Hankel expansions exact to 1e-20)
+# (check, main) Gauss-Legendre sizes for the mapped tail rules, tried in order until they agree
+TAIL_PAIRS = ((8, 12), (12, 16), (20, 24), (28, 32), (40, 48), (56, 64))
+TAIL_SLOW_START = 2  # index in TAIL_PAIRS of the first pair tried for the slow part
+TAIL_FAST_START = 2  # the same for the fast part
+
+
+@njit(cache=True)
+def _part(t, x, u0, cc, form, which, deriv, ph0=1.0 + 0.0j, ipsx=-1.0):
+    """One exponential part of the tail integrand at z = u0 + i t (real part of i P Rh_inf).
+
+    which 0: the fast part ~exp(i (1 + x) z); 1: the slow (beat) part ~exp(i (1 - x) z) or
+    exp(i (x - 1) z); 2: the whole product (form 0 with |z x| < X_ASYM, where J0(zx) is not split).
+    ph0 (``_part_phase``): the t-independent factor of that exponential, so that each node costs one
+    real exp instead of a complex one; ipsx = 1 / (pi sqrt(x)) (computed here if < 0).
+    """
+    na = 1 if deriv else 0
+    z = u0 + 1j * t
+    # 1/z and 1/(z + C) from one real division: w = z (z + C), 1/w = conj(w) / |w|^2 (|z| >= 30)
+    zc = z + cc
+    w = z * zc
+    iw = w.conjugate() * (1.0 / (w.real * w.real + w.imag * w.imag))
+    iz = zc * iw
+    rinf = -cc * iw
+    zx = z * x
+    if which == 2:
+        s1b, _ = _hankel_sums(2, z)
+        p = jn_complex(na, zx) * np.sqrt(2.0 / (math.pi * z)) * np.exp(1j * (z - 1.25 * math.pi)) * s1b
+    else:
+        s1a, s2a = _hankel_sums(na, zx)
+        s1b, s2b = _hankel_sums(2, z)
+        if ipsx < 0.0:
+            ipsx = (1.0 / math.pi) / math.sqrt(x)
+        pref = ipsx * iz
+        if which == 0:  # exp(i (pa + pb)), pa = z x - (na/2 + 1/4) pi, pb = z - 5 pi / 4
+            p = pref * s1b * s1a * (ph0 * math.exp(-(1.0 + x) * t))
+        else:
+            # exp(i (pb - pa)) (form 0) = exp(i (pa - pb)) (form 1) = -e (na = 0), -i e (form 0, na = 1),
+            # i e (form 1, na = 1), with e = exp(i |1 - x| z)
+            e = ph0 * math.exp(-abs(1.0 - x) * t)
+            ph = -e if na == 0 else (-1j * e if form == 0 else 1j * e)
+            p = pref * (s1b * s2a if form == 0 else s1a * s2b) * ph
+            if not deriv:
+                # minus the leading beat term i C e / (pi sqrt(x) z^3), added back by beat_lead:
+                # i (p rinf - C e / (pi sqrt(x) z^3))
+                return (1j * (p * rinf - (cc * ipsx) * e * (iz * iz * iz))).real
+    if deriv:
+        p = -z * p
+    return (1j * p * rinf).real
+
+
+@njit(cache=True)
+def _part_phase(x, u0, which, deriv):
+    """exp(i (1 + x) u0 - i (na/2 + 3/2) pi) (which 0) or exp(i |1 - x| u0) (which 1): the phase of the
+    part's exponential at t = 0 (times exp(-(1 + x) t) or exp(-|1 - x| t) at z = u0 + i t)."""
+    na = 1 if deriv else 0
+    if which == 0:
+        a = (1.0 + x) * u0 - (0.5 * na + 1.5) * math.pi
+    else:
+        a = abs(1.0 - x) * u0
+    return complex(math.cos(a), math.sin(a))
+
+
+@njit(cache=True)
+def _mapped(ell, x, u0, cc, form, which, deriv, gx, gw):
+    """int_0^inf part(t) dt with t = ell v / (1 - v), Gauss-Legendre in v on [0, 1]."""
+    acc = 0.0
+    ph0 = _part_phase(x, u0, which, deriv)
+    ipsx = (1.0 / math.pi) / math.sqrt(x) if x > 0.0 else 0.0
+    for k in range(gx.size):
+        v = 0.5 * (1.0 + gx[k])
+        om = 1.0 - v
+        acc += gw[k] * _part(ell * v / om, x, u0, cc, form, which, deriv, ph0, ipsx) * ell / (om * om)
+    return 0.5 * acc
+
+
+@njit(cache=True)
+def _adaptive_part(ell, x, u0, cc, form, which, deriv, rx, rw, rn, k0, tol):
+    """One part on pairs k = k0, k0 + 1, ... (rules 2k + 1, 2k: (n, n - 4) points) until
+    |I_n - I_(n-4)| <= tol; (I_n, |I_n - I_(n-4)|) of the last pair tried."""
+    val = 0.0
+    err = 0.0
+    for k in range(k0, rn.size // 2):
+        im = 2 * k + 1
+        ic = 2 * k
+        v1 = _mapped(ell, x, u0, cc, form, which, deriv, rx[im, :rn[im]], rw[im, :rn[im]])
+        v2 = _mapped(ell, x, u0, cc, form, which, deriv, rx[ic, :rn[ic]], rw[ic, :rn[ic]])
+        val = v1
+        err = abs(v1 - v2)
+        if err <= tol:
+            break
+    return val, err
+
+
+@njit(cache=True)
+def tail_adaptive(x, u0, cc, deriv, form, rx, rw, rn, tol):
+    """Tail on the rotated line, each exponential part on its own mapped Gauss rule; (value, error).
+
+    Each part is refined on its own (``_adaptive_part``) to half of tol: the fast part from
+    TAIL_FAST_START, the slow part and the unsplit product from TAIL_SLOW_START.  The n-point values
+    are returned with the differences |I_n - I_(n-4)| as their error.
+    """
+    if form == 0 and u0 * x < X_ASYM:
+        return _adaptive_part(1.0 / (1.0 - x), x, u0, cc, form, 2, deriv, rx, rw, rn, TAIL_SLOW_START, tol)
+    rs = abs(1.0 - x)
+    ell_s = u0 if rs * u0 < 1.0 else 1.0 / rs
+    ell_f = 1.0 / (1.0 + x)
+    fv, fe = _adaptive_part(ell_f, x, u0, cc, form, 0, deriv, rx, rw, rn, TAIL_FAST_START, 0.5 * tol)
+    sv, se = _adaptive_part(ell_s, x, u0, cc, form, 1, deriv, rx, rw, rn, TAIL_SLOW_START, 0.5 * tol)
+    val = fv + sv
+    err = fe + se
+    if not deriv:
+        bl, be = beat_lead(rs, u0, cc, x)
+        val += bl
+        err += be
+    return val, err
