@@ -8,14 +8,18 @@ imported only then) is used, on the assumption that theta increases with gamma_s
 flattens the ridge, theta -> pi).
 
 Built-in models: ``"linear"``, ``"neumann"``, ``"approx"`` (softridge.nonlinear_approx; all three have
-closed-form inverses).  Other models join with :func:`register_angle_model`, e.g. issue 3/4::
+closed-form inverses) and ``"fem"`` (:func:`softridge.fem.opening_angle`, the full nonlinear FEM's tip
+angle; root find, one FEM solve per evaluation, not in the default listings).  Other models join with
+:func:`register_angle_model`, e.g. the FEM's own registration::
 
     register_angle_model("fem", "softridge.fem:opening_angle", uses_scene=True, default=False,
                          description="full nonlinear FEM, tip angle")
 
-A ``"module:function"`` string is imported on first use, so registering costs nothing at import time.
-Models whose angle depends on mu, H or rho (the FEM, the incremental profile) read them from the
-``scene`` argument of :func:`surface_energy_from_angle`; the closed forms ignore them.
+A ``"module:function"`` string is imported on first use, so registering costs nothing at import time
+(the FEM, scipy.sparse and Numba are imported only when the model is evaluated).  Models whose angle
+depends on mu, H or rho (the FEM, the incremental profile) read them from the ``scene`` argument of
+:func:`surface_energy_from_angle`; the closed forms ignore them.  Keyword ``options`` of the inversions are
+passed to the model function (``model(scene, **options)``, e.g. ``{"refinement": 1}`` for the FEM).
 
 Height inversion (:func:`surface_energy_from_height`) uses a second registry, :data:`HEIGHT_MODELS`, with
 the same machinery (height decreases with gamma_s); built in: ``"incremental"`` (eq. solution).
@@ -54,8 +58,8 @@ class AngleModel:
     ----------
     name : str
     function : callable or str
-        ``function(scene) -> value`` (SI), or a ``"module:attribute"`` path imported on first use.  May
-        raise ValueError where the model has no answer (e.g. Neumann with gamma_l > 2 gamma_s).
+        ``function(scene, **options) -> value`` (SI), or a ``"module:attribute"`` path imported on first use.
+        May raise ValueError where the model has no answer (e.g. Neumann with gamma_l > 2 gamma_s).
     inverse : callable or str or None
         Optional closed form ``inverse(value, template_scene) -> gamma_s`` (the template's gamma_s is a
         placeholder); must raise ValueError naming the attainable range when no gamma_s fits.
@@ -81,8 +85,9 @@ class AngleModel:
             target = getattr(importlib.import_module(module), name)
         return target
 
-    def __call__(self, scene: Scene) -> float:
-        return float(self._resolve("function")(scene))
+    def __call__(self, scene: Scene, **options) -> float:
+        """The model's value at ``scene``; keyword ``options`` go to the model function."""
+        return float(self._resolve("function")(scene, **options))
 
     def closed_inverse(self):
         """The closed-form inverse (callable) or None."""
@@ -184,23 +189,26 @@ register_angle_model("linear", na.linear_angle, inverse=_inverse_linear,
                      description="linear theory pi - gamma_l sin(alpha)/gamma_s")
 register_angle_model("neumann", na.neumann_angle, inverse=_inverse_neumann,
                      description="Neumann triangle pi - 2 arcsin(gamma_l/(2 gamma_s))")
+register_angle_model("fem", "softridge.fem:opening_angle", uses_scene=True, default=False,
+                     description="full nonlinear FEM, tip angle")
 
 
 # ---- generic inversion by bracketing ------------------------------------------------------------------
 def invert_monotone(model: AngleModel, target: float, template: Scene, *, increasing: bool, guess: float,
-                    quantity: str = "theta", fmt: Callable[[float], str] = _deg) -> float:
+                    quantity: str = "theta", fmt: Callable[[float], str] = _deg, options: dict | None = None) -> float:
     """gamma_s such that ``model(template.replace(gamma_s=gamma_s)) == target``, for a model monotone in gamma_s.
 
     Walks geometrically (factor 2) from ``guess`` towards the target until the sign of
     ``model - target`` changes, then calls ``scipy.optimize.brentq`` (xtol 1e-14 relative).  Where the model
     raises ValueError (outside its domain, e.g. Neumann below gamma_s = gamma_l/2), the edge of the domain is
     located by bisection and searched too.  Raises ValueError naming the model and the range of values it
-    attained when no gamma_s reproduces ``target``.
+    attained when no gamma_s reproduces ``target``.  ``options``: keyword arguments of every model call.
     """
     seen: list[tuple[float, float]] = []
+    options = dict(options or {})
 
     def value(gs):
-        v = model(template.replace(gamma_s=gs))
+        v = model(template.replace(gamma_s=gs), **options)
         if not math.isfinite(v):
             raise ValueError(f"model {model.name!r} returned {v!r} at gamma_s = {gs:g} N/m")
         seen.append((gs, v))
@@ -282,7 +290,8 @@ def _template(gamma_l, stretch, contact_angle, scene):
 
 
 def surface_energy_from_angle(theta: float, gamma_l: float, stretch: float = 1.0, contact_angle: float = math.pi / 2,
-                              model: str = "approx", scene: Scene | None = None, *, method: str = "auto") -> float:
+                              model: str = "approx", scene: Scene | None = None, *, method: str = "auto",
+                              options: dict | None = None) -> float:
     """The solid surface energy gamma_s (N/m) for which ``model`` predicts the opening angle ``theta``.
 
     Parameters
@@ -301,6 +310,9 @@ def surface_energy_from_angle(theta: float, gamma_l: float, stretch: float = 1.0
     method : {"auto", "closed", "root"}
         "auto": the closed-form inverse if the model has one, else the bracketed root find;
         "root": always the root find (used by the tests to check the closed forms).
+    options : dict, optional
+        Keyword arguments of every call of the model function (e.g. ``{"refinement": 1}`` for "fem").  A
+        closed-form inverse takes none: with options the root find is used.
 
     Raises
     ------
@@ -319,18 +331,19 @@ def surface_energy_from_angle(theta: float, gamma_l: float, stretch: float = 1.0
     inverse = m.closed_inverse()
     if method == "closed" and inverse is None:
         raise ValueError(f"model {model!r} has no closed-form inverse")
-    if inverse is not None and method != "root":
+    if inverse is not None and method != "root" and not options:
         return float(inverse(theta, template))
     guess = _inverse_linear(theta, template)
-    return invert_monotone(m, theta, template, increasing=True, guess=guess)
+    return invert_monotone(m, theta, template, increasing=True, guess=guess, options=options)
 
 
 def surface_energy_from_height(height: float, gamma_l: float, stretch: float = 1.0,
                                contact_angle: float = math.pi / 2, model: str = "incremental",
-                               scene: Scene | None = None) -> float:
+                               scene: Scene | None = None, *, options: dict | None = None) -> float:
     """The gamma_s (N/m) for which a height model (:data:`HEIGHT_MODELS`) predicts the ridge height ``height`` (m).
 
-    Same conventions as :func:`surface_energy_from_angle` (``scene`` supplies mu, H, rho); the height is
+    Same conventions as :func:`surface_energy_from_angle` (``scene`` supplies mu, H, rho; ``options`` go to
+    every call of the model function, a closed-form inverse is then bypassed); the height is
     assumed to decrease with gamma_s (surface tension flattens the ridge).  Built in: ``"incremental"``
     (:func:`incremental_height`).
     """
@@ -343,7 +356,7 @@ def surface_energy_from_height(height: float, gamma_l: float, stretch: float = 1
         raise ValueError(f"height must be finite and > 0 m, got {height!r}")
     template = _template(gamma_l, stretch, contact_angle, scene)
     inverse = m.closed_inverse()
-    if inverse is not None:
+    if inverse is not None and not options:
         return float(inverse(height, template))
     return invert_monotone(m, height, template, increasing=False, guess=template.gamma_l, quantity="height",
-                           fmt=lambda h: f"{h * 1e6:.6g} um")
+                           fmt=lambda h: f"{h * 1e6:.6g} um", options=options)

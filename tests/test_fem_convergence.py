@@ -42,10 +42,10 @@ def test_kink_force_reported_and_converged(levels):
 
 
 def test_default_smallest_element_holds_under_prestretch():
-    """The default smallest element 1e-4 l_s reaches the paper's full load at lam = 1.5 (before the tip tie
-    it stalled near gamma_l fraction 0.6 and fell back to 3e-4 l_s).  Reference for theta(1 um): the
-    refinement-3 FEM of benchmarks/fem_convergence.py (82.743 deg, 2026-12-15); refinement 1 must be within
-    0.1 deg of it, and the ring force must be balanced by the base (global vertical balance)."""
+    """The default smallest element 1e-4 l_s reaches the paper's full load at lam = 1.5 without falling back
+    to 3e-4 l_s (the untied tip stalls near gamma_l fraction 0.6, the tied one holds).  Reference for
+    theta(1 um): the refinement-3 FEM of benchmarks/fem_convergence.py (82.743 deg); refinement 1 must be
+    within 0.1 deg of it, and the ring force must be balanced by the base (global vertical balance)."""
     scene = PAPER_SCENE.replace(stretch=1.5)
     res = solve(scene, refinement=1)
     assert res.h_min <= 1e-4 * scene.elastocapillary_length * (1 + 1e-9)

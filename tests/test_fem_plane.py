@@ -1,4 +1,4 @@
-"""The plane-strain local model (softridge.fem.forms_plane, ``solve(..., geometry="plane")``)."""
+"""The plane-strain local model (softridge.fem.geometry.PLANE_STRAIN, ``solve(..., geometry="plane")``)."""
 
 from __future__ import annotations
 
@@ -11,21 +11,24 @@ from scipy.integrate import IntegrationWarning, quad
 
 from softridge.scene import PAPER_SCENE
 
-fem = pytest.importorskip("softridge.fem")
-from softridge.fem.forms_plane import PlaneAssembler, surface_energy_terms_plane  # noqa: E402
-from softridge.fem.mesh import build_mesh  # noqa: E402
-from softridge.kernels import g  # noqa: E402
+from softridge import fem
+from softridge.fem.assembly import Assembler
+from softridge.fem.geometry import PLANE_STRAIN
+from softridge.fem.mesh import build_mesh
+from softridge.kernels import g
+
+surface_energy_terms_plane = PLANE_STRAIN.surface_energy_terms
 
 
 def _scene(lam, ratio):
     return PAPER_SCENE.replace(stretch=lam, gamma_l=2 * ratio * PAPER_SCENE.gamma_s)
 
 
-def _plane_asm(s, tip="sliding", refinement=1):
+def _plane_asm(s, tip="sliding", refinement=1, backend="numba", tip_tie=False):
     h = s.prestretched_thickness
     m = build_mesh(8 * h, h, 16 * h, refinement=refinement, h_min=1e-3 * s.elastocapillary_length)
-    return PlaneAssembler(m, s.shear_modulus, s.stretch, s.gamma_s, s.contact_angle, drop_radius=s.drop_radius,
-                          tip=tip)
+    return Assembler(m, s.shear_modulus, s.stretch, s.gamma_s, s.contact_angle, geometry="plane",
+                     drop_radius=s.drop_radius, tip=tip, tip_tie=tip_tie, backend=backend)
 
 
 def test_surface_energy_plane_is_length_and_its_derivatives():
@@ -58,25 +61,50 @@ def test_plane_base_state_is_an_exact_equilibrium(lam):
     assert np.max(np.abs(R[asm.n_u:])) == 0.0
 
 
-@pytest.mark.parametrize("tip", ["sliding", "material"])
-def test_plane_tangent_matches_finite_differences(tip):
-    """Reference: central finite differences of the plane residual at a perturbed state."""
-    s = _scene(1.3, 0.3)
-    asm = _plane_asm(s, tip=tip)
-    rng = np.random.default_rng(0)
+def _perturbed_state(asm, s, rng):
     x = asm.base_state()
     x[asm.free[asm.free < asm.n_u]] += 1e-3 * s.prestretched_thickness * rng.standard_normal(
         np.count_nonzero(asm.free < asm.n_u))
+    x[asm.n_u:] *= 1 + 0.3 * rng.standard_normal(len(x) - asm.n_u)
+    return x
+
+
+@pytest.mark.parametrize("backend", ["numba", "numpy"])
+@pytest.mark.parametrize("tip, tie", [("sliding", False), ("sliding", True), ("material", False)])
+def test_plane_tangent_matches_finite_differences(tip, tie, backend):
+    """Reference: central finite differences of the plane residual at a perturbed state (displacements
+    and pressures); the error must fall like eps^2 (consistent tangent), both bulk backends, both tip
+    models and the tied sliding tip."""
+    s = _scene(1.3, 0.3)
+    asm = _plane_asm(s, tip=tip, tip_tie=tie, backend=backend)
+    rng = np.random.default_rng(0)
+    x = _perturbed_state(asm, s, rng)
     R, K, _ = asm.evaluate(x, s.gamma_l)
     v = np.zeros(asm.ndof)
     v[asm.free] = rng.standard_normal(asm.nfree)
     v[: asm.n_u] *= 1e-3 * s.prestretched_thickness
     v[asm.n_u:] *= 1e-3 * s.shear_modulus
-    eps = 1e-4
-    Rp, _, _ = asm.evaluate(x + eps * v, s.gamma_l, tangent=False)
-    Rm, _, _ = asm.evaluate(x - eps * v, s.gamma_l, tangent=False)
-    fd = (Rp - Rm)[asm.free] / (2 * eps)
-    assert np.linalg.norm(K @ v[asm.free] - fd) < 1e-6 * np.linalg.norm(fd)
+    Kv = K @ v[asm.free]
+    errs = []
+    for eps in (1e-4, 1e-5):
+        Rp, _, _ = asm.evaluate(x + eps * v, s.gamma_l, tangent=False)
+        Rm, _, _ = asm.evaluate(x - eps * v, s.gamma_l, tangent=False)
+        fd = (Rp - Rm)[asm.free] / (2 * eps)
+        errs.append(np.linalg.norm(Kv - fd) / np.linalg.norm(fd))
+    assert errs[1] < 2e-8  # measured 1.7e-9 .. 5.8e-9
+    assert errs[1] < 0.03 * errs[0]  # second order (measured ratio 0.01)
+
+
+@pytest.mark.parametrize("tip", ["sliding", "material"])
+def test_plane_numpy_and_numba_backends_agree(tip):
+    """The compiled plane bulk loop reproduces the vectorised numpy reference: residual and tangent to
+    1e-12 relative at a perturbed state (a hoop row left in either would differ by ~1e-3)."""
+    s = _scene(1.3, 0.3)
+    asm = {b: _plane_asm(s, tip=tip, backend=b) for b in ("numpy", "numba")}
+    x = _perturbed_state(asm["numpy"], s, np.random.default_rng(3))
+    (r1, k1, _), (r2, k2, _) = (asm[b].evaluate(x, s.gamma_l) for b in ("numpy", "numba"))
+    assert np.max(np.abs(r1 - r2)) <= 1e-12 * np.max(np.abs(r1))
+    assert abs(k1 - k2).max() <= 1e-12 * abs(k1).max()
 
 
 def _linear_plane_profile(s, x):

@@ -48,8 +48,8 @@ def test_round_trip_over_a_grid(model):
 
 def test_xu_unstretched():
     """Xu et al. 2017 (paper): theta = 91.2 deg, gamma_l = 41 mN/m, lam = 1.  Neumann:
-    gamma_s = 41/(2 sin(44.4 deg)) = 29.30 mN/m (the paper says 29, issue 2 says 29.3); linear:
-    41/(88.8 deg in rad) = 26.45 mN/m (issue 2: 26.5); approx = linear at lam = 1."""
+    gamma_s = 41/(2 sin(44.4 deg)) = 29.30 mN/m (the paper says 29); linear:
+    41/(88.8 deg in rad) = 26.45 mN/m; approx = linear at lam = 1."""
     theta = math.radians(91.2)
     neumann = inv.surface_energy_from_angle(theta, 41e-3, model="neumann")
     linear = inv.surface_energy_from_angle(theta, 41e-3, model="linear")
@@ -135,3 +135,44 @@ def test_height_inversion_registry(registry):
         s.drop_radius * (0.25 * 41e-3 / h - s.shear_modulus), rel=1e-10)
     with pytest.raises(ValueError, match="no gamma_s reproduces height"):  # above the gamma_s -> 0 limit
         inv.surface_energy_from_height(2 * 0.25 * 41e-3 / s.shear_modulus, 41e-3, model="toy")
+
+
+def test_options_are_forwarded_to_the_model(registry):
+    """Keyword ``options`` reach the model function in both inversions and in AngleModel.__call__.  Toy angle
+    theta = pi - gamma_l/(gamma_s + k) => gamma_s = gamma_l/(pi - theta) - k; toy height
+    a gamma_l/(mu + gamma_s/rho) with a = ``scale`` => gamma_s = rho (a gamma_l/h - mu)."""
+
+    def toy_angle(scene, *, k=0.0):
+        return math.pi - scene.gamma_l / (scene.gamma_s + k)
+
+    def toy_height(scene, *, scale=0.25):
+        return scale * scene.gamma_l / (scene.shear_modulus + scene.gamma_s / scene.drop_radius)
+
+    m = inv.register_angle_model("toy_k", toy_angle, uses_scene=True)
+    s = PAPER_SCENE.replace(gamma_l=41e-3, gamma_s=30e-3)
+    assert m(s, k=5e-3) == pytest.approx(math.pi - 41e-3 / 35e-3, rel=1e-15)
+    assert m(s) == pytest.approx(math.pi - 41e-3 / 30e-3, rel=1e-15)
+    got = inv.surface_energy_from_angle(1.7, 41e-3, model="toy_k", options={"k": 5e-3})
+    assert got == pytest.approx(41e-3 / (math.pi - 1.7) - 5e-3, rel=1e-12)
+    assert inv.surface_energy_from_angle(1.7, 41e-3, model="toy_k") == pytest.approx(41e-3 / (math.pi - 1.7),
+                                                                                     rel=1e-12)
+    with pytest.raises(TypeError):
+        inv.surface_energy_from_angle(1.7, 41e-3, model="toy_k", options={"refinement": 1})
+    inv.register_height_model("toy_scale", toy_height)
+    h = 2e-6
+    got = inv.surface_energy_from_height(h, 41e-3, model="toy_scale", options={"scale": 0.5})
+    assert got == pytest.approx(PAPER_SCENE.drop_radius * (0.5 * 41e-3 / h - PAPER_SCENE.shear_modulus), rel=1e-10)
+
+
+def test_fem_model_is_registered_lazily():
+    """"fem" is registered by softridge.inverse itself as a lazy "module:function" string (opt-in, uses the
+    scene); importing softridge.inverse imports neither the FEM nor scipy.sparse nor Numba.  Checked in a
+    fresh process, where no other module can have re-registered the name."""
+    import subprocess
+    import sys
+
+    code = ("import sys, softridge.inverse as inv; m = inv.get_angle_model('fem'); "
+            "print(m.function, m.uses_scene, m.default, m.inverse, "
+            "sorted(k for k in ('softridge.fem', 'scipy.sparse', 'numba') if k in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.split() == ["softridge.fem:opening_angle", "True", "False", "None", "[]"]

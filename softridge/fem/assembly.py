@@ -1,4 +1,9 @@
-"""Vectorised assembly of the axisymmetric u-P system into scipy.sparse (numpy einsum over all elements).
+"""Assembly of the u-P system into scipy.sparse, for either kinematics (``softridge.fem.geometry``).
+
+One assembler for both geometries: the kinematics supplies the measure, the hoop strain, the surface
+energy form and the dead loads; the element (``softridge.fem.element``) and the bulk density
+(``softridge.fem.forms``) are shared.  The bulk element loop runs in a compiled kernel
+(``softridge.fem._numba_bulk``) or, as the reference, vectorised in numpy.
 
 Unknown vector ``x`` (length ``ndof``): displacement dofs first, node-major (``2*node`` = u_r,
 ``2*node + 1`` = u_z, m), then one pressure dof per vertex (``2*n_nodes + vertex``, Pa).
@@ -34,14 +39,14 @@ a scatter map computed once.
 
 from __future__ import annotations
 
-import math
 import time
 
 import numpy as np
 import scipy.sparse as sp
 
-from .forms_axi import TRI_QUAD, bulk_density, p1_shape, p2_shape, ring_and_laplace_loads, \
-    surface_energy_terms
+from .element import TRI_QUAD, affine_map, p1_shape, p2_shape
+from .forms import bulk_density
+from .geometry import kinematics
 from .mesh import AXIS, BASE, FAR, Mesh
 
 __all__ = ["Assembler", "TIP_MODELS"]
@@ -51,13 +56,19 @@ TIE_STIFFNESS = 10.0  # tip-tie penalty, in units of gamma_s * (contact-line len
 
 
 class Assembler:
-    """Residual and consistent tangent of the discrete axisymmetric problem.
+    """Residual and consistent tangent of the discrete problem.
 
     Parameters
     ----------
     mesh : Mesh
     mu, lam, gamma_s, contact_angle : float
         Shear modulus (Pa), prestretch, solid surface energy (N/m), drop contact angle (rad).
+    geometry : {"axi", "plane"} or Kinematics
+        The kinematics (``softridge.fem.geometry``).  Plane strain: every force is per unit length of
+        contact line and the mesh's tip sits at x' = 0.
+    drop_radius : float, optional
+        rho (m), which sets the Laplace pressure 2 gamma_l sin(alpha) / rho; default the mesh's tip radius
+        (axisymmetric), required in plane strain (the scene's rho).
     tip : {"sliding", "material"}
         Tip model, see the module docstring.
     tip_tie : bool
@@ -65,15 +76,21 @@ class Assembler:
     laplace_pressure : bool
         Apply the Laplace pressure under the drop (True for the physical problem).
     backend : {"numba", "numpy"}
-        Bulk element loop: compiled kernel (``_numba_axi``) or the vectorised numpy reference.
+        Bulk element loop: compiled kernel (``_numba_bulk``) or the vectorised numpy reference.
     """
 
-    def __init__(self, mesh: Mesh, mu, lam, gamma_s, contact_angle, *, tip="sliding", tip_tie=False,
-                 laplace_pressure=True, backend="numba"):
+    def __init__(self, mesh: Mesh, mu, lam, gamma_s, contact_angle, *, geometry="axi", drop_radius=None,
+                 tip="sliding", tip_tie=False, laplace_pressure=True, backend="numba"):
         if tip not in TIP_MODELS:
             raise ValueError(f"tip must be one of {TIP_MODELS}, got {tip!r}")
         if tip_tie and tip != "sliding":
             raise ValueError("tip_tie applies to the sliding tip only")
+        self.kinematics = kin = kinematics(geometry)
+        self.geometry = kin.name
+        if drop_radius is None:
+            if not kin.axisymmetric:
+                raise ValueError("drop_radius is required in plane strain (it sets the Laplace pressure)")
+            drop_radius = mesh.drop_radius
         self.mesh, self.mu, self.lam, self.gamma_s = mesh, float(mu), float(lam), float(gamma_s)
         self.tip_model = tip
         if backend not in ("numba", "numpy"):
@@ -91,23 +108,16 @@ class Assembler:
         xi, wq = TRI_QUAD
         N, dNr = p2_shape(xi)
         self.N, self.Np = N, p1_shape(xi)
-        X = mesh.nodes[tri]  # (ne, 6, 2)
-        Jm = np.stack([X[:, 1] - X[:, 0], X[:, 2] - X[:, 0]], axis=2)  # columns d x / d xi_k
-        det = Jm[:, 0, 0] * Jm[:, 1, 1] - Jm[:, 0, 1] * Jm[:, 1, 0]
-        if np.any(det <= 0):
-            raise RuntimeError("mesh triangles must be counter-clockwise and non-degenerate")
-        inv = np.empty_like(Jm)
-        inv[:, 0, 0], inv[:, 1, 1] = Jm[:, 1, 1] / det, Jm[:, 0, 0] / det
-        inv[:, 0, 1], inv[:, 1, 0] = -Jm[:, 0, 1] / det, -Jm[:, 1, 0] / det
-        self.dNdx = np.einsum("qak,ekj->eqaj", dNr, inv)  # (ne, nq, 6, 2)
-        self.rq = np.einsum("qa,ea->eq", N, X[..., 0])  # r' at quadrature points (> 0)
-        self.wt = wq[None, :] * det[:, None] * 2.0 * math.pi * self.rq
+        emap = affine_map(mesh.nodes[tri])
+        self.dNdx = emap.gradients(dNr)  # (ne, nq, 6, 2)
+        self.rq = emap.points(N)[..., 0]  # r' at quadrature points (> 0)
+        self.wt = wq[None, :] * emap.det[:, None] * kin.measure(self.rq)
         nq = len(wq)
         B = np.zeros((ne, nq, 5, 12))
         for i in range(2):
             for j in range(2):
                 B[:, :, 2 * i + j, i::2] = self.dNdx[:, :, :, j]
-        B[:, :, 4, 0::2] = N[None, :, :] / self.rq[:, :, None]
+        B[:, :, 4, 0::2] = kin.hoop_row(N[None, :, :], self.rq[:, :, None])
         self.B = B
         self._Bt = np.ascontiguousarray(B.transpose(0, 1, 3, 2))
         # lumped volume of each pressure node (to normalise the constraint residual)
@@ -134,7 +144,7 @@ class Assembler:
         self.nfree = len(self.free)
         self.tip_rdof = 2 * mesh.tip
         self.tip_tie = bool(tip_tie)
-        self._tie_dofs, self._tie_c, self._tie_k = self._tip_tie_terms(mesh, gamma_s) if tip_tie else \
+        self._tie_dofs, self._tie_c, self._tie_k = self._tip_tie_terms(mesh, gamma_s, kin) if tip_tie else \
             (np.zeros(0, dtype=np.int64), np.zeros(0), 0.0)
 
         # ---- sparsity and scatter map -------------------------------------------------------------
@@ -162,22 +172,23 @@ class Assembler:
         self._nnz = len(ukeys)
 
         self.f_unit = np.zeros(self.ndof)
-        self.f_unit[: self.n_u] = ring_and_laplace_loads(mesh, contact_angle, laplace_pressure=laplace_pressure)
+        self.f_unit[: self.n_u] = kin.dead_loads(mesh, contact_angle, drop_radius, laplace_pressure=laplace_pressure)
         # horizontal ring force per unit gamma_l (N per N/m); withheld from the material for the sliding tip
         self.ring_r_unit = float(self.f_unit[self.tip_rdof])
         if tip == "sliding":
             self.f_unit[self.tip_rdof] = 0.0
         self.timings = {"assembly": 0.0, "n_assembly": 0}
-        self.surface_terms = surface_energy_terms  # (Xe, Ue, gamma_s, hessian) -> E, g, K; plane: forms_plane
+        self.surface_terms = kin.surface_energy_terms  # (Xe, Ue, gamma_s, hessian) -> E, g, K
 
     @staticmethod
-    def _tip_tie_terms(mesh, gamma_s):
-        """Dofs (tip, left, right u_r), weights c (c . u = tie violation) and penalty stiffness (N/m)."""
+    def _tip_tie_terms(mesh, gamma_s, kin):
+        """Dofs (tip, left, right u_r), weights c (c . u = tie violation) and penalty stiffness (N/m; plane:
+        per unit length)."""
         te = mesh.top_edges
         t, a, b = mesh.tip, te[mesh.tip_edge - 1, 0], te[mesh.tip_edge, 1]
         da, db = (abs(mesh.nodes[n, 0] - mesh.nodes[t, 0]) for n in (a, b))
         c = np.array([1.0, -db / (da + db), -da / (da + db)])
-        m_tip = 2.0 * math.pi * mesh.nodes[t, 0]
+        m_tip = kin.contact_line_length(mesh)
         return 2 * np.array([t, a, b]), c, TIE_STIFFNESS * gamma_s * m_tip / min(da, db)
 
     # ---------------------------------------------------------------------------------------------
@@ -193,7 +204,7 @@ class Assembler:
         Pe = x[self.n_u:][self.mesh.triangles[:, :3]]
         G = np.einsum("eai,eqaj->eqij", Ue, self.dNdx)
         A = G + np.eye(2)
-        w = np.einsum("qa,ea->eq", self.N, Ue[..., 0]) / self.rq
+        w = self.kinematics.hoop_strain(np.einsum("qa,ea->eq", self.N, Ue[..., 0]), self.rq)
         P = Pe @ self.Np.T
         return u, A, w, P
 
@@ -202,11 +213,6 @@ class Assembler:
         _, A, w, _ = self._fields(x)
         detA = A[..., 0, 0] * A[..., 1, 1] - A[..., 0, 1] * A[..., 1, 0]
         return bool(np.all(detA > 0) and np.all(1.0 + w > 0))
-
-    def min_detF(self, x) -> float:
-        _, A, w, _ = self._fields(x)
-        detA = A[..., 0, 0] * A[..., 1, 1] - A[..., 0, 1] * A[..., 1, 0]
-        return float(np.min(detA * (1 + w)))
 
     def energy(self, x, load) -> float:
         """Value of the functional of eq. (1) at x, with the drop loads scaled by ``load`` = gamma_l."""
@@ -270,7 +276,7 @@ class Assembler:
         return R, K, {"f_int": f_int, "f_surf_tip": f_surf_tip}
 
     def _bulk_numba(self, x, tangent):
-        from ._numba_axi import bulk_element_loop
+        from ._numba_bulk import bulk_element_loop
 
         tri = self.mesh.triangles
         Ue = np.ascontiguousarray(x[: self.n_u].reshape(-1, 2)[tri])
@@ -279,6 +285,6 @@ class Assembler:
         if self._Re is None:
             self._Re = np.empty((ne, 15))
             self._Ke = np.empty((ne, 15, 15))
-        bulk_element_loop(Ue, Pe, self.dNdx, self.N, self.Np, self.rq, self.wt, self.mu, self.lam, tangent,
-                          self._Re, self._Ke)
+        bulk_element_loop(Ue, Pe, self.dNdx, self.N, self.Np, self.rq, self.wt, self.mu, self.lam,
+                          self.kinematics.axisymmetric, tangent, self._Re, self._Ke)
         return self._Re, self._Ke

@@ -30,7 +30,8 @@ import math
 import numpy as np
 
 from .eshelby import EshelbyForce, element_fields, result_eshelby_force
-from .forms_axi import TRI_QUAD
+from .geometry import kinematics
+from .element import TRI_QUAD
 
 __all__ = ["tip_bulk_force", "tip_balances"]
 
@@ -48,7 +49,7 @@ def tip_bulk_force(mesh, u, p, mu, lam, *, plane=False) -> np.ndarray:
     ar = np.arange(len(elems))
     Na = f["N"][:, a].T  # (ne, nq)
     dNa = f["dNdx"][ar, :, a, :]  # (ne, nq, 2)
-    meas = wq[None, :] * f["det"][:, None] * (1.0 if plane else 2.0 * math.pi * f["X"][..., 0])
+    meas = wq[None, :] * f["det"][:, None] * kinematics("plane" if plane else "axi").measure(f["X"][..., 0])
     Pp = f["d"]["dW"][..., :4].reshape(f["A"].shape)
     force = np.einsum("eq,eqij,eqj->i", meas, Pp, dNa)
     if not plane:
@@ -73,7 +74,7 @@ def tip_balances(result, eshelby: EshelbyForce | None = None) -> dict:
     fr, fz = (float(v) for v in eshelby.mean)
     gl, gs, al = s.gamma_l, s.gamma_s, s.contact_angle
     tm, tp = result.theta_minus, result.theta_plus
-    m_tip = 1.0 if plane else 2.0 * math.pi * result.mesh.drop_radius
+    m_tip = kinematics("plane" if plane else "axi").contact_line_length(result.mesh)
     fb = tip_bulk_force(result.mesh, result.u, result.p, s.shear_modulus, s.stretch, plane=plane) / m_tip
     ring_r, surf_r = -gl * math.cos(al), gs * (math.cos(tm) - math.cos(tp))
     r2 = ring_r - surf_r - fr

@@ -9,7 +9,7 @@ isochoric, dV0 = dV'), the energy density per prestretched volume is the Lagrang
 
     L(A, w, P) = mu/2 (tr F^T F - 3) - P (det F - 1),   w = u_r / r' (hoop: F_tt = lam (1 + w)),
 
-(``forms_axi.bulk_density``; ``-P(J - 1)`` vanishes at convergence but is kept), its first Piola stress
+(``forms.bulk_density``; ``-P(J - 1)`` vanishes at convergence but is kept), its first Piola stress
 with respect to X' is P' = dL/dA (= P F'^T of the paper's notation, the stress whose divergence vanishes,
 div'(P F') = 0), and the Eshelby tensor and its hoop component are
 
@@ -63,7 +63,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .forms_axi import LINE_QUAD, TRI_QUAD, bulk_density, line_p2_shape, p1_shape, p2_shape
+from .element import LINE_QUAD, TRI_QUAD, affine_map, line_p2_shape, p1_shape, p2_shape
+from .forms import bulk_density
+from .geometry import kinematics
 
 __all__ = ["EshelbyForce", "eshelby_force", "result_eshelby_force", "default_radii", "element_fields", "weight"]
 
@@ -133,29 +135,29 @@ def weight(mesh, radius, inner_fraction=0.5) -> np.ndarray:
     return q
 
 
+def _kin(plane):
+    return kinematics("plane" if plane else "axi")
+
+
 def element_fields(mesh, u, p, elems, xi, mu, lam, *, plane=False, hessian=False):
     """Fields at reference points ``xi`` (nq, 2) of the triangles ``elems``.
 
     Returns a dict with ``N`` (nq, 6), ``dNdx`` (ne, nq, 6, 2), ``X`` (ne, nq, 2) prestretched points,
     ``A`` (ne, nq, 2, 2), ``w``, ``P``, ``det`` (ne,) twice the triangle area, and the density dict ``d``
-    of :func:`forms_axi.bulk_density` (``W``, ``dW``...).  ``plane``: w = 0 (F_33 = lam).
+    of :func:`forms.bulk_density` (``W``, ``dW``...).  ``plane``: w = 0 (F_33 = lam).
     """
+    kin = _kin(plane)
     tri = mesh.triangles[elems]
     N, dN = p2_shape(xi)
-    Xn = mesh.nodes[tri]
-    Jm = np.stack([Xn[:, 1] - Xn[:, 0], Xn[:, 2] - Xn[:, 0]], axis=2)
-    det = Jm[:, 0, 0] * Jm[:, 1, 1] - Jm[:, 0, 1] * Jm[:, 1, 0]
-    inv = np.empty_like(Jm)
-    inv[:, 0, 0], inv[:, 1, 1] = Jm[:, 1, 1] / det, Jm[:, 0, 0] / det
-    inv[:, 0, 1], inv[:, 1, 0] = -Jm[:, 0, 1] / det, -Jm[:, 1, 0] / det
-    dNdx = np.einsum("qak,ekj->eqaj", dN, inv)
+    emap = affine_map(mesh.nodes[tri])
+    dNdx = emap.gradients(dN)
     Ue = u[tri]
     A = np.einsum("eai,eqaj->eqij", Ue, dNdx) + np.eye(2)
-    X = np.einsum("qa,eai->eqi", N, Xn)
-    w = np.zeros(X.shape[:2]) if plane else np.einsum("qa,ea->eq", N, Ue[..., 0]) / X[..., 0]
+    X = emap.points(N)
+    w = kin.hoop_strain(np.einsum("qa,ea->eq", N, Ue[..., 0]), X[..., 0])
     P = p[tri[:, :3]] @ p1_shape(xi).T
     d = bulk_density(A, w, P, mu, lam, hessian=hessian)
-    return {"N": N, "dNdx": dNdx, "X": X, "A": A, "w": w, "P": P, "det": det, "d": d, "tri": tri}
+    return {"N": N, "dNdx": dNdx, "X": X, "A": A, "w": w, "P": P, "det": emap.det, "d": d, "tri": tri}
 
 
 def _eshelby_tensor(f):
@@ -224,8 +226,7 @@ def eshelby_force(mesh, u, p, mu, lam, radii, *, plane=False, inner_fraction=0.5
         raise ValueError(f"radii must be in (0, {lim:.3g}] m, got {radii.tolist()!r}")
     if not 0.0 <= inner_fraction < 1.0:
         raise ValueError(f"inner_fraction must be in [0, 1), got {inner_fraction!r}")
-    rho = mesh.drop_radius
-    m_tip = 1.0 if plane else 2.0 * math.pi * rho
+    m_tip = _kin(plane).contact_line_length(mesh)
     xi, wq = TRI_QUAD
     tg, wg = LINE_QUAD
     t01, w01 = 0.5 * (tg + 1.0), 0.5 * wg
@@ -238,7 +239,7 @@ def eshelby_force(mesh, u, p, mu, lam, radii, *, plane=False, inner_fraction=0.5
         Qe = qn[f["tri"]]
         qv = Qe @ f["N"].T
         dq = np.einsum("ea,eqaj->eqj", Qe, f["dNdx"])
-        meas = wq[None, :] * f["det"][:, None] * (1.0 if plane else 2.0 * math.pi * f["X"][..., 0])
+        meas = wq[None, :] * f["det"][:, None] * _kin(plane).measure(f["X"][..., 0])
         bulk = -np.einsum("eq,eqkj,eqj->k", meas, S, dq)
         hoop = np.zeros(2)
         if not plane:
@@ -259,7 +260,7 @@ def eshelby_force(mesh, u, p, mu, lam, radii, *, plane=False, inner_fraction=0.5
             X0 = mesh.nodes[te[edges[sel], 0]]
             X1 = mesh.nodes[te[edges[sel], 1]]
             length = np.linalg.norm(X1 - X0, axis=1)
-            ms = w01[None, :] * length[:, None] * (1.0 if plane else 2.0 * math.pi * fe["X"][..., 0])
+            ms = w01[None, :] * length[:, None] * _kin(plane).measure(fe["X"][..., 0])
             face[1] += np.sum(ms * Sf[..., 1, 1] * qf)
         if laplace_pressure:
             wet = edges[edges < mesh.tip_edge]
@@ -271,7 +272,7 @@ def eshelby_force(mesh, u, p, mu, lam, radii, *, plane=False, inner_fraction=0.5
                 duz = (uz @ dNl.T) / jac
                 qw = qn[te[wet]] @ Nl.T
                 rr = Xw @ Nl.T
-                ms = wg[None, :] * jac * (1.0 if plane else 2.0 * math.pi * rr)
+                ms = wg[None, :] * jac * _kin(plane).measure(rr)
                 face[0] += laplace_pressure * np.sum(ms * duz * qw)
         rows["bulk"].append(bulk / m_tip)
         rows["hoop"].append(hoop / m_tip)

@@ -1,4 +1,4 @@
-"""Post-processing of an axisymmetric FEM state: the free surface, angles at the tip, height, forces.
+"""Post-processing of a FEM state: the free surface, angles at the tip, height, forces.
 
 All functions take the mesh and the nodal displacement array ``u`` (n_nodes, 2) (prestretched
 coordinates, m) and work on the P2 interpolant of the deformed free surface.
@@ -11,7 +11,7 @@ import math
 import numpy as np
 from scipy.optimize import brentq
 
-from .forms_axi import line_p2_shape
+from .element import TRI_QUAD, affine_map, line_p2_shape, p1_shape, p2_shape
 from .mesh import BASE, Mesh
 
 __all__ = ["surface", "tip_face_angles", "angle_at", "height", "kink_force", "vertical_force_balance",
@@ -139,18 +139,13 @@ def quadrature_fields(mesh: Mesh, u, p, mu, lam):
         ``We`` (ne, nq): mu/2 (tr F^T F - 3), J/m^3;
         ``J`` (ne, nq): det F.
     """
-    from .forms_axi import TRI_QUAD, p1_shape, p2_shape
-
     xi, wq = TRI_QUAD
     N, dNr = p2_shape(xi)
     Np = p1_shape(xi)
     tri = mesh.triangles
-    X = mesh.nodes[tri]
-    Jm = np.stack([X[:, 1] - X[:, 0], X[:, 2] - X[:, 0]], axis=2)
-    det = Jm[:, 0, 0] * Jm[:, 1, 1] - Jm[:, 0, 1] * Jm[:, 1, 0]
-    inv = np.linalg.inv(Jm)
-    dNdx = np.einsum("qak,ekj->eqaj", dNr, inv)
-    x = np.einsum("qa,eai->eqi", N, X)
+    emap = affine_map(mesh.nodes[tri])
+    dNdx = emap.gradients(dNr)
+    x = emap.points(N)
     Ue = np.asarray(u)[tri]
     G = np.einsum("eai,eqaj->eqij", Ue, dNdx)
     ur = np.einsum("qa,ea->eq", N, Ue[..., 0])
@@ -165,5 +160,5 @@ def quadrature_fields(mesh: Mesh, u, p, mu, lam):
     Jd = np.linalg.det(F)
     cauchy = np.einsum("eqij,eqkj->eqik", PK1, F) / Jd[..., None, None]
     We = 0.5 * mu * ((F**2).sum(axis=(-1, -2)) - 3.0)
-    dV = wq[None, :] * det[:, None] * 2.0 * math.pi * x[..., 0]
+    dV = wq[None, :] * emap.det[:, None] * 2.0 * math.pi * x[..., 0]
     return {"x": x, "dV": dV, "F": F, "P": P, "PK1": PK1, "cauchy": cauchy, "We": We, "J": Jd}

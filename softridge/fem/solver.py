@@ -48,7 +48,6 @@ class _Stats:
     factor_count: int = 0
     history: list = field(default_factory=list)
     last_solve: object = None
-    notes: list = field(default_factory=list)
     last_scaling: object = None
 
 

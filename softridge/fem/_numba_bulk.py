@@ -1,5 +1,5 @@
-"""Numba kernel for the axisymmetric bulk element loop (same maths as ``forms_axi.bulk_density`` +
-the B-matrix products in ``assembly``; the numpy path stays as the reference, see tests/test_fem_core.py).
+"""Numba kernel of the bulk element loop, both kinematics (same maths as ``forms.bulk_density`` and the
+B-matrix products of the numpy path in ``assembly``, which is the reference it is tested against).
 
 Imported lazily by ``softridge.fem.assembly`` (Numba is never imported by light commands).
 """
@@ -11,8 +11,11 @@ from numba import njit
 
 
 @njit(cache=True)
-def bulk_element_loop(Ue, Pe, dNdx, N, Np, rq, wt, mu, lam, tangent, Re, Ke):
+def bulk_element_loop(Ue, Pe, dNdx, N, Np, rq, wt, mu, lam, axi, tangent, Re, Ke):
     """Element residuals Re (ne, 15) and tangents Ke (ne, 15, 15) (dofs: 6 nodes x (r, z), then 3 P).
+
+    ``wt`` are the quadrature weights with the measure included; ``axi``: hoop strain w = u_r / r' (r' =
+    ``rq``), else w = 0 (plane strain).
 
     Returns the minimum of det F over all quadrature points.
     """
@@ -56,8 +59,9 @@ def bulk_element_loop(Ue, Pe, dNdx, N, Np, rq, wt, mu, lam, tangent, Re, Ke):
                 B[1, 2 * a] = d1
                 B[2, 2 * a + 1] = d0
                 B[3, 2 * a + 1] = d1
-                B[4, 2 * a] = N[q, a] / rq[e, q]
-            w = ur / rq[e, q]
+                if axi:
+                    B[4, 2 * a] = N[q, a] / rq[e, q]
+            w = ur / rq[e, q] if axi else 0.0
             P = 0.0
             for a in range(3):
                 P += Np[q, a] * Pe[e, a]

@@ -1,0 +1,336 @@
+""":func:`solve`: one FEM solution of the full nonlinear problem, its options and its result.
+
+Axisymmetric, in the prestretched coordinates (r', z') in [0, L] x [0, h] (PHYSICS.md, "The full
+nonlinear problem"): stationary points of eq. (1) with Taylor-Hood P2/P1 triangles, the solid surface
+energy gamma_s per current area on the whole free surface, the ring force and the Laplace pressure
+2 gamma_l sin(alpha)/rho as dead loads, base bonded, u_r = 0 on the axis and at r' = L; or the
+plane-strain local model of the contact line (``softridge.fem.geometry``).
+
+The tip (contact line).  Default ``tip="sliding"``: the net horizontal surface-tension force on the tip
+node (the kink force, the gamma_s terms of eq. BCTL2) is NOT applied to the material; the contact line is
+free to slide horizontally over the material, so its horizontal balance BCTL2 is configurational and the
+kink force is reported (``kink_force``), not applied as a point load on one material point (which is
+log-divergent in the continuum).  ``tip="material"`` keeps the plain energy minimisation (the kink force
+acts on the tip node); see ``benchmarks/fem_convergence.py`` (tip study) for what it does under refinement.
+The ring's horizontal component -gamma_l cos(alpha) is withheld too (it is part of BCTL2).  Vertically both
+models are the same: the ring force on the tip node balances the surface tensions.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .assembly import TIP_MODELS, Assembler
+from .geometry import KINEMATICS
+from .mesh import Mesh, build_mesh
+from .post import angle_at as _angle_at
+from .post import height as _height
+from .post import kink_force as _kink_force
+from .post import surface as _surface
+from .post import tip_face_angles, vertical_force_balance
+from .solver import FemConvergenceError, NewtonOptions, continuation
+
+__all__ = ["solve", "FemResult", "FemOptions", "DEFAULT_REFINEMENT"]
+
+DEFAULT_REFINEMENT = 2
+_H_MIN_FALLBACK = (1e-4, 3e-4, 1e-3)  # default smallest edges tried, in units of l_s = gamma_s / (2 mu)
+
+
+@dataclass(frozen=True)
+class FemOptions:
+    """Discretisation and solver options of :func:`solve` (all optional keyword arguments of it).
+
+    Attributes
+    ----------
+    refinement : int
+        Mesh level >= 1: n = 4 * 2**refinement divisions per half-ring around the tip, ring ratio
+        ~ 1 + 4/n, n/4 rows over the thickness far from the tip.
+    h_min : float or None
+        Smallest edge (m).  Default (None): 1e-4 * gamma_s / (2 mu); should every tip variant stall there
+        (see ``tip_tie``), the solve is repeated with 3e-4 and then 1e-3 gamma_s / (2 mu) and the result
+        says so in ``notes`` (theta seen at >= 10 nm and the height do not depend on h_min, see
+        benchmarks/fem_convergence.py).
+    tip_tie : bool or None
+        Sliding tip only: tie the tip node's horizontal displacement to its two surface neighbours
+        (``softridge.fem.assembly``).  Default (None): solve untied and, if the continuation stalls, again
+        tied at the same h_min (recorded in ``notes`` and ``FemResult.tip_tie``).  With prestretch the
+        untied tip region can shear sideways on nm elements (measured at lam = 1.5, h_min = 1e-4 l_s: a
+        stall near gamma_l/2gamma_s = 0.6); the tied solve converges there.  Where both converge (lam = 1.5,
+        gamma_l/2gamma_s = 0.3, tests/test_fem_core.py) they differ by < 1e-6 deg in every angle and 1.4e-8
+        in the height.  Neither converges at h_min = 3e-5 l_s on the paper's scene.
+    far_gap : float or None
+        L - rho (m); default 40 h (h the prestretched thickness).
+    tip : {"sliding", "material"}
+        Tip model (module docstring).
+    geometry : {"axi", "plane"}
+        "plane": the plane-strain local model of ``softridge.fem.geometry`` (straight contact line,
+        x' in [-far_gap, far_gap], results per unit length of contact line).
+    rtol : float
+        Newton tolerance on the normalised residuals (solver module docstring).
+    laplace_pressure : bool
+        Apply the Laplace pressure (True: the physical drop).
+    initial_step, min_step, max_step : float
+        Continuation steps in the load fraction gamma_l / gamma_l(scene).
+    max_iter : int
+        Newton iterations per load step.
+    """
+
+    refinement: int = DEFAULT_REFINEMENT
+    h_min: float | None = None
+    far_gap: float | None = None
+    tip: str = "sliding"
+    tip_tie: bool | None = None
+    geometry: str = "axi"
+    rtol: float = 1e-9
+    laplace_pressure: bool = True
+    initial_step: float = 0.125
+    min_step: float = 1e-4
+    max_step: float = 0.5
+    max_iter: int = 25
+
+
+@dataclass(eq=False)
+class FemResult:
+    """A converged FEM solution.
+
+    Attributes
+    ----------
+    scene : Scene
+    options : FemOptions
+    mesh : Mesh
+        The P2 mesh (prestretched coordinates; see ``softridge.fem.mesh.Mesh``).
+    u : ndarray (n_nodes, 2)
+        Displacement from the prestretched state at every P2 node, (u_r, u_z), m.
+    p : ndarray (n_vertices,)
+        Pressure P (Lagrange multiplier of det F = 1) at the vertices, Pa (P1).
+    r, zeta : ndarray
+        Free-surface nodes (vertices and mid nodes), prestretched r' (m) sorted, and u_z (m).  The tip is at
+        r' = rho in both geometries (plane: r' = rho + x', x' the distance from the contact line).
+    r_current, z_current : ndarray
+        Their current positions (m), in the same frame (``mesh.nodes`` of the plane model are not shifted).
+    theta, theta_minus, theta_plus : float
+        Opening angle at the tip pi - theta_minus - theta_plus and the two face angles from the horizontal
+        (rad), from the P2 tangents at the tip (scale: the smallest element, ``h_min``).
+    height : float
+        zeta(tip) - zeta(L), m.
+    kink_force : float
+        gamma_s (cos theta+ - cos theta-), N/m (per unit length of contact line, +e_r).
+    kink_force_total : float
+        2 pi r_tip kink_force, N.
+    tip_surface_force : ndarray (2,)
+        Discrete surface-energy gradient at the tip node (r, z), N (the surface tensions pull the tip with
+        minus this).
+    tip_force_withheld : float
+        Horizontal force (N, +e_r) the sliding tip does not apply to the material: the surface tensions'
+        pull on the tip node plus the ring's 2 pi rho (-gamma_l cos alpha); 0 for ``tip="material"``.
+        Its continuum counterpart is 2 pi rho (kink_force - gamma_l cos alpha).
+    force_balance : dict
+        ``reaction_z`` (base on the layer, N), ``applied_z`` (drop loads, N), ``residual_z`` =
+        reaction + applied, ``scale`` = 2 pi rho gamma_l sin(alpha).
+    min_angle_deg, h_min : float
+        Mesh quality: smallest triangle angle (deg), smallest edge (m).
+    tip_tie : bool
+        Whether the sliding tip's horizontal displacement was tied to its neighbours (FemOptions.tip_tie).
+    ndofs : int
+        Total number of unknowns (2 per P2 node + 1 per vertex), before Dirichlet conditions.
+    newton_history : list of list of float
+        Per converged continuation step, the normalised residual after each Newton iteration.
+    steps : list of dict
+        Per converged step: ``load_fraction``, ``iterations``, ``residuals``.
+    attempts : list of dict
+        Every Newton attempt including failed (cut) steps, with its ``reason``.
+    notes : list of str
+        Events worth knowing (e.g. the default h_min fallback, see FemOptions.h_min).
+    timings : dict
+        Seconds: ``mesh``, ``setup``, ``assembly``, ``solve`` (factorisation + triangular solves), ``total``;
+        and counts ``n_assembly``, ``n_factor``.
+    """
+
+    scene: object
+    options: FemOptions
+    mesh: Mesh
+    u: np.ndarray
+    p: np.ndarray
+    r: np.ndarray
+    zeta: np.ndarray
+    r_current: np.ndarray
+    z_current: np.ndarray
+    theta: float
+    theta_minus: float
+    theta_plus: float
+    height: float
+    kink_force: float
+    kink_force_total: float
+    tip_surface_force: np.ndarray
+    tip_force_withheld: float
+    force_balance: dict
+    min_angle_deg: float
+    h_min: float
+    tip_tie: bool
+    ndofs: int
+    newton_history: list
+    steps: list
+    attempts: list
+    timings: dict = field(default_factory=dict)
+    notes: list = field(default_factory=list)
+
+    def angle_at(self, delta: float) -> float:
+        """Opening angle (rad) seen at Euclidean distance ``delta`` (m) from the deformed tip (chords to the
+        deformed surface points at that distance, one on each side, current configuration)."""
+        return _angle_at(self.mesh, self.u, delta)
+
+    def theta_profile(self, deltas) -> np.ndarray:
+        """``angle_at`` over an array of observation distances (m)."""
+        return np.array([self.angle_at(d) for d in np.atleast_1d(deltas)])
+
+    def eshelby_force(self, radii=None):
+        """Eshelby force f^E (eq. eshelby) by the equivalent domain integral over several domains, N/m
+        (``softridge.fem.eshelby``: values, mean, spread = path-independence error)."""
+        from .eshelby import result_eshelby_force
+
+        return result_eshelby_force(self, radii)
+
+    def tip_balances(self) -> dict:
+        """Terms and residuals of BCTL2, BCTL1 and the global vertical balance (``softridge.fem.balance``)."""
+        from .balance import tip_balances
+
+        return tip_balances(self)
+
+    def summary(self) -> dict:
+        """Scalars, JSON-friendly (SI, angles in rad)."""
+        return {"theta": self.theta, "theta_minus": self.theta_minus, "theta_plus": self.theta_plus,
+                "height": self.height, "kink_force": self.kink_force, "kink_force_total": self.kink_force_total,
+                "tip_force_withheld": self.tip_force_withheld,
+                "min_angle_deg": self.min_angle_deg, "h_min": self.h_min, "tip_tie": self.tip_tie,
+                "ndofs": self.ndofs,
+                "n_steps": len(self.steps), "newton_iterations": sum(s["iterations"] for s in self.steps),
+                "force_balance_residual": self.force_balance["residual_z"] / self.force_balance["scale"]
+                if self.force_balance["scale"] else self.force_balance["residual_z"],
+                "timings": dict(self.timings)}
+
+
+def _options(kwargs) -> FemOptions:
+    known = set(FemOptions.__dataclass_fields__)
+    unknown = set(kwargs) - known
+    if unknown:
+        raise ValueError(f"unknown FEM option(s): {', '.join(sorted(unknown))} (known: {', '.join(sorted(known))})")
+    o = FemOptions(**kwargs)
+    if o.tip not in TIP_MODELS:
+        raise ValueError(f"tip must be one of {TIP_MODELS}, got {o.tip!r}")
+    if o.tip_tie and o.tip != "sliding":
+        raise ValueError("tip_tie applies to tip='sliding' only")
+    if o.geometry not in KINEMATICS:
+        raise ValueError(f"geometry must be 'axi' or 'plane', got {o.geometry!r}")
+    if not (o.rtol > 0 and o.rtol < 1e-3):
+        raise ValueError(f"rtol must be in (0, 1e-3), got {o.rtol!r}")
+    for name in ("h_min", "far_gap"):
+        v = getattr(o, name)
+        if v is not None and not (math.isfinite(v) and v > 0):
+            raise ValueError(f"{name} must be finite and > 0, got {v!r}")
+    if not (0 < o.min_step <= o.initial_step <= 1 and o.initial_step <= o.max_step <= 1):
+        raise ValueError("steps must satisfy 0 < min_step <= initial_step <= max_step <= 1")
+    return o
+
+
+def _tie_text(tie) -> str:
+    return ", tip tied" if tie else ""
+
+
+def solve(scene, *, progress=None, **options) -> FemResult:
+    """Solve the full nonlinear problem (eq. 1) for ``scene`` (axisymmetric FEM).
+
+    Parameters
+    ----------
+    scene : softridge.Scene
+        Finite thickness required.
+    progress : callable(step, n_steps, load_fraction), optional
+        Called after every converged continuation step (n_steps is an estimate).
+    **options
+        Fields of :class:`FemOptions`.
+
+    Returns
+    -------
+    FemResult
+
+    Raises
+    ------
+    ValueError
+        Bad scene (half-space) or options.
+    FemConvergenceError
+        If the continuation cannot reach the full load; carries ``history``.
+    """
+    o = _options(options)
+    if scene.half_space:
+        raise ValueError("thickness must be finite for the FEM, got inf")
+    t_start = time.perf_counter()
+    mu, lam = scene.shear_modulus, scene.stretch
+    h = scene.prestretched_thickness
+    rho = scene.drop_radius
+    ls = scene.elastocapillary_length
+    sizes = [o.h_min] if o.h_min is not None else [f * ls for f in _H_MIN_FALLBACK]
+    ties = [o.tip_tie] if o.tip_tie is not None else ([False, True] if o.tip == "sliding" else [False])
+    candidates = [(h_min, tie) for h_min in sizes for tie in ties]
+    far_gap = o.far_gap if o.far_gap is not None else 40.0 * h
+    plane = o.geometry == "plane"
+    m_tip = 1.0 if plane else 2.0 * math.pi * rho  # contact-line length (plane: per unit length)
+    nopts = NewtonOptions(rtol=o.rtol, max_iter=o.max_iter, initial_step=o.initial_step, min_step=o.min_step,
+                          max_step=o.max_step)
+    f_ref = m_tip * scene.gamma_s
+    notes = []
+    for i, (h_min, tie) in enumerate(candidates):
+        t_try = time.perf_counter()
+        mesh = build_mesh(far_gap if plane else rho, h, (far_gap if plane else rho) + far_gap,
+                          refinement=o.refinement, h_min=h_min)
+        t_mesh = time.perf_counter()
+        asm = Assembler(mesh, mu, lam, scene.gamma_s, scene.contact_angle, geometry=o.geometry, drop_radius=rho,
+                        tip=o.tip, tip_tie=tie, laplace_pressure=o.laplace_pressure)
+        t_setup = time.perf_counter()
+        try:
+            # the first of several attempts gives up early (larger min_step) so that the fallback is cheap
+            opts_i = nopts if (i > 0 or len(candidates) == 1) else dataclasses.replace(
+                nopts, min_step=max(nopts.min_step, 3e-2), max_iter=min(nopts.max_iter, 10))
+            x, stats, steps = continuation(asm, scene.gamma_l, opts_i, f_ref=f_ref, progress=progress)
+            break
+        except FemConvergenceError as exc:
+            if i == len(candidates) - 1:
+                if notes:
+                    exc.args = (exc.args[0] + " [" + "; ".join(notes) + "]",)
+                raise
+            nxt = candidates[i + 1]
+            notes.append(f"h_min = {h_min / ls:.0e} l_s{_tie_text(tie)}: continuation stalled at gamma_l fraction "
+                         f"{getattr(exc, 'load_fraction', float('nan')):.4g} after "
+                         f"{time.perf_counter() - t_try:.1f} s; retried with h_min = {nxt[0] / ls:.0e} l_s"
+                         f"{_tie_text(nxt[1])}")
+    t_start_try = t_try
+    load = scene.gamma_l
+    R, _, parts = asm.evaluate(x, load, tangent=False)
+    u = x[: asm.n_u].reshape(-1, 2).copy()
+    p = x[asm.n_u:].copy()
+    tm, tp = tip_face_angles(mesh, u)
+    kf, kf_total = _kink_force(mesh, u, scene.gamma_s, tm, tp)
+    if plane:
+        kf_total = kf
+    reaction, applied = vertical_force_balance(mesh, parts["f_int"], load * asm.f_unit[1: asm.n_u: 2].sum())
+    r, zeta, rc, zc = _surface(mesh, u)
+    if plane:  # the plane model's mesh has its tip at x' = far_gap; report r' = rho + x' as the axi model does
+        r, rc = r + (rho - far_gap), rc + (rho - far_gap)
+    t_end = time.perf_counter()
+    timings = {"mesh": t_mesh - t_start_try, "failed_attempts": t_start_try - t_start, "setup": t_setup - t_mesh, "assembly": asm.timings["assembly"],
+               "solve": stats.solve, "total": t_end - t_start, "n_assembly": asm.timings["n_assembly"],
+               "n_factor": stats.factor_count}
+    return FemResult(
+        scene=scene, options=o, mesh=mesh, u=u, p=p, r=r, zeta=zeta, r_current=rc, z_current=zc,
+        theta=math.pi - tm - tp, theta_minus=tm, theta_plus=tp, height=_height(mesh, u), kink_force=kf,
+        kink_force_total=kf_total, tip_surface_force=parts["f_surf_tip"],
+        tip_force_withheld=(float(-parts["f_surf_tip"][0] + load * asm.ring_r_unit) if o.tip == "sliding"
+                            else 0.0),
+        force_balance={"reaction_z": reaction, "applied_z": applied, "residual_z": reaction + applied,
+                       "scale": m_tip * load * math.sin(scene.contact_angle)},
+        min_angle_deg=mesh.min_angle_deg, h_min=mesh.h_min, tip_tie=asm.tip_tie, ndofs=asm.ndof,
+        newton_history=[s["residuals"] for s in steps], steps=steps, attempts=stats.history, timings=timings,
+        notes=notes)
