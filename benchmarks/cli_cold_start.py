@@ -2,17 +2,22 @@
 
 Runs, N times each and interleaved (so that load from other processes hits both alike):
   * the installed console script  ``<venv>/bin/softridge theta``
-  * ``python -m softridge theta``
+  * ``python -m softridge theta`` and ``python -m softridge --help``
+  * with ``--compare DIR``: the same two from the source tree DIR (``PYTHONPATH=DIR``), side by side
   * ``python -c pass`` (the interpreter's own floor)
 and prints min / median / max wall time, then the heaviest imports of one ``python -X importtime -m softridge
 theta`` run (cumulative microseconds, top --top entries) and which heavy modules got imported at all.
 
-Usage:  .venv/bin/python benchmarks/cli_cold_start.py [-n 15] [--top 15] [-- extra theta args]
+The tree under test is the one holding this file (run from its root with ``PYTHONPATH`` set to it; ``python -m``
+puts the working directory first on sys.path, so every command runs from its own tree's root).
+
+Usage:  .venv/bin/python benchmarks/cli_cold_start.py [-n 15] [--top 15] [--compare DIR] [-- extra theta args]
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import shutil
 import statistics
 import subprocess
@@ -21,9 +26,12 @@ import time
 from pathlib import Path
 
 
-def wall(cmd: list[str]) -> float:
+ROOT = Path(__file__).resolve().parents[1]  # the source tree under test
+
+
+def wall(cmd: list[str], env: dict | None = None, cwd: Path = ROOT) -> float:
     t0 = time.perf_counter()
-    proc = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    proc = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env, cwd=cwd)
     dt = time.perf_counter() - t0
     if proc.returncode != 0:
         raise SystemExit(f"{' '.join(cmd)} failed: {proc.stderr.decode().strip()}")
@@ -32,7 +40,8 @@ def wall(cmd: list[str]) -> float:
 
 def importtime(args: list[str], top: int) -> list[tuple[int, int, str]]:
     proc = subprocess.run([sys.executable, "-X", "importtime", "-m", "softridge", "theta", *args],
-                          stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+                          stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, cwd=ROOT,
+                          env={**os.environ, "PYTHONPATH": str(ROOT)})
     rows = []
     for line in proc.stderr.splitlines():
         if not line.startswith("import time:") or "cumulative" in line:
@@ -46,6 +55,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("-n", type=int, default=15, help="runs per command (default 15)")
     ap.add_argument("--top", type=int, default=15, help="heaviest imports to list (default 15)")
+    ap.add_argument("--compare", metavar="DIR", help="another source tree to time side by side (PYTHONPATH=DIR)")
     ap.add_argument("theta_args", nargs="*", help="extra arguments for `softridge theta` (after --)")
     opts = ap.parse_args()
 
@@ -57,14 +67,25 @@ def main() -> None:
     if script is not None:
         commands["console script: softridge theta"] = [str(script), "theta", *opts.theta_args]
     commands["python -m softridge theta"] = [sys.executable, "-m", "softridge", "theta", *opts.theta_args]
+    commands["python -m softridge --help"] = [sys.executable, "-m", "softridge", "--help"]
+    here = {**os.environ, "PYTHONPATH": str(ROOT)}
+    runs = {name: (here, ROOT) for name in commands}
+    if opts.compare:
+        other = Path(opts.compare).resolve()
+        env = {**os.environ, "PYTHONPATH": str(other)}
+        for what in ("theta", "--help"):
+            name = f"[{other.name}] python -m softridge {what}"
+            commands[name] = [sys.executable, "-m", "softridge", what, *(opts.theta_args if what == "theta" else [])]
+            runs[name] = (env, other)
     commands["python -c pass (floor)"] = [sys.executable, "-c", "pass"]
+    runs["python -c pass (floor)"] = (here, ROOT)
 
-    for cmd in commands.values():  # warm the OS file cache and the .pyc files
-        wall(cmd)
+    for name, cmd in commands.items():  # warm the OS file cache and the .pyc files
+        wall(cmd, *runs[name])
     times = {name: [] for name in commands}
     for _ in range(opts.n):
         for name, cmd in commands.items():
-            times[name].append(wall(cmd))
+            times[name].append(wall(cmd, *runs[name]))
 
     width = max(map(len, commands))
     print(f"cold start, {opts.n} fresh processes each (interleaved), wall time [s]")

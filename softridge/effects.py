@@ -65,7 +65,6 @@ from .tip_integrals import plane_strain_height, tangential_coupling_half_space, 
 
 __all__ = [
     "Effect", "ModelEstimate", "Assessment", "assess", "EFFECT_NAMES", "MODEL_LADDER",
-    "parse_tolerance",
 ]
 
 EFFECT_NAMES = ("thickness", "curvature", "laplace_pressure", "tangential_force", "nonlinearity", "shuttleworth")
@@ -179,30 +178,28 @@ class Assessment:
 
 
 # ---- tolerances -----------------------------------------------------------------------------------------
-def parse_tolerance(text: str) -> tuple[str, float]:
-    """'1%' -> ("relative", 0.01); '0.5deg' -> ("angle", rad); '0.1um' -> ("length", m).  ValueError otherwise."""
+def _read_tolerance(text: str) -> tuple[str, float]:
+    """A tolerance string: '1%' -> ("relative", 0.01), '0.5deg' -> ("angle", rad), '0.1um' -> ("length", m)."""
     from .units import parse_quantity
 
     s = str(text).strip()
+    value, kind = None, "relative"
     if s.endswith("%"):
         try:
             value = float(s[:-1]) / 100.0
         except ValueError:
-            raise ValueError(f"--tolerance: cannot read {text!r} (examples: 1%, 0.5deg, 0.1um)") from None
-        kind = "relative"
-    else:
-        value = None
+            pass
+    elif any(c.isalpha() for c in s):
         for kind in ("angle", "length"):
             try:
-                value = parse_quantity(s, kind, "--tolerance")
+                value = parse_quantity(s, kind, "tolerance")
                 break
             except ValueError:
                 continue
-        if value is None or not any(c.isalpha() for c in s):
-            raise ValueError(f"--tolerance: {text!r} needs a unit: % (relative), an angle (0.5deg) or a "
-                             f"length (0.1um)")
+    if value is None:
+        raise ValueError(f"tolerance {text!r}: give a percentage (1%), an angle (0.5deg) or a length (0.1um)")
     if not (math.isfinite(value) and value > 0.0):
-        raise ValueError(f"--tolerance must be > 0, got {text!r}")
+        raise ValueError(f"tolerance must be > 0, got {text!r}")
     return kind, value
 
 
@@ -335,10 +332,10 @@ def assess(scene: Scene, quantity: str = "theta", tolerance=None, *, fem: bool =
     if tolerance is not None:
         if isinstance(tolerance, str):
             tol_text = tolerance
-            tol_kind, tol_value = parse_tolerance(tolerance)
+            tol_kind, tol_value = _read_tolerance(tolerance)
             wanted = "angle" if quantity == "theta" else "length"
             if tol_kind not in ("relative", wanted):
-                raise ValueError(f"--tolerance: {tolerance!r} is {'an angle' if tol_kind == 'angle' else 'a length'}"
+                raise ValueError(f"tolerance {tolerance!r} is {'an angle' if tol_kind == 'angle' else 'a length'}"
                                  f", but the quantity {quantity} needs {'an angle' if wanted == 'angle' else 'a length'}"
                                  f" or a percentage")
         else:
@@ -437,7 +434,7 @@ def _assess_theta(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
     tol_abs = None
     if tol_kind is not None:
         if tol_kind == "relative" and scale is None:
-            raise ValueError("--tolerance: a relative tolerance needs a theta value and the linear theory has none "
+            raise ValueError("tolerance: a relative tolerance needs a theta value and the linear theory has none "
                              "here (gamma_l sin(alpha)/gamma_s >= pi); give an angle, e.g. 0.5deg")
         tol_abs = tol_value * abs(scale) if tol_kind == "relative" else tol_value
 

@@ -1,9 +1,9 @@
 """Figures of a FEM solution (``softridge fem --plot``): the ridge near the tip and the shear stress (Fig. 3A).
 
 Left: the deformed free surface within +-l_s of the tip, at true aspect ratio, against the incremental
-profile of eq. (solution) (``softridge.incremental.profile``), both shifted so that their tips coincide
-(as the paper's insets of Fig. 2B, C).  Right: the Cauchy shear stress T_rz near the tip in a
-2 l_s x 2 l_s window (current configuration), like Fig. 3A.
+profile of eq. (solution) (arrays passed in), both shifted so that their tips coincide (as the paper's
+insets of Fig. 2B, C).  Right: the given Cauchy shear stress T_rz near the tip in a 2 l_s x 2 l_s window
+(current configuration), like Fig. 3A.  Drawing only: the fields are computed by the caller.
 
 matplotlib (Agg) is imported inside the functions only.
 """
@@ -15,34 +15,24 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["shear_stress", "plot_fem"]
+__all__ = ["plot_fem"]
 
 
-def shear_stress(result) -> tuple[np.ndarray, np.ndarray]:
-    """Element-centroid Cauchy shear stress T_rz (Pa) and the current vertex positions (n_vertices, 2).
-
-    T = J^-1 P' A^T with P' = dL/dA the first Piola stress with respect to the prestretched coordinates
-    and A = I + grad' u (``softridge.fem.eshelby.element_fields``).
-    """
-    from .fem.eshelby import element_fields
-
-    s, mesh = result.scene, result.mesh
-    plane = getattr(result.options, "geometry", "axi") == "plane"
-    f = element_fields(mesh, result.u, result.p, np.arange(mesh.n_elements), np.array([[1 / 3, 1 / 3]]),
-                       s.shear_modulus, s.stretch, plane=plane)
-    A = f["A"][:, 0]
-    Pp = f["d"]["dW"][:, 0, :4].reshape(-1, 2, 2)
-    T = np.einsum("eij,ekj->eik", Pp, A) / f["d"]["J"][:, 0, None, None]
-    xy = mesh.nodes[: mesh.n_vertices] + result.u[: mesh.n_vertices]
-    return T[:, 0, 1], xy
-
-
-def plot_fem(path, result, *, incremental=None) -> Path:
+def plot_fem(path, result, shear, vertices, *, incremental=None) -> Path:
     """Write the two-panel figure for a FemResult to ``path`` (PNG); returns the path.
 
-    ``incremental``: optional (r', zeta) arrays of the incremental profile; by default computed with
-    ``softridge.incremental.profile`` on the FEM's surface nodes within +-l_s of the tip (skipped with a
-    note on the figure if that fails, e.g. for the plane model).
+    Parameters
+    ----------
+    path : str or Path
+    result : softridge.fem.FemResult
+        Gives the surface (r, r_current, z_current), the mesh, theta and height.
+    shear : ndarray (n_elements,)
+        Element-centroid Cauchy shear stress T_rz (Pa).
+    vertices : ndarray (n_vertices, 2)
+        Current vertex positions (mesh frame).
+    incremental : (r', zeta) arrays, str or None
+        The incremental profile near the tip to superpose; a string is a reason it is missing, written on
+        the figure; None draws the FEM alone.
     """
     import matplotlib
 
@@ -64,15 +54,8 @@ def plot_fem(path, result, *, incremental=None) -> Path:
     sel = np.abs(result.r - s.drop_radius) <= ls
     ax1.plot(x[sel] / ls, z[sel] / ls, "-", color="C0", lw=2, label=f"FEM (tip theta {math.degrees(result.theta):.2f} deg)")
     note = ""
-    if incremental is None and getattr(result.options, "geometry", "axi") == "axi":
-        try:
-            from .incremental import profile
-
-            rr = np.linspace(s.drop_radius - ls, s.drop_radius + ls, 201)
-            pr = profile(s, rr)
-            incremental = (rr, pr.zeta)
-        except Exception as exc:  # noqa: BLE001 - a figure should still be written
-            note = f"incremental profile unavailable: {exc}"
+    if isinstance(incremental, str):
+        note, incremental = incremental, None
     if incremental is not None:
         rr, zz = (np.asarray(a, dtype=float) for a in incremental)
         z_tip = np.interp(s.drop_radius, rr, zz)
@@ -89,7 +72,7 @@ def plot_fem(path, result, *, incremental=None) -> Path:
         ax1.text(0.02, 0.02, note[:80], transform=ax1.transAxes, fontsize=7)
 
     # ---- shear stress map, 2 l_s x 2 l_s ------------------------------------------------------------
-    trz, xy = shear_stress(result)
+    trz, xy = shear, vertices
     X = mesh.nodes[mesh.triangles[:, :3]]
     cen = X.mean(axis=1)
     tip_m = mesh.nodes[mesh.tip] + result.u[mesh.tip]  # mesh frame (the plane model's r is shifted)

@@ -1,4 +1,4 @@
-"""The typer CLI (softridge.cli): outputs parse and agree with the API, the input syntax, errors, cold imports.
+"""The typer CLI (softridge.cli, softridge.commands): outputs parse and agree with the API, the input syntax, errors, cold imports.
 
 References: the API functions (softridge.nonlinear_approx, softridge.inverse), numpy.linspace for ranges, the
 Xu et al. closed forms (see tests/test_inverse.py), the PNG file signature.
@@ -16,7 +16,7 @@ import pytest
 
 from softridge import PAPER_SCENE
 from softridge import nonlinear_approx as na
-from softridge.cli import expand_variadic, parse_stretches
+from softridge.commands._support import expand_variadic, parse_stretches
 from softridge.inverse import surface_energy_from_angle
 
 from cli_helpers import ok, run
@@ -167,11 +167,15 @@ BAD_INPUTS = [
     ("theta", "--model", "neumann", "--gamma-l", "70mN/m"),  # explicit Neumann without a triangle
     ("theta", "--model", "approx", "--stretch", "0.8"),     # explicit approx below the zero-tension stretch
     ("theta", "--model", "fancy"),                          # unknown model
+    ("theta", "--fem-refinement", "2"),                     # refinement without the fem model
+    ("theta", "--model", "fem", "--fem-refinement", "0"),   # refinement < 1
+    ("theta", "--model", "fem", "--fem-refinement", "fine"),
     ("theta", "--scene", "/nonexistent/scene.toml"),        # missing scene file
     ("invert", "--theta", "10deg", "--gamma-l", "41mN/m", "--stretch", "3", "--model", "approx"),  # unattainable
     ("invert", "--theta", "190deg"),
     ("invert", "--theta", "91.2deg", "--gamma-l", "0"),
     ("invert", "--theta", "91.2km"),
+    ("invert", "--theta", "91.2deg", "--fem-refinement", "1"),  # refinement without the fem model
 ]
 
 
@@ -217,3 +221,36 @@ def test_python_dash_m():
     assert proc.returncode == 0, proc.stderr
     rows = list(csv.DictReader(io.StringIO(proc.stdout)))
     assert float(rows[0]["linear_deg"]) == pytest.approx(math.degrees(na.linear_angle(PAPER_SCENE)), rel=1e-15)
+
+
+def test_theta_columns_follow_the_inverse_registries(monkeypatch):
+    """A model registered in softridge.inverse is a column of `softridge theta` (opt-in if not default)."""
+    from softridge import inverse
+
+    monkeypatch.setitem(inverse.ANGLE_MODELS, "right", inverse.AngleModel("right", lambda s: math.pi / 2,
+                                                                          default=False))
+    doc = json.loads(ok("theta", "--model", "right,linear", "--stretch", "1", "--json"))
+    assert doc["rows"][0]["right"] == 90.0
+    assert doc["rows"][0]["linear"] == pytest.approx(math.degrees(na.linear_angle(PAPER_SCENE)), rel=1e-15)
+    assert "right" not in [c["key"] for c in json.loads(ok("theta", "--stretch", "1", "--json"))["columns"]]
+
+
+def test_support_module_imports_no_command():
+    """softridge.commands._support (shared by every command) imports neither softridge.cli nor a command."""
+    import ast
+    from pathlib import Path
+
+    import softridge.commands._support as support
+
+    tree = ast.parse(Path(support.__file__).read_text())
+    targets = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            targets += [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            base = "." * node.level + (node.module or "")
+            targets += [base] if node.module else [base + a.name for a in node.names]
+    assert "..scene" in targets  # the walk sees the relative imports
+    commands = ("theta", "invert", "profile", "explain", "fem")
+    bad = [t for t in targets if "cli" in t.split(".") or t.lstrip(".") in commands or "commands" in t]
+    assert not bad

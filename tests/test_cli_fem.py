@@ -71,29 +71,59 @@ def test_fem_bad_input_exit_2(args):
     assert res.exit_code == 2
 
 
-def test_theta_model_fem(monkeypatch, api_result):
-    """``theta --model fem`` gives the API's tip angle (refinement from $SOFTRIDGE_FEM_REFINEMENT)."""
-    monkeypatch.setenv("SOFTRIDGE_FEM_REFINEMENT", "1")
-    res = runner.invoke(app, ["theta", "--model", "fem", "--gamma-l", GL, "--stretch", "1.2", "--json"])
+def _clear_fem_caches():
+    """The FEM angle is cached per (scene, refinement): clear every cache a stand-in solve could reach."""
+    from softridge.inverse import ANGLE_MODELS
+
+    for fn in (getattr(fem, "opening_angle", None), ANGLE_MODELS["fem"].function):
+        if hasattr(fn, "cache_clear"):
+            fn.cache_clear()
+
+
+def test_theta_model_fem(api_result):
+    """``theta --model fem --fem-refinement 1`` gives the API's tip angle at refinement 1."""
+    res = runner.invoke(app, ["theta", "--model", "fem", "--fem-refinement", "1", "--gamma-l", GL,
+                              "--stretch", "1.2", "--json"])
     assert res.exit_code == 0, res.output
     row = json.loads(res.stdout)["rows"][0]
     assert row["fem"] == pytest.approx(math.degrees(api_result.theta), abs=1e-9)
+
+
+@pytest.mark.parametrize("command", [["theta"], ["invert", "--theta", "150deg"]])
+def test_fem_refinement_reaches_the_solve(monkeypatch, command):
+    """``--fem-refinement N`` arrives at fem.solve as refinement=N (and without it, none is passed)."""
+    seen = []
+
+    class _R:
+        def __init__(self, scene):
+            self.theta = math.pi - scene.gamma_l / scene.gamma_s
+
+    def solve(scene, **kw):
+        seen.append(kw.get("refinement"))
+        return _R(scene)
+
+    monkeypatch.setattr(fem, "solve", solve)
+    for args, expected in ((["--fem-refinement", "3"], 3), ([], None)):
+        _clear_fem_caches()
+        res = runner.invoke(app, [*command, "--model", "fem", "--gamma-l", "41mN/m", "--stretch", "1", *args])
+        assert res.exit_code == 0, res.output
+        assert seen and set(seen) == {expected}
+        seen.clear()
+    _clear_fem_caches()
 
 
 def test_invert_model_fem_plumbing(monkeypatch):
     """``invert --model fem`` goes through the registered model and the scene's mu, H, rho.  The solve is
     replaced by a cheap stand-in with the linear law theta = pi - gamma_l/gamma_s (a real FEM root find
     costs ~20 solves), so the reference is the closed-form inverse gamma_l / (pi - theta)."""
-    import softridge.cli_fem as cf
-
     class _R:
         def __init__(self, scene):
             self.theta = math.pi - scene.gamma_l / scene.gamma_s
 
     monkeypatch.setattr(fem, "solve", lambda scene, **kw: _R(scene))
-    cf._cached_theta.cache_clear()
+    _clear_fem_caches()
     res = runner.invoke(app, ["invert", "--model", "fem", "--theta", "150deg", "--gamma-l", "41mN/m", "--json"])
-    cf._cached_theta.cache_clear()
+    _clear_fem_caches()
     assert res.exit_code == 0, res.output
     gs = json.loads(res.stdout)["rows"][0]["fem"]
     assert gs == pytest.approx(41.0 / math.radians(30.0), rel=1e-9)

@@ -1,4 +1,4 @@
-"""``softridge profile`` and the ``height`` column of ``softridge theta`` (softridge/cli_profile.py).
+"""``softridge profile`` and the ``height`` column of ``softridge theta`` (softridge/commands/profile.py, theta.py).
 
 References: the API ``softridge.incremental.profile`` / ``ridge_height`` (the CLI must print what the API
 returns, in the units its headers state); ``numpy.linspace`` for the point grid; the linear-theory angle

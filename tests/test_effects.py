@@ -24,7 +24,8 @@ from typer.testing import CliRunner
 
 from softridge import nonlinear_approx as na
 from softridge.cli import app
-from softridge.effects import EFFECT_NAMES, MODEL_LADDER, assess, parse_tolerance
+from softridge.commands._support import parse_tolerance
+from softridge.effects import EFFECT_NAMES, MODEL_LADDER, assess
 from softridge.tip_integrals import (_Tip, plane_strain_height, tangential_coupling, tangential_coupling_half_space,
                                      tip_parts)
 from softridge.incremental import ridge_height
@@ -246,8 +247,12 @@ def test_tolerance_parsing_and_errors():
     kind, v = parse_tolerance("0.1um")
     assert kind == "length" and v == pytest.approx(1e-7)
     for bad in ("5kg", "0.5", "-1%", "abc%", "0deg"):
-        with pytest.raises(ValueError, match="tolerance"):
+        with pytest.raises(ValueError, match="--tolerance"):
             parse_tolerance(bad)
+        with pytest.raises(ValueError, match="tolerance"):  # the library reads the same strings
+            assess(S, "theta", bad)
+    assert assess(S, "theta", "0.5deg").tolerance == pytest.approx(math.radians(0.5))
+    assert assess(S, "theta", "1%").tolerance_text == "1%"
     with pytest.raises(ValueError, match="angle"):
         assess(S, "height", "0.5deg")
     with pytest.raises(ValueError, match="quantity"):

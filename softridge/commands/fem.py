@@ -1,18 +1,15 @@
-"""``softridge fem``: the full nonlinear FEM from the command line; the "fem" model of ``theta`` and ``invert``.
+"""``softridge fem``: one solve of the full nonlinear problem (eq. 1) by the FEM of :mod:`softridge.fem`.
 
-* ``softridge fem`` -- one solve (scene from the shared flags / TOML, ``--stretch``, ``--refinement``,
-  ``--geometry axi|plane``, ``--tip sliding|material``), a progress line per continuation step on stderr,
-  a table (or ``--json``) of the tip angle, the angles at the observation distances ``--delta`` (default
-  1 um), the face angles, the height, the kink force, the Eshelby force (EDI) with its spread over the
-  domains, the residuals of BCTL1/BCTL2, the global vertical balance, mesh and timing data; ``--plot
-  FILE.png`` draws the ridge near the tip against the incremental profile and the shear stress (Fig. 3A).
-  A FEM that does not converge prints ONE stderr line with its residual-history summary, exit code 2.
-* ``softridge theta --model fem`` / ``softridge invert --model fem`` -- registered here: the opt-in theta
-  column ``fem`` and the angle model ``fem`` of :mod:`softridge.inverse` (the tip angle at the default
-  refinement, or ``$SOFTRIDGE_FEM_REFINEMENT``; solves are cached per scene within a process).
+Scene from the shared flags / TOML, ``--stretch``, ``--refinement``, ``--geometry axi|plane``, ``--tip
+sliding|material``; a progress line per continuation step on stderr; a table (or ``--json``) of the tip
+angle, the angles at the observation distances ``--delta`` (default 1 um), the face angles, the height,
+the kink force, the Eshelby force (EDI) with its spread over the domains, the residuals of BCTL1/BCTL2, the
+global vertical balance, mesh and timing data.  ``--plot FILE.png`` draws the ridge near the tip against
+the incremental profile and the shear stress (Fig. 3A): the fields are computed here and handed to
+:func:`softridge.plot_fem.plot_fem`.  A FEM that does not converge prints ONE stderr line with its
+residual-history summary, exit code 2.
 
-Imported by every ``softridge`` invocation (end of ``softridge/cli.py``): the FEM (scipy.sparse, numba)
-and matplotlib are imported inside the functions only.
+The FEM (scipy.sparse, numba) and matplotlib are imported inside the functions only.
 """
 
 from __future__ import annotations
@@ -20,26 +17,28 @@ from __future__ import annotations
 import functools
 import json as _json
 import math
-import os
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, List, Optional
 
 import typer
 
-from .cli import (
+from ..inverse import ANGLE_MODELS, AngleModel
+from ..units import parse_quantity
+from ._support import (
     ContactAngleOpt, GammaLOpt, GammaSOpt, JsonOpt, MuOpt, OutputColumn, PlotOpt, RadiusOpt, SceneFileOpt,
-    ThicknessOpt, VolumeOpt, app, build_scene, cli_errors, describe_scene, emit, register_theta_column,
-    variadic_command,
+    ThicknessOpt, VolumeOpt, build_scene, check_plot_path, cli_errors, describe_scene, emit,
 )
-from .inverse import register_angle_model
-from .units import parse_quantity
 
-__all__ = ["fem_command", "fem_opening_angle", "convergence_summary", "REFINEMENT_ENV"]
+__all__ = ["fem_command", "shear_stress", "convergence_summary", "VARIADIC"]
 
-REFINEMENT_ENV = "SOFTRIDGE_FEM_REFINEMENT"
+VARIADIC = ("--delta",)
 
 
-def convergence_summary(exc) -> str:
+# ---- shim until arch-fem merges ---------------------------------------------------------------------------
+# softridge.fem.opening_angle / convergence_summary and inverse's own "fem" entry (with keyword options) are
+# not on this branch yet: local stand-ins with the same contract, registered only if inverse lacks "fem".
+def convergence_summary(exc) -> str:  # shim until arch-fem merges
     """One line from a FemConvergenceError: attempts, last converged load, last residuals."""
     hist = getattr(exc, "history", []) or []
     conv = [h["load_fraction"] for h in hist if h.get("reason") == "converged"]
@@ -51,20 +50,13 @@ def convergence_summary(exc) -> str:
             f"residuals [{tail}]")
 
 
-def _default_refinement() -> int | None:
-    text = os.environ.get(REFINEMENT_ENV)
-    if text is None:
-        return None
-    try:
-        return int(text)
-    except ValueError:
-        raise ValueError(f"${REFINEMENT_ENV} must be an integer, got {text!r}") from None
-
-
 @functools.lru_cache(maxsize=256)
-def _cached_theta(scene, refinement):
-    from . import fem
+def _opening_angle(scene, refinement=None):  # shim until arch-fem merges
+    """FEM tip opening angle (rad); ValueError with the residual summary if the FEM does not converge."""
+    from .. import fem
 
+    if scene.half_space:
+        raise ValueError("fem: thickness must be finite, got inf")
     opts = {} if refinement is None else {"refinement": refinement}
     try:
         return fem.solve(scene, **opts).theta
@@ -72,20 +64,66 @@ def _cached_theta(scene, refinement):
         raise ValueError(convergence_summary(exc)) from None
 
 
-def fem_opening_angle(scene) -> float:
-    """FEM tip opening angle (rad) of ``scene`` (default refinement or ``$SOFTRIDGE_FEM_REFINEMENT``).
+@dataclass(frozen=True)
+class _FemModel(AngleModel):  # shim until arch-fem merges
+    """The "fem" angle model with keyword options (``refinement``) forwarded to the solve."""
 
-    A non-converged FEM raises ValueError with its residual summary (so the CLI prints one line).
+    bound: tuple = ()
+
+    def __call__(self, scene, **options):
+        return float(_opening_angle(scene, **{**dict(self.bound), **options}))
+
+    def bind(self, **options):
+        return _FemModel(self.name, self.function, description=self.description, uses_scene=True, default=False,
+                         bound=tuple(sorted(options.items())))
+
+
+if "fem" not in ANGLE_MODELS:  # shim until arch-fem merges
+    ANGLE_MODELS["fem"] = _FemModel("fem", _opening_angle, description="full nonlinear FEM, tip angle",
+                                    uses_scene=True, default=False)
+# ---- end of shim ------------------------------------------------------------------------------------------
+
+
+def shear_stress(result) -> tuple[np.ndarray, np.ndarray]:
+    """Element-centroid Cauchy shear stress T_rz (Pa) and the current vertex positions (n_vertices, 2).
+
+    T = J^-1 P' A^T with P' = dL/dA the first Piola stress with respect to the prestretched coordinates
+    and A = I + grad' u (``softridge.fem.eshelby.element_fields``).
     """
-    if scene.half_space:
-        raise ValueError("fem: thickness must be finite, got inf")
-    return _cached_theta(scene, _default_refinement())
+    import numpy as np
+
+    from ..fem.eshelby import element_fields
+
+    s, mesh = result.scene, result.mesh
+    plane = getattr(result.options, "geometry", "axi") == "plane"
+    f = element_fields(mesh, result.u, result.p, np.arange(mesh.n_elements), np.array([[1 / 3, 1 / 3]]),
+                       s.shear_modulus, s.stretch, plane=plane)
+    A = f["A"][:, 0]
+    Pp = f["d"]["dW"][:, 0, :4].reshape(-1, 2, 2)
+    T = np.einsum("eij,ekj->eik", Pp, A) / f["d"]["J"][:, 0, None, None]
+    xy = mesh.nodes[: mesh.n_vertices] + result.u[: mesh.n_vertices]
+    return T[:, 0, 1], xy
 
 
-register_theta_column("fem", fem_opening_angle, label="fem", default=False,
-                      description="full nonlinear FEM, tip angle (slow: one solve per stretch)")
-register_angle_model("fem", "softridge.cli_fem:fem_opening_angle", uses_scene=True, default=False,
-                     description="full nonlinear FEM, tip angle", replace=True)
+def _incremental_near_tip(result):
+    """(r', zeta) of the incremental profile within +-l_s of the tip for the figure.
+
+    None for the plane model (no axisymmetric incremental counterpart); a string (the reason, shown on the
+    figure) if the quadrature fails, so that the figure is still written.
+    """
+    import numpy as np
+
+    s = result.scene
+    if getattr(result.options, "geometry", "axi") != "axi":
+        return None
+    ls = s.elastocapillary_length
+    try:
+        from ..incremental import profile
+
+        rr = np.linspace(s.drop_radius - ls, s.drop_radius + ls, 201)
+        return rr, profile(s, rr).zeta
+    except Exception as exc:  # noqa: BLE001 - a figure should still be written
+        return f"incremental profile unavailable: {exc}"
 
 
 def _result_rows(result, deltas, balances):
@@ -125,7 +163,6 @@ def _result_rows(result, deltas, balances):
     return rows
 
 
-@app.command("fem", cls=variadic_command("--delta"))
 @cli_errors
 def fem_command(
     stretch: Annotated[Optional[str], typer.Option("--stretch", metavar="LAM", help="Equibiaxial prestretch (one value).")] = None,
@@ -149,8 +186,7 @@ def fem_command(
     contact_angle: ContactAngleOpt = None,
 ):
     """Solve the full nonlinear problem (eq. 1) by FEM and report theta, height, forces and balances."""
-    if plot is not None and not plot.resolve().parent.is_dir():
-        raise ValueError(f"--plot: directory {plot.resolve().parent} does not exist")
+    check_plot_path(plot)
     lam = None if stretch is None else parse_quantity(stretch, "dimensionless", "--stretch")
     scene = build_scene(scene_file, gamma_l=gamma_l, gamma_s=gamma_s, mu=mu, thickness=thickness, radius=radius,
                         volume=volume, contact_angle=contact_angle, stretch=lam)
@@ -168,7 +204,7 @@ def fem_command(
     if far_gap is not None:
         opts["far_gap"] = parse_quantity(far_gap, "length", "--far-gap")
 
-    from . import fem
+    from .. import fem
 
     def progress(step, n_steps, t):
         if not quiet:
@@ -181,7 +217,7 @@ def fem_command(
         raise typer.Exit(code=2) from None
     balances = None
     if eshelby:
-        from .fem.balance import tip_balances
+        from ..fem.balance import tip_balances
 
         balances = tip_balances(result)
     rows = _result_rows(result, deltas, balances)
@@ -204,6 +240,7 @@ def fem_command(
                     "is between chords to the surface points at that distance (current configuration)."]
              + list(result.notes))
     if plot is not None:
-        from .plot_fem import plot_fem
+        from ..plot_fem import plot_fem
 
-        plot_fem(Path(plot), result)
+        trz, xy = shear_stress(result)
+        plot_fem(Path(plot), result, trz, xy, incremental=_incremental_near_tip(result))

@@ -1,12 +1,6 @@
 """``softridge profile``: the incremental ridge profile zeta(r') of eq. (solution) from the command line.
 
-Also registers the opt-in ``height`` column of ``softridge theta`` (``softridge theta --model
-approx,linear,neumann,height``): the incremental ridge height zeta(rho) needs the Numba quadrature, whose
-import and cache load cost ~1 s, so it is not a default column (``softridge theta`` stays a cold-start
-command).
-
-Imported by every ``softridge`` invocation (from the end of ``softridge/cli.py``): numba, the profile
-kernels and matplotlib are imported inside the command only.
+numba, the profile quadrature and matplotlib are imported inside the command only.
 """
 
 from __future__ import annotations
@@ -16,16 +10,16 @@ from typing import Annotated, Optional
 
 import typer
 
-from .cli import (
+from ..units import parse_quantity
+from ._support import (
     ContactAngleOpt, CsvOpt, GammaLOpt, GammaSOpt, JsonOpt, MuOpt, OutputColumn, PlotOpt, RadiusOpt,
-    SceneFileOpt, ThicknessOpt, VolumeOpt, app, build_scene, cli_errors, describe_scene, emit,
-    output_format, register_theta_column, variadic_command,
+    SceneFileOpt, ThicknessOpt, VolumeOpt, build_scene, cli_errors, describe_scene, emit, finite_or_str,
+    output_format,
 )
-from .inverse import incremental_height, surface_energy_from_height
-from .units import parse_quantity
 
-__all__ = ["parse_range", "parse_points", "profile_command", "DEFAULT_RANGE"]
+__all__ = ["parse_range", "parse_points", "profile_command", "DEFAULT_RANGE", "VARIADIC"]
 
+VARIADIC = ()
 DEFAULT_RANGE = "0:3"
 SUMMARY_ROWS = 12
 
@@ -85,17 +79,12 @@ def _parse_rtol(text: str) -> float:
 
 def _run_profile(scene, r, rtol, half_space):
     """softridge.incremental.profile, with its RuntimeError (not resolved) turned into a ValueError."""
-    from .incremental import profile
+    from ..incremental import profile
 
     try:
         return profile(scene, r, rtol=rtol, half_space=half_space)
     except RuntimeError as exc:
         raise ValueError(f"{exc} (a larger --rtol may resolve it)") from None
-
-
-def _finite_or_str(value: float):
-    """JSON has no inf: write it as the string 'inf' (like softridge theta's JSON)."""
-    return value if math.isfinite(value) else str(value)
 
 
 def _summary(res) -> dict:
@@ -114,7 +103,6 @@ def _summary(res) -> dict:
     }
 
 
-@app.command("profile", cls=variadic_command())
 @cli_errors
 def profile_command(
     points: Annotated[str, typer.Option("--points", metavar="N", help="Number of points r' (uniform over --range).")] = "2000",
@@ -196,44 +184,14 @@ def profile_command(
         short = [{**rows[i], "error": f"{rows[i]['error']:.1e}"} for i in sorted(idx)]
         emit(columns, short, "table", title=f"{len(short)} of {n} points (full list: --csv or --json)")
     else:
-        meta = {"scene": {k: _finite_or_str(getattr(scene, k)) for k in ("shear_modulus", "thickness", "gamma_s", "gamma_l",
+        meta = {"scene": {k: finite_or_str(getattr(scene, k)) for k in ("shear_modulus", "thickness", "gamma_s", "gamma_l",
                                                           "drop_radius", "contact_angle")},
                 "stretch": scene.stretch, "units": {"r": "um", "zeta": "um", "error": "um"},
                 "summary": summary}
         emit(columns, rows, fmt, title=title, meta=meta)
     if plot is not None:
-        from .plot_profile import plot_points, plot_profile
+        from ..plot_profile import plot_points, plot_profile
 
         rp = plot_points(scene, window=half)
         resp = _run_profile(scene, rp, tol, half_space)
         plot_profile(plot, rp, resp.zeta, scene, height=res.height, theta=res.theta, window=half)
-
-
-register_theta_column("height", incremental_height, label="height", quantity="length", unit="um", scale=1e6,
-                      decimals=4, default=False,
-                      description="incremental ridge height zeta(rho), eq. (solution) (opt-in: needs Numba)")
-
-
-# ---- softridge invert --height: gamma_s from a measured ridge height ----------------------------------------
-def invert_height(height_text: str, scene, lams, fmt: str) -> None:
-    """The body of ``softridge invert --height``: one row per stretch, gamma_s in mN/m."""
-    height = parse_quantity(height_text, "length", "--height")
-    if not scene.gamma_l > 0.0:
-        raise ValueError("--gamma-l must be > 0 to infer gamma_s from a height")
-    scenes = [scene.replace(stretch=lam) for lam in lams]  # validates every stretch (Biot)
-    rows = []
-    for lam, s in zip(lams, scenes):
-        gs = surface_energy_from_height(height, s.gamma_l, s.stretch, s.contact_angle, model="incremental", scene=s)
-        rows.append({"stretch": lam, "incremental": gs * 1e3,
-                     "theta_linear": math.degrees(math.pi - s.gamma_l * math.sin(s.contact_angle) / gs)})
-    columns = [OutputColumn("stretch", "stretch", "", 4), OutputColumn("incremental", "incremental", "mN/m", 3),
-               OutputColumn("theta_linear", "theta(linear)", "deg", 3)]
-    h = "inf" if scene.half_space else f"{scene.thickness * 1e6:.4g} um"
-    title = (f"gamma_s [mN/m] whose incremental ridge height zeta(rho) (eq. solution) is {height * 1e6:.6g} um; "
-             f"mu={scene.shear_modulus:.4g} Pa, H={h}, gamma_l={scene.gamma_l * 1e3:.4g} mN/m, "
-             f"rho={scene.drop_radius * 1e3:.4g} mm, alpha={math.degrees(scene.contact_angle):.4g} deg")
-    meta = {"height_um": height * 1e6, "unit": "mN/m",
-            "scene": {k: _finite_or_str(getattr(scene, k)) for k in ("shear_modulus", "thickness", "gamma_l",
-                                                                     "drop_radius", "contact_angle")}}
-    emit(columns, rows, fmt, title=title, meta=meta,
-         notes=["theta(linear) = pi - gamma_l sin(alpha)/gamma_s with that gamma_s"] if fmt == "table" else ())

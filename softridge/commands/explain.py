@@ -1,11 +1,10 @@
 """``softridge explain``: which physics the scene calls for, what each neglect costs, and which model to use.
 
-Prints, for the opening angle theta and/or the ridge height, every effect of ``softridge.effects``
+Prints, for the opening angle theta and/or the ridge height, every effect of :mod:`softridge.effects`
 (included in the chosen model or neglected), its impact in lab units (deg, um) with how it was obtained,
 the model ladder with each model's stated error, and the recommended model for ``--tolerance``
 (``0.5deg``, ``0.1um`` or ``1%``).  ``--json`` prints the same as JSON (SI values and display values).
-
-Imported by every ``softridge`` invocation: effects (scipy, Numba) is imported inside the command.
+softridge.effects (scipy, Numba) is imported inside the command.
 """
 
 from __future__ import annotations
@@ -16,13 +15,15 @@ from typing import Annotated, Optional
 
 import typer
 
-from .cli import (
+from ..units import parse_quantity
+from ._support import (
     ContactAngleOpt, GammaLOpt, GammaSOpt, JsonOpt, MuOpt, RadiusOpt, SceneFileOpt, ThicknessOpt, VolumeOpt,
-    app, build_scene, cli_errors, describe_scene, variadic_command,
+    build_scene, cli_errors, describe_scene, parse_tolerance,
 )
-from .units import parse_quantity
 
-__all__ = ["explain", "assessment_to_dict", "format_assessment"]
+__all__ = ["explain_command", "assessment_to_dict", "format_assessment", "VARIADIC"]
+
+VARIADIC = ()
 
 _DISPLAY = {"rad": ("deg", math.degrees), "m": ("um", lambda v: v * 1e6)}
 
@@ -101,9 +102,8 @@ def format_assessment(a) -> str:
     return "\n".join(lines) + "\n"
 
 
-@app.command(cls=variadic_command())
 @cli_errors
-def explain(
+def explain_command(
     quantity: Annotated[str, typer.Option("--quantity", metavar="theta|height|both",
                                           help="Which quantity to assess (default both).")] = "both",
     tolerance: Annotated[Optional[str], typer.Option(
@@ -142,7 +142,7 @@ def explain(
             fem_options["refinement"] = int(refinement)
         except ValueError:
             raise ValueError(f"--refinement must be an integer, got {refinement!r}") from None
-    from .effects import assess, parse_tolerance
+    from ..effects import assess
 
     quantities = ["theta", "height"] if quantity == "both" else [quantity]
     tol_for = {q: None for q in quantities}
@@ -163,7 +163,7 @@ def explain(
     try:
         reference = fem
         if fem:  # one FEM solve shared by both quantities
-            from .effects import _run_fem
+            from ..effects import _run_fem
 
             fem_notes: list[str] = []
             reference = _run_fem(scene, fem_options, fem_notes)
