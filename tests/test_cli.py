@@ -1,4 +1,4 @@
-"""The typer CLI (softridge.cli, softridge.commands): outputs parse and agree with the API, the input syntax, errors, cold imports.
+"""The typer CLI (softridge.cli, softridge.commands): outputs agree with the API; input syntax, errors, cold imports.
 
 References: the API functions (softridge.nonlinear_approx, softridge.inverse), numpy.linspace for ranges, the
 Xu et al. closed forms (see tests/test_inverse.py), the PNG file signature.

@@ -71,13 +71,18 @@ def test_fem_bad_input_exit_2(args):
     assert res.exit_code == 2
 
 
-def _clear_fem_caches():
-    """The FEM angle is cached per (scene, refinement): clear every cache a stand-in solve could reach."""
+def _stand_in(monkeypatch, law, seen=None):
+    """Replace the registered "fem" angle model by ``law(scene)`` (a cheap stand-in for the solve), recording
+    the keyword options each call receives in ``seen``."""
     from softridge.inverse import ANGLE_MODELS
 
-    for fn in (getattr(fem, "opening_angle", None), ANGLE_MODELS["fem"].function):
-        if hasattr(fn, "cache_clear"):
-            fn.cache_clear()
+    def function(scene, **options):
+        if seen is not None:
+            seen.append(options)
+        return law(scene)
+
+    cls = type(ANGLE_MODELS["fem"])
+    monkeypatch.setitem(ANGLE_MODELS, "fem", cls("fem", function, uses_scene=True, default=False))
 
 
 def test_theta_model_fem(api_result):
@@ -90,40 +95,23 @@ def test_theta_model_fem(api_result):
 
 
 @pytest.mark.parametrize("command", [["theta"], ["invert", "--theta", "150deg"]])
-def test_fem_refinement_reaches_the_solve(monkeypatch, command):
-    """``--fem-refinement N`` arrives at fem.solve as refinement=N (and without it, none is passed)."""
+def test_fem_refinement_reaches_the_model(monkeypatch, command):
+    """``--fem-refinement N`` reaches the fem model as the option refinement=N; without it no option is passed."""
     seen = []
-
-    class _R:
-        def __init__(self, scene):
-            self.theta = math.pi - scene.gamma_l / scene.gamma_s
-
-    def solve(scene, **kw):
-        seen.append(kw.get("refinement"))
-        return _R(scene)
-
-    monkeypatch.setattr(fem, "solve", solve)
-    for args, expected in ((["--fem-refinement", "3"], 3), ([], None)):
-        _clear_fem_caches()
+    _stand_in(monkeypatch, lambda s: math.pi - s.gamma_l / s.gamma_s, seen)
+    for args, expected in ((["--fem-refinement", "3"], {"refinement": 3}), ([], {})):
         res = runner.invoke(app, [*command, "--model", "fem", "--gamma-l", "41mN/m", "--stretch", "1", *args])
         assert res.exit_code == 0, res.output
-        assert seen and set(seen) == {expected}
+        assert seen and all(o == expected for o in seen), seen
         seen.clear()
-    _clear_fem_caches()
 
 
 def test_invert_model_fem_plumbing(monkeypatch):
     """``invert --model fem`` goes through the registered model and the scene's mu, H, rho.  The solve is
     replaced by a cheap stand-in with the linear law theta = pi - gamma_l/gamma_s (a real FEM root find
     costs ~20 solves), so the reference is the closed-form inverse gamma_l / (pi - theta)."""
-    class _R:
-        def __init__(self, scene):
-            self.theta = math.pi - scene.gamma_l / scene.gamma_s
-
-    monkeypatch.setattr(fem, "solve", lambda scene, **kw: _R(scene))
-    _clear_fem_caches()
+    _stand_in(monkeypatch, lambda s: math.pi - s.gamma_l / s.gamma_s)
     res = runner.invoke(app, ["invert", "--model", "fem", "--theta", "150deg", "--gamma-l", "41mN/m", "--json"])
-    _clear_fem_caches()
     assert res.exit_code == 0, res.output
     gs = json.loads(res.stdout)["rows"][0]["fem"]
     assert gs == pytest.approx(41.0 / math.radians(30.0), rel=1e-9)

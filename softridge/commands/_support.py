@@ -145,7 +145,8 @@ def _use_plain_coercion(params) -> None:
 def variadic_command(*flags: str) -> type[TyperCommand]:
     """A TyperCommand class whose options ``flags`` accept several values after one flag (see expand_variadic).
 
-    Declare those options as lists (``Optional[List[str]]``); attach with ``app.command(name, cls=variadic_command("--stretch"))``.
+    Declare those options as lists (``Optional[List[str]]``); attach the command with
+    ``app.command(name, cls=variadic_command("--stretch"))``.
     It also gives str/Path/List[str] options a plain coercion that skips typer's pydantic machinery (cold
     start); ``variadic_command()`` with no flags is worth using for that alone.
     """

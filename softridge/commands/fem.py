@@ -66,16 +66,16 @@ def _opening_angle(scene, refinement=None):  # shim until arch-fem merges
 
 @dataclass(frozen=True)
 class _FemModel(AngleModel):  # shim until arch-fem merges
-    """The "fem" angle model with keyword options (``refinement``) forwarded to the solve."""
+    """An angle model whose keyword options (``refinement``) reach its function, as on the merged API."""
 
     bound: tuple = ()
 
     def __call__(self, scene, **options):
-        return float(_opening_angle(scene, **{**dict(self.bound), **options}))
+        return float(self.function(scene, **{**dict(self.bound), **options}))
 
     def bind(self, **options):
-        return _FemModel(self.name, self.function, description=self.description, uses_scene=True, default=False,
-                         bound=tuple(sorted(options.items())))
+        return _FemModel(self.name, self.function, description=self.description, uses_scene=self.uses_scene,
+                         default=self.default, bound=tuple(sorted(options.items())))
 
 
 if "fem" not in ANGLE_MODELS:  # shim until arch-fem merges

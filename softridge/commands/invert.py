@@ -15,8 +15,8 @@ import typer
 from ..inverse import ANGLE_MODELS, surface_energy_from_angle, surface_energy_from_height
 from ..units import parse_quantity
 from ._support import (
-    ContactAngleOpt, CsvOpt, FemRefinementOpt, GammaLOpt, JsonOpt, ModelOpt, MuOpt, OutputColumn, RadiusOpt, SceneFileOpt,
-    StretchOpt, ThicknessOpt, VolumeOpt, build_scene, cli_errors, emit, finite_or_str, model_names, model_table,
+    ContactAngleOpt, CsvOpt, FemRefinementOpt, GammaLOpt, JsonOpt, ModelOpt, MuOpt, OutputColumn, RadiusOpt,
+    SceneFileOpt, StretchOpt, ThicknessOpt, VolumeOpt, build_scene, cli_errors, emit, finite_or_str, model_names, model_table,
     output_format, parse_refinement, scene_meta, stretches_or_default,
 )
 

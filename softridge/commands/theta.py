@@ -16,8 +16,8 @@ import typer
 
 from ..inverse import ANGLE_MODELS, HEIGHT_MODELS, AngleModel
 from ._support import (
-    DEFAULT_STRETCHES, ContactAngleOpt, CsvOpt, FemRefinementOpt, GammaLOpt, GammaSOpt, JsonOpt, ModelOpt, MuOpt, OutputColumn,
-    PlotOpt, RadiusOpt, SceneFileOpt, StretchOpt, ThicknessOpt, VolumeOpt, build_scene, check_plot_path,
+    DEFAULT_STRETCHES, ContactAngleOpt, CsvOpt, FemRefinementOpt, GammaLOpt, GammaSOpt, JsonOpt, ModelOpt, MuOpt,
+    OutputColumn, PlotOpt, RadiusOpt, SceneFileOpt, StretchOpt, ThicknessOpt, VolumeOpt, build_scene, check_plot_path,
     cli_errors, describe_scene, emit, model_names, model_table, output_format, parse_refinement, scene_meta,
     stretches_or_default,
 )
