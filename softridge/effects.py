@@ -51,7 +51,7 @@ s).  A model's stated error is the sum of the |impacts| of the effects it neglec
 error (a bound); unknown if any of those is unknown.
 
 The incremental tip integrals the effects need (ring-only, pressure-only, tangential parts) are in
-:mod:`softridge.tip_integrals`.
+:mod:`softridge.incremental`.
 """
 
 from __future__ import annotations
@@ -538,7 +538,7 @@ def _incremental_height(scene, half_space, parts=None):
     except RuntimeError:
         if parts is None:
             parts = tip_parts(scene, half_space=half_space)
-        return parts["ring"] + parts["pressure"], "softridge.tip_integrals.tip_parts (ridge_height refused the scene)"
+        return parts["ring"] + parts["pressure"], "softridge.incremental.tip_parts (ridge_height refused the scene)"
 
 
 def _assess_height(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
@@ -581,7 +581,7 @@ def _assess_height(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
         eff["curvature"] = ("a contact line of radius rho against a straight one (plane strain, same layer and "
                             "loads)", h_full - h_plane,
                             f"computed: incremental height(axisymmetric) - height(plane strain) = {_fmt_len(h_full)} - "
-                            f"{_fmt_len(h_plane)} (softridge.tip_integrals.plane_strain_height)")
+                            f"{_fmt_len(h_plane)} (softridge.incremental.plane_strain_height)")
     else:
         eff["curvature"] = ("on a half-space the drop radius is the outer scale of the ridge (height ~ ln(rho/l_s)): "
                             "a straight contact line has no finite height", None,
@@ -591,7 +591,7 @@ def _assess_height(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
                                f"under the drop (always included: free); its nonlinear trace is the kink force",
                                h_full - parts["ring"],
                                f"computed: incremental height with minus without the pressure = {_fmt_len(h_full)} - "
-                               f"{_fmt_len(parts['ring'])} (ring only, softridge.tip_integrals.tip_parts)")
+                               f"{_fmt_len(parts['ring'])} (ring only, softridge.incremental.tip_parts)")
     cos_a = math.cos(scene.contact_angle)
     chi_inf = tangential_coupling_half_space(scene.stretch)
     if abs(cos_a) < 1e-15:
@@ -604,7 +604,7 @@ def _assess_height(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
                                    f"about the tip, so on a layer it changes the height only at O(1/rho); "
                                    f"{_FEM_TANGENTIAL}", parts["tangential"],
                                    "computed: incremental height of the tangential ring load alone "
-                                   "(softridge.tip_integrals.tip_parts, coupling chi derived from the incremental equations)")
+                                   "(softridge.incremental.tip_parts, coupling chi derived from the incremental equations)")
     if fem_result is not None:
         eff["nonlinearity"] = (f"gamma_l/(2 gamma_s) = {ratio:.3g}, lam = {scene.stretch:.4g}",
                                fem_result.height - h_full,

@@ -14,74 +14,22 @@ The FEM (scipy.sparse, numba) and matplotlib are imported inside the functions o
 
 from __future__ import annotations
 
-import functools
 import json as _json
 import math
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, List, Optional
 
 import typer
 
-from ..inverse import ANGLE_MODELS, AngleModel
 from ..units import parse_quantity
 from ._support import (
     ContactAngleOpt, GammaLOpt, GammaSOpt, JsonOpt, MuOpt, OutputColumn, PlotOpt, RadiusOpt, SceneFileOpt,
     ThicknessOpt, VolumeOpt, build_scene, check_plot_path, cli_errors, describe_scene, emit,
 )
 
-__all__ = ["fem_command", "shear_stress", "convergence_summary", "VARIADIC"]
+__all__ = ["fem_command", "shear_stress", "VARIADIC"]
 
 VARIADIC = ("--delta",)
-
-
-# ---- shim until arch-fem merges ---------------------------------------------------------------------------
-# softridge.fem.opening_angle / convergence_summary and inverse's own "fem" entry (with keyword options) are
-# not on this branch yet: local stand-ins with the same contract, registered only if inverse lacks "fem".
-def convergence_summary(exc) -> str:  # shim until arch-fem merges
-    """One line from a FemConvergenceError: attempts, last converged load, last residuals."""
-    hist = getattr(exc, "history", []) or []
-    conv = [h["load_fraction"] for h in hist if h.get("reason") == "converged"]
-    last = hist[-1] if hist else {}
-    res = last.get("residuals", [])
-    tail = ", ".join(f"{v:.2e}" for v in res[-4:])
-    return (f"FEM did not converge: {' '.join(str(exc).split())}; {len(hist)} Newton attempts, last converged "
-            f"load fraction {max(conv) if conv else 0.0:.4g}; last attempt (load {last.get('load_fraction', 0.0):.4g}) "
-            f"residuals [{tail}]")
-
-
-@functools.lru_cache(maxsize=256)
-def _opening_angle(scene, refinement=None):  # shim until arch-fem merges
-    """FEM tip opening angle (rad); ValueError with the residual summary if the FEM does not converge."""
-    from .. import fem
-
-    if scene.half_space:
-        raise ValueError("fem: thickness must be finite, got inf")
-    opts = {} if refinement is None else {"refinement": refinement}
-    try:
-        return fem.solve(scene, **opts).theta
-    except fem.FemConvergenceError as exc:
-        raise ValueError(convergence_summary(exc)) from None
-
-
-@dataclass(frozen=True)
-class _FemModel(AngleModel):  # shim until arch-fem merges
-    """An angle model whose keyword options (``refinement``) reach its function, as on the merged API."""
-
-    bound: tuple = ()
-
-    def __call__(self, scene, **options):
-        return float(self.function(scene, **{**dict(self.bound), **options}))
-
-    def bind(self, **options):
-        return _FemModel(self.name, self.function, description=self.description, uses_scene=self.uses_scene,
-                         default=self.default, bound=tuple(sorted(options.items())))
-
-
-if "fem" not in ANGLE_MODELS:  # shim until arch-fem merges
-    ANGLE_MODELS["fem"] = _FemModel("fem", _opening_angle, description="full nonlinear FEM, tip angle",
-                                    uses_scene=True, default=False)
-# ---- end of shim ------------------------------------------------------------------------------------------
 
 
 def shear_stress(result) -> tuple[np.ndarray, np.ndarray]:
@@ -213,7 +161,7 @@ def fem_command(
     try:
         result = fem.solve(scene, progress=progress, **opts)
     except fem.FemConvergenceError as exc:
-        typer.echo(f"error: {convergence_summary(exc)}", err=True)
+        typer.echo(f"error: {fem.convergence_summary(exc)}", err=True)
         raise typer.Exit(code=2) from None
     balances = None
     if eshelby:

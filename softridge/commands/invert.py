@@ -25,24 +25,6 @@ __all__ = ["invert_command", "invert_height", "VARIADIC"]
 VARIADIC = ("--stretch", "--model")
 
 
-# shim until arch-fem merges: on this branch surface_energy_from_angle has no ``options`` pass-through, so
-# the options are bound to the (shim) fem model for the duration of the call.
-def _surface_energy_from_angle(theta, gamma_l, stretch, contact_angle, *, model, scene, options=None):
-    import inspect
-
-    if not options:
-        return surface_energy_from_angle(theta, gamma_l, stretch, contact_angle, model=model, scene=scene)
-    if "options" in inspect.signature(surface_energy_from_angle).parameters:
-        return surface_energy_from_angle(theta, gamma_l, stretch, contact_angle, model=model, scene=scene,
-                                         options=options)
-    original = ANGLE_MODELS[model]
-    ANGLE_MODELS[model] = original.bind(**options)
-    try:
-        return surface_energy_from_angle(theta, gamma_l, stretch, contact_angle, model=model, scene=scene)
-    finally:
-        ANGLE_MODELS[model] = original
-
-
 @cli_errors
 def invert_command(
     theta: Annotated[Optional[str], typer.Option("--theta", metavar="ANGLE", help="Measured opening angle, e.g. 91.2deg (bare number: rad).")] = None,
@@ -96,8 +78,8 @@ def invert_command(
         scene.replace(stretch=lam)  # validate every stretch first (Biot)
 
     def compute(name, lam):
-        gs = _surface_energy_from_angle(theta_rad, scene.gamma_l, lam, scene.contact_angle, model=name,
-                                        scene=scene, options=options.get(name))
+        gs = surface_energy_from_angle(theta_rad, scene.gamma_l, lam, scene.contact_angle, model=name,
+                                       scene=scene, options=options.get(name))
         return gs * 1e3
 
     values, notes = model_table(names, explicit, lams, compute)
