@@ -18,7 +18,7 @@ import softridge
 
 ROOT = Path(softridge.__file__).resolve().parent
 PKG = "softridge"
-CLI_MODULES = re.compile(r"^softridge\.(cli|commands)(\.|$)")
+CLI_MODULES = re.compile(r"^softridge\.(cli|commands|__main__)(\.|$)")
 LAZY_STRING = re.compile(r"^(softridge(?:\.\w+)+):\w+$")
 
 
@@ -123,7 +123,8 @@ def test_no_import_cycle():
 
 
 def test_library_never_imports_the_cli():
-    """Only the CLI (softridge.cli, softridge.commands.*) imports the CLI; commands never import cli.py."""
+    """Only the CLI (softridge.cli, softridge.commands.*, the entry point __main__) imports the CLI; commands never
+    import cli.py."""
     graph = _graph()
     bad = [(m, t) for m, ts in graph.items() for t in ts
            if CLI_MODULES.match(t) and not CLI_MODULES.match(m)]
