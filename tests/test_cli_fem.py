@@ -11,7 +11,7 @@ from typer.testing import CliRunner
 from softridge.cli import app
 from softridge.scene import PAPER_SCENE
 
-fem = pytest.importorskip("softridge.fem")
+from softridge import fem
 
 runner = CliRunner()
 GL = "6mN/m"  # gamma_l/2gamma_s = 0.1: cheap, converges on refinement 1

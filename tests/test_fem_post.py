@@ -13,11 +13,11 @@ import pytest
 
 from softridge.scene import PAPER_SCENE
 
-fem = pytest.importorskip("softridge.fem")
-from softridge.fem.assembly import Assembler  # noqa: E402
-from softridge.fem.balance import tip_balances, tip_bulk_force  # noqa: E402
-from softridge.fem.eshelby import eshelby_force, result_eshelby_force, weight  # noqa: E402
-from softridge.fem.mesh import build_mesh  # noqa: E402
+from softridge import fem
+from softridge.fem.assembly import Assembler
+from softridge.fem.balance import tip_balances, tip_bulk_force
+from softridge.fem.eshelby import eshelby_force, result_eshelby_force, weight
+from softridge.fem.mesh import build_mesh
 
 
 def _scene(lam, ratio):
