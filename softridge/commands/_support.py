@@ -24,7 +24,8 @@ import io
 import json as _json
 import math
 import re
-from dataclasses import dataclass
+import sys
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, List, Optional, Sequence
 
@@ -37,19 +38,58 @@ from ..units import parse_quantity
 __all__ = [
     "SoftridgeGroup", "cli_errors", "variadic_command", "expand_variadic",
     "SceneFileOpt", "GammaLOpt", "GammaSOpt", "MuOpt", "ThicknessOpt", "RadiusOpt", "VolumeOpt",
-    "ContactAngleOpt", "StretchOpt", "ModelOpt", "FemRefinementOpt", "JsonOpt", "CsvOpt", "PlotOpt", "SCENE_FLAG_NAMES",
+    "ContactAngleOpt", "StretchOpt", "ModelOpt", "FemRefinementOpt", "QuietOpt", "JsonOpt", "CsvOpt", "PlotOpt", "SCENE_FLAG_NAMES",
     "build_scene", "scene_file_fields", "describe_scene", "parse_stretches", "parse_models", "parse_tolerance",
-    "parse_refinement", "OutputColumn", "emit", "output_format", "finite_or_str", "model_table", "scene_meta",
-    "stretches_or_default", "model_names", "check_plot_path", "DEFAULT_STRETCHES",
+    "parse_refinement", "OutputColumn", "Report", "emit", "output_format", "finite_or_str", "jsonable",
+    "scene_document", "model_table", "stretches_or_default", "model_names", "check_plot_path", "read_quantity",
+    "warn", "usage_error_line", "DEFAULT_STRETCHES", "SCENE_UNITS", "PLOT_FORMATS", "SCHEMA_KEYS",
 ]
 
 
 class SoftridgeGroup(TyperGroup):
-    """The top-level group: the plain coercion of its own options (see :func:`variadic_command`)."""
+    """The top-level group: usage errors in one line, and the plain coercion of its options.
+
+    click prints a usage block for a bad flag or value; here every :class:`click.ClickException` becomes ONE
+    line ``error: ... (see 'softridge CMD --help')`` on stderr with click's exit code (2 for usage errors).
+    """
 
     def parse_args(self, ctx, args):
         _use_plain_coercion(self.get_params(ctx))
         return super().parse_args(ctx, args)
+
+    def main(self, args=None, prog_name=None, complete_var=None, standalone_mode=True, **extra):
+        import click
+
+        try:
+            rv = super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+        except click.ClickException as exc:
+            if not standalone_mode:
+                raise
+            typer.echo(f"error: {usage_error_line(exc)}", err=True)
+            sys.exit(exc.exit_code)
+        except click.exceptions.Abort:
+            if not standalone_mode:
+                raise
+            typer.echo("Aborted!", err=True)
+            sys.exit(1)
+        if not standalone_mode:
+            return rv
+        sys.exit(rv if isinstance(rv, int) else 0)
+
+
+_EXTRA_ARGS = re.compile(r"unexpected extra arguments? \((.*)\)")
+
+
+def usage_error_line(exc) -> str:
+    """One line for a click error: its message, a hint for a detached unit, and where to find the help."""
+    message = " ".join(exc.format_message().split())
+    extra = _EXTRA_ARGS.search(message)
+    if extra and any(c.isalpha() for c in extra.group(1)):
+        message += " (write a value and its unit without a space, e.g. --mu 1kPa, or quote it: --mu '1 kPa')"
+    ctx = getattr(exc, "ctx", None)
+    if ctx is not None:
+        message += f"; see '{ctx.command_path} --help'"
+    return message
 
 
 # ---- errors ---------------------------------------------------------------------------------------------
@@ -184,6 +224,8 @@ JsonOpt = Annotated[bool, typer.Option("--json", help="Print JSON.")]
 CsvOpt = Annotated[bool, typer.Option("--csv", help="Print CSV.")]
 FemRefinementOpt = Annotated[Optional[str], typer.Option(
     "--fem-refinement", metavar="N", help="Mesh level of the 'fem' model (default: the FEM's).")]
+QuietOpt = Annotated[bool, typer.Option("--quiet", "-q", help="No progress display on stderr (it is shown only "
+                                                               "when stderr is a terminal).")]
 PlotOpt = Annotated[Optional[Path], typer.Option("--plot", metavar="FILE.png", help="Also draw a figure into this PNG file.")]
 
 SCENE_FLAG_NAMES = ("scene_file", "gamma_l", "gamma_s", "mu", "thickness", "radius", "volume", "contact_angle")
@@ -197,6 +239,43 @@ _SCENE_FLAGS = {
     "radius": ("drop_radius", "length", "--radius"),
     "contact_angle": ("contact_angle", "angle", "--contact-angle"),
 }
+
+
+# bare numbers are SI; outside these ranges a bare number was probably meant in lab units
+# kind -> (low, high, SI unit, the lab unit to suggest)
+_PLAUSIBLE_SI = {
+    "tension": (1e-4, 1.0, "N/m", "mN/m"),
+    "modulus": (1.0, 1e10, "Pa", "kPa"),
+    "length": (1e-9, 1.0, "m", "um"),
+    "volume": (1e-15, 1e-3, "m3", "uL"),
+}
+_BARE_NUMBER = re.compile(r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*$")
+
+
+def warn(message: str) -> None:
+    """One line ``warning: ...`` on stderr (the command goes on)."""
+    typer.echo(f"warning: {' '.join(message.split())}", err=True)
+
+
+def read_quantity(text: str, kind: str, flag: str) -> float:
+    """``parse_quantity`` for a flag, with the checks a bare (SI) number needs.
+
+    A bare angle outside (0, pi) rad is an error that suggests degrees (``91.2`` -> "did you mean
+    91.2deg?"); a bare tension, modulus, length or volume outside its plausible SI range prints a warning
+    that suggests the lab unit (``--gamma-s 24`` -> 24 N/m, "did you mean 24mN/m?").
+    """
+    value = parse_quantity(text, kind, flag)
+    if not _BARE_NUMBER.match(str(text)):
+        return value
+    if kind == "angle" and not 0.0 < value < math.pi:
+        raise ValueError(f"{flag} {text} is read as {value:g} rad (bare numbers are SI), outside (0, pi); "
+                         f"did you mean {str(text).strip()}deg?")
+    if kind in _PLAUSIBLE_SI and value > 0.0:
+        low, high, si, lab = _PLAUSIBLE_SI[kind]
+        if not low <= value <= high:
+            warn(f"{flag} {text} is read as {value:g} {si} (bare numbers are SI), outside the usual "
+                 f"{low:g}-{high:g} {si}; did you mean {str(text).strip()}{lab}?")
+    return value
 
 
 def scene_file_fields(path: Path) -> set[str]:
@@ -225,13 +304,13 @@ def build_scene(scene_file: Path | str | None = None, *, gamma_l: str | None = N
     for key, text in flags.items():
         if text is not None:
             field, kind, flag = _SCENE_FLAGS[key]
-            values[field] = parse_quantity(text, kind, flag)
+            values[field] = read_quantity(text, kind, flag)
     if stretch is not None:
         values["stretch"] = float(stretch)
     if volume is not None:
         if radius is not None:
             raise ValueError("give either --radius or --volume, not both")
-        values["volume"] = parse_quantity(volume, "volume", "--volume")
+        values["volume"] = read_quantity(volume, "volume", "--volume")
     try:
         return Scene.from_mapping(values, base=base)
     except ValueError as exc:  # name the flag the bad field came from
@@ -337,17 +416,47 @@ def parse_refinement(text: str | None, flag: str = "--fem-refinement") -> int | 
 
 
 def finite_or_str(value: float):
-    """JSON has no inf: write it as the string 'inf'."""
+    """JSON has no inf: write it as the string 'inf' (for messages and titles)."""
     return value if not isinstance(value, float) or math.isfinite(value) else str(value)
 
 
+# formats matplotlib writes (no import needed to check a suffix)
+PLOT_FORMATS = ("png", "pdf", "svg", "svgz", "eps", "ps", "jpg", "jpeg", "tif", "tiff", "webp", "pgf")
+
+
 def check_plot_path(plot: Path | None) -> None:
-    """ValueError if the directory of ``--plot FILE`` does not exist (checked before any computation)."""
-    if plot is not None and not Path(plot).resolve().parent.is_dir():
-        raise ValueError(f"--plot: directory {Path(plot).resolve().parent} does not exist")
+    """Refuse a ``--plot FILE`` that cannot be written, before any computation.
+
+    The suffix must be a format matplotlib writes (:data:`PLOT_FORMATS`) and the file must be creatable in an
+    existing directory (checked by creating and removing it, which also catches read-only places like /proc).
+    """
+    if plot is None:
+        return
+    path = Path(plot)
+    suffix = path.suffix.lower().lstrip(".")
+    if suffix not in PLOT_FORMATS:
+        raise ValueError(f"--plot: {str(path)!r} needs a figure suffix ({', '.join('.' + f for f in PLOT_FORMATS[:4])}, "
+                         f"...), got {('.' + suffix) if suffix else 'none'}")
+    parent = path.resolve().parent
+    if not parent.is_dir():
+        raise ValueError(f"--plot: directory {parent} does not exist")
+    existed = path.exists()
+    try:
+        with open(path, "ab"):
+            pass
+    except OSError as exc:
+        raise ValueError(f"--plot: cannot write {str(path)!r} ({exc.strerror or exc})") from None
+    if not existed:
+        path.unlink()
 
 
 # ---- output ----------------------------------------------------------------------------------------------
+# units of the Scene fields in JSON/CSV (SI; "1" = dimensionless)
+SCENE_UNITS = {"shear_modulus": "Pa", "thickness": "m", "gamma_s": "N/m", "gamma_l": "N/m", "drop_radius": "m",
+               "stretch": "1", "contact_angle": "rad"}
+SCHEMA_KEYS = ("softridge", "command", "scene", "parameters", "results", "units", "summary", "notes")
+
+
 @dataclass(frozen=True)
 class OutputColumn:
     """One output column: ``key`` in the row dicts (and JSON/CSV), ``label`` for the table, ``unit`` shown
@@ -359,46 +468,163 @@ class OutputColumn:
     decimals: int = 4
 
 
-def output_format(json: bool = False, csv: bool = False) -> str:
-    """'table', 'json' or 'csv' from the two flags (both: ValueError)."""
-    if json and csv:
-        raise ValueError("give at most one of --json and --csv")
-    return "json" if json else "csv" if csv else "table"
+@dataclass
+class Report:
+    """What a command prints, in every format (see :func:`emit`).
+
+    ``rows`` are dicts keyed by column key (None = n/a); ``reasons[i]`` maps the keys of row i that are None to
+    why.  ``parameters``: the command's inputs besides the scene, name -> (value, unit).  ``summary``:
+    command-level results (units in ``summary_units``).  ``details``: raw diagnostics (JSON only).
+    ``stretch_per_row``: the stretch varies per row (the scene's stretch is then not one value).
+    ``unknown``: scene fields the command solves for (e.g. gamma_s in ``invert``) -> reason; they are null.
+    """
+
+    command: str
+    scene: Scene
+    columns: list
+    rows: list
+    title: str = ""
+    notes: list = field(default_factory=list)
+    reasons: list | None = None
+    parameters: dict = field(default_factory=dict)
+    summary: dict = field(default_factory=dict)
+    summary_units: dict = field(default_factory=dict)
+    details: dict = field(default_factory=dict)
+    stretch_per_row: bool = False
+    unknown: dict = field(default_factory=dict)
 
 
-def emit(columns: Sequence[OutputColumn], rows: Sequence[dict], fmt: str = "table", *, title: str = "",
-         notes: Sequence[str] = (), meta: dict | None = None, file=None) -> str:
-    """Print rows (dicts keyed by column key; None = n/a) as an aligned table, JSON or CSV; returns the text.
+def jsonable(value):
+    """``value`` with numpy scalars/arrays made plain Python and non-finite floats made None (JSON null)."""
+    if isinstance(value, dict):
+        return {str(k): jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [jsonable(v) for v in value]
+    if hasattr(value, "tolist") and not isinstance(value, (str, bytes)):  # numpy scalar or array
+        return jsonable(value.tolist())
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, Path):
+        return str(value)
+    return value
+
+
+def _unit(unit: str) -> str:
+    return unit or "1"
+
+
+def scene_document(scene: Scene, *, stretch_per_row: bool = False, unknown: dict | None = None) -> dict:
+    """``{field: {"value": SI number or null, "unit": ..., ["reason": why null]}}`` of a Scene."""
+    out = {}
+    for f in dataclasses.fields(scene):
+        value = getattr(scene, f.name)
+        entry = {"value": value, "unit": SCENE_UNITS.get(f.name, "")}
+        if f.name in (unknown or {}):
+            entry = {"value": None, "unit": entry["unit"], "reason": unknown[f.name]}
+        elif f.name == "stretch" and stretch_per_row:
+            entry = {"value": None, "unit": "1", "reason": "varies per row: see results[].stretch"}
+        elif isinstance(value, float) and math.isinf(value):
+            entry = {"value": None, "unit": entry["unit"], "reason": "infinite (a half-space)" if f.name == "thickness"
+                     else "infinite"}
+        out[f.name] = entry
+    return out
+
+
+def _si_text(value, unit):
+    if value is None:
+        return "n/a"
+    return f"{value!r} {unit}".rstrip() if isinstance(value, float) else f"{value} {unit}".rstrip()
+
+
+def json_text(command: str, scene: Scene, results: list, units: dict, *, title: str = "", notes=(),
+              parameters: dict | None = None, summary: dict | None = None, details: dict | None = None,
+              stretch_per_row: bool = False, unknown: dict | None = None) -> str:
+    """The JSON document every command prints (see :func:`emit`), as text (strict JSON: no NaN/inf)."""
+    from .. import __version__
+
+    doc = {
+        "softridge": __version__,
+        "command": command,
+        "title": title,
+        "scene": scene_document(scene, stretch_per_row=stretch_per_row, unknown=unknown),
+        "parameters": {k: {"value": jsonable(v), "unit": _unit(u) if isinstance(v, (int, float)) and
+                           not isinstance(v, bool) else None} for k, (v, u) in (parameters or {}).items()},
+        "results": jsonable(results),
+        "units": dict(units),
+        "summary": jsonable(summary or {}),
+        "notes": [" ".join(str(n).split()) for n in notes],
+    }
+    if details:
+        doc["details"] = jsonable(details)
+    return _json.dumps(doc, indent=2, allow_nan=False) + "\n"
+
+
+def emit(report: Report, fmt: str = "table", *, file=None) -> str:
+    """Print a :class:`Report` as an aligned table, JSON or CSV; returns the text.
 
     * table: ``# title`` line, header ``label [unit]``, right-aligned numbers, ``n/a``, then ``# note`` lines.
-    * json: ``{**meta, "title", "columns": [{key, label, unit}], "rows": [...], "notes": [...]}``.
-    * csv: header ``key`` or ``key_unit`` (units with '/' written as 'per'), empty field for n/a, no notes.
+    * json: the schema of every command (README, "Machine-readable output"): ``softridge`` (version),
+      ``command``, ``scene`` (``{field: {value, unit}}``, SI), ``parameters``, ``results`` (one dict per row;
+      a null value has its reason in the row's ``reasons``), ``units`` (of every result and summary key),
+      ``summary``, ``notes``, and ``details`` where a command has diagnostics.
+    * csv: ``#`` comment lines with the version, command, scene, parameters, units and notes; then a header
+      ``key`` or ``key_unit`` (units with '/' written as 'per'), an empty field for n/a, and a last column
+      ``na_reason`` saying why.
     """
+    from .. import __version__
+
+    columns, rows = report.columns, report.rows
+    reasons = report.reasons or [{} for _ in rows]
     if fmt == "json":
-        doc = {**(meta or {}), "title": title,
-               "columns": [{"key": c.key, "label": c.label, "unit": c.unit} for c in columns],
-               "rows": [{c.key: finite_or_str(r.get(c.key)) for c in columns} for r in rows],
-               "notes": list(notes)}
-        text = _json.dumps(doc, indent=2) + "\n"
+        results = []
+        for r, why in zip(rows, reasons):
+            row = {c.key: jsonable(r.get(c.key)) for c in columns}
+            row_reasons = {k: why.get(k, "not finite") for k, v in row.items() if v is None}
+            row["reasons"] = row_reasons
+            results.append(row)
+        units = {c.key: _unit(c.unit) for c in columns}
+        units.update({k: _unit(u) for k, u in report.summary_units.items()})
+        text = json_text(report.command, report.scene, results, units, title=report.title, notes=report.notes,
+                         parameters=report.parameters, summary=report.summary, details=report.details,
+                         stretch_per_row=report.stretch_per_row, unknown=report.unknown)
     elif fmt == "csv":
         import csv as _csv
 
         buf = io.StringIO()
+        scene = scene_document(report.scene, stretch_per_row=report.stretch_per_row, unknown=report.unknown)
+        buf.write(f"# softridge {__version__}, command: {report.command}\n")
+        if report.title:
+            buf.write(f"# {report.title}\n")
+        buf.write("# scene (SI): " + ", ".join(
+            f"{k} = {_si_text(e['value'], e['unit'])}" + (f" ({e['reason']})" if "reason" in e else "")
+            for k, e in scene.items()) + "\n")
+        if report.parameters:
+            buf.write("# parameters: " + ", ".join(f"{k} = {_si_text(v, u)}" for k, (v, u) in
+                                                   report.parameters.items()) + "\n")
+        buf.write("# units: " + ", ".join(f"{c.key} = {_unit(c.unit)}" for c in columns) + "\n")
+        for key, value in report.summary.items():
+            if not isinstance(value, (list, dict)):
+                buf.write(f"# summary: {key} = {_si_text(jsonable(value), report.summary_units.get(key, ''))}\n")
+        for note in report.notes:
+            buf.write(f"# note: {' '.join(str(note).split())}\n")
         writer = _csv.writer(buf, lineterminator="\n")
-        writer.writerow([f"{c.key}_{c.unit.replace('/', 'per')}" if c.unit else c.key for c in columns])
-        for r in rows:
-            writer.writerow(["" if r.get(c.key) is None else repr(r[c.key]) if isinstance(r[c.key], float)
-                             else r[c.key] for c in columns])
+        writer.writerow([f"{c.key}_{c.unit.replace('/', 'per')}" if c.unit else c.key for c in columns]
+                        + ["na_reason"])
+        for r, why in zip(rows, reasons):
+            cells = ["" if r.get(c.key) is None else repr(r[c.key]) if isinstance(r[c.key], float)
+                     else r[c.key] for c in columns]
+            na = "; ".join(f"{c.key}: {why.get(c.key, 'n/a')}" for c in columns if r.get(c.key) is None)
+            writer.writerow(cells + [na])
         text = buf.getvalue()
     elif fmt == "table":
         headers = [f"{c.label} [{c.unit}]" if c.unit else c.label for c in columns]
         cells = [[("n/a" if r.get(c.key) is None else f"{r[c.key]:.{c.decimals}f}"
                    if isinstance(r[c.key], float) else str(r[c.key])) for c in columns] for r in rows]
         widths = [max([len(h)] + [len(row[i]) for row in cells]) for i, h in enumerate(headers)]
-        lines = [f"# {title}"] if title else []
+        lines = [f"# {report.title}"] if report.title else []
         lines.append("  ".join(h.rjust(w) for h, w in zip(headers, widths)))
         lines += ["  ".join(x.rjust(w) for x, w in zip(row, widths)) for row in cells]
-        lines += [f"# {n}" for n in notes]
+        lines += [f"# {n}" for n in report.notes]
         text = "\n".join(lines) + "\n"
     else:
         raise ValueError(f"unknown output format {fmt!r} (table, json, csv)")
@@ -406,37 +632,42 @@ def emit(columns: Sequence[OutputColumn], rows: Sequence[dict], fmt: str = "tabl
     return text
 
 
+def output_format(json: bool = False, csv: bool = False) -> str:
+    """'table', 'json' or 'csv' from the two flags (both: ValueError)."""
+    if json and csv:
+        raise ValueError("give at most one of --json and --csv")
+    return "json" if json else "csv" if csv else "table"
+
 
 # ---- model tables ---------------------------------------------------------------------------------------
-def model_table(names, explicit, points, compute, point_label=lambda p: f"{p:g}"):
-    """Rows of ``compute(name, point)`` for every model and point, with the n/a rule; returns (rows, notes).
+def model_table(names, explicit, points, compute, point_label=lambda p: f"{p:g}", progress=None):
+    """Values of ``compute(name, point)`` for every model and point, with the n/a rule.
 
-    A ValueError from a model asked for explicitly propagates; otherwise the cell is None and one note per
-    model says where and why (the first reason).  All cells None is an error.
+    Returns (rows, reasons, notes): ``rows[i][name]`` is the value or None, ``reasons[i][name]`` why it is
+    None, and one note per model says where and why (the first reason).  A ValueError from a model asked
+    for explicitly (``explicit``) propagates.  All cells None is an error.  ``progress(name, point)`` is
+    called before each computation (for progress displays).
     """
-    values, failures = [], {}
+    values, reasons, failures = [], [], {}
     for point in points:
-        row = {}
+        row, why = {}, {}
         for name in names:
+            if progress is not None:
+                progress(name, point)
             try:
                 row[name] = compute(name, point)
             except ValueError as exc:
                 if explicit:
                     raise
                 row[name] = None
-                failures.setdefault(name, ([], " ".join(str(exc).split())))[0].append(point_label(point))
+                why[name] = " ".join(str(exc).split())
+                failures.setdefault(name, ([], why[name]))[0].append(point_label(point))
         values.append(row)
-    notes = [f"{name} n/a at stretch {', '.join(where)}: {why}" for name, (where, why) in failures.items()]
+        reasons.append(why)
+    notes = [f"{name} n/a at stretch {', '.join(where)}: {text}" for name, (where, text) in failures.items()]
     if names and all(v is None for row in values for v in row.values()):
         raise ValueError(next(iter(failures.values()))[1] if failures else "no model gave a value")
-    return values, notes
-
-
-def scene_meta(scene: Scene) -> dict:
-    """``{"scene": {field: SI value}}`` without the stretch (JSON metadata of the per-stretch tables)."""
-    fields = dataclasses.asdict(scene)
-    fields.pop("stretch")
-    return {"scene": {k: finite_or_str(v) for k, v in fields.items()}}
+    return values, reasons, notes
 
 
 def stretches_or_default(stretch, scene_file, scene, default):

@@ -9,7 +9,6 @@ softridge.effects (scipy, Numba) is imported inside the command.
 
 from __future__ import annotations
 
-import json as _json
 import math
 from typing import Annotated, Optional
 
@@ -17,8 +16,8 @@ import typer
 
 from ..units import parse_quantity
 from ._support import (
-    ContactAngleOpt, GammaLOpt, GammaSOpt, JsonOpt, MuOpt, RadiusOpt, SceneFileOpt, ThicknessOpt, VolumeOpt,
-    build_scene, cli_errors, describe_scene, parse_tolerance,
+    ContactAngleOpt, GammaLOpt, GammaSOpt, JsonOpt, MuOpt, QuietOpt, RadiusOpt, SceneFileOpt, ThicknessOpt, VolumeOpt,
+    build_scene, cli_errors, describe_scene, json_text, parse_tolerance, warn,
 )
 
 __all__ = ["explain_command", "assessment_to_dict", "format_assessment", "VARIADIC"]
@@ -42,26 +41,25 @@ def _fmt(value, unit, signed=False):
 
 
 def assessment_to_dict(a) -> dict:
-    """JSON-ready dict of a :class:`softridge.effects.Assessment` (SI values plus display values)."""
-    disp = _DISPLAY[a.unit][0]
+    """One result row of ``explain --json``: an Assessment in display units (deg for theta, um for heights).
+
+    Unknown numbers are null; each effect's ``basis`` and each model's ``basis`` say how a number was
+    obtained or why it is unknown.
+    """
     return {
         "quantity": a.quantity,
-        "unit": a.unit,
-        "display_unit": disp,
-        "tolerance": a.tolerance,
+        "unit": _DISPLAY[a.unit][0],
+        "tolerance": _show(a.tolerance, a.unit),
         "tolerance_text": a.tolerance_text,
-        "tolerance_display": _show(a.tolerance, a.unit),
         "recommended_model": a.model,
-        "model_error": a.model_error,
-        "model_error_display": _show(a.model_error, a.unit),
+        "model_error": _show(a.model_error, a.unit),
         "model_error_basis": a.model_error_basis,
-        "effects": [{"name": e.name, "included": e.included, "why": e.why, "impact": e.impact,
-                     "impact_display": _show(e.impact, e.unit), "unit": e.unit, "basis": e.basis}
-                    for e in a.effects],
-        "models": [{"name": m.name, "description": m.description, "cost": m.cost, "seconds": m.seconds, "value": m.value,
-                    "value_display": _show(m.value, a.unit), "error": m.error,
-                    "error_display": _show(m.error, a.unit), "basis": m.basis, "neglects": list(m.neglects),
-                    "available": m.available, "fits": m.fits} for m in a.models],
+        "effects": [{"name": e.name, "included": bool(e.included), "why": e.why, "impact": _show(e.impact, e.unit),
+                     "basis": e.basis} for e in a.effects],
+        "models": [{"name": m.name, "description": m.description, "cost": m.cost, "seconds": m.seconds,
+                    "value": _show(m.value, a.unit), "error": _show(m.error, a.unit), "basis": m.basis,
+                    "neglects": list(m.neglects), "available": bool(m.available),
+                    "fits": None if m.fits is None else bool(m.fits)} for m in a.models],
         "notes": list(a.notes),
     }
 
@@ -116,6 +114,7 @@ def explain_command(
     refinement: Annotated[Optional[str], typer.Option("--refinement", metavar="N",
                                                       help="FEM refinement level with --fem.")] = None,
     json: JsonOpt = False,
+    quiet: QuietOpt = False,
     scene_file: SceneFileOpt = None,
     gamma_l: GammaLOpt = None,
     gamma_s: GammaSOpt = None,
@@ -160,24 +159,32 @@ def explain_command(
             tol_for = {q: tolerance for q in quantities}
     if fem and scene.half_space:
         raise ValueError("--fem needs a finite --thickness (the FEM solves a layer)")
+    from . import _progress
+
+    show = _progress.enabled(quiet)
     try:
         reference = fem
         if fem:  # one FEM solve shared by both quantities
             from ..effects import _run_fem
 
             fem_notes: list[str] = []
-            reference = _run_fem(scene, fem_options, fem_notes)
+            with _progress.FemProgress("explain: FEM", show) as bar:
+                reference = _run_fem(scene, {**fem_options, "progress": bar}, fem_notes)
             if reference is None:
-                typer.echo(f"warning: {fem_notes[0]}", err=True)
+                warn(fem_notes[0])
                 reference = False
-        results = [assess(scene, q, tol_for[q], fem=reference, fem_options=fem_options) for q in quantities]
+        with _progress.numba_status("explain: assessing the effects", show):
+            results = [assess(scene, q, tol_for[q], fem=reference, fem_options=fem_options) for q in quantities]
     except RuntimeError as exc:  # a solver that refused the scene: one line, exit 2
         raise ValueError(str(exc)) from None
     header = f"# scene: {describe_scene(scene, stretch=True)}"
     if json:
-        doc = {"scene": {k: (v if math.isfinite(v) else str(v)) for k, v in scene.__dict__.items()},
-               "assessments": [assessment_to_dict(a) for a in results]}
-        typer.echo(_json.dumps(doc, indent=2))
+        rows = [assessment_to_dict(a) for a in results]
+        units = {"theta": "deg", "height": "um", "seconds": "s"}
+        params = {"quantity": (quantity, None), "tolerance": (tolerance, None), "fem": (bool(fem), None)}
+        typer.echo(json_text("explain", scene, rows, units, title=header[2:], parameters=params,
+                             notes=["results: one assessment per quantity; its numbers are in units[quantity], "
+                                    "'seconds' in s"]), nl=False)
         return
     typer.echo(header)
     for a in results:

@@ -14,7 +14,6 @@ The FEM (scipy.sparse, numba) and matplotlib are imported inside the functions o
 
 from __future__ import annotations
 
-import json as _json
 import math
 from pathlib import Path
 from typing import Annotated, List, Optional
@@ -23,8 +22,9 @@ import typer
 
 from ..units import parse_quantity
 from ._support import (
-    ContactAngleOpt, GammaLOpt, GammaSOpt, JsonOpt, MuOpt, OutputColumn, PlotOpt, RadiusOpt, SceneFileOpt,
-    ThicknessOpt, VolumeOpt, build_scene, check_plot_path, cli_errors, describe_scene, emit,
+    ContactAngleOpt, GammaLOpt, GammaSOpt, JsonOpt, MuOpt, OutputColumn, PlotOpt, QuietOpt, RadiusOpt, Report,
+    SceneFileOpt, ThicknessOpt, VolumeOpt, build_scene, check_plot_path, cli_errors, describe_scene, emit,
+    json_text, parse_refinement, read_quantity,
 )
 
 __all__ = ["fem_command", "shear_stress", "VARIADIC"]
@@ -74,11 +74,17 @@ def _incremental_near_tip(result):
         return f"incremental profile unavailable: {exc}"
 
 
+def _delta_key(delta: float) -> str:
+    """Result key of theta at the observation distance ``delta`` (m): ``theta_1um``, ``theta_0.5um``."""
+    return f"theta_{delta * 1e6:g}um"
+
+
 def _result_rows(result, deltas, balances):
+    """(key, label, value, unit) of every reported quantity, in the units of the table and JSON."""
     deg = math.degrees
     rows = [("theta_tip", "theta at the tip (scale h_min)", deg(result.theta), "deg")]
     for d in deltas:
-        rows.append((f"theta_{d * 1e6:g}um", f"theta at delta = {d * 1e6:g} um", deg(result.angle_at(d)), "deg"))
+        rows.append((_delta_key(d), f"theta at delta = {d * 1e6:g} um", deg(result.angle_at(d)), "deg"))
     rows += [
         ("theta_minus", "face angle theta- (wet side)", deg(result.theta_minus), "deg"),
         ("theta_plus", "face angle theta+ (dry side)", deg(result.theta_plus), "deg"),
@@ -102,7 +108,7 @@ def _result_rows(result, deltas, balances):
     rows += [
         ("ndofs", "unknowns", result.ndofs, ""),
         ("h_min", "smallest edge", result.h_min * 1e9, "nm"),
-        ("tip_tie", "tip u_r tied to its neighbours (1 = yes)", int(result.tip_tie), ""),
+        ("tip_tie", "tip u_r tied to its neighbours", bool(result.tip_tie), ""),
         ("min_angle", "smallest triangle angle", result.min_angle_deg, "deg"),
         ("steps", "continuation steps", len(result.steps), ""),
         ("newton_iterations", "Newton iterations", sum(s["iterations"] for s in result.steps), ""),
@@ -111,17 +117,35 @@ def _result_rows(result, deltas, balances):
     return rows
 
 
+GEOMETRIES = ("axi", "plane")
+TIP_MODELS = ("sliding", "material")
+DEFAULT_REFINEMENT = 2  # softridge.fem.DEFAULT_REFINEMENT (not imported here: cold start; a test compares them)
+
+
 @cli_errors
 def fem_command(
-    stretch: Annotated[Optional[str], typer.Option("--stretch", metavar="LAM", help="Equibiaxial prestretch (one value).")] = None,
-    refinement: Annotated[Optional[int], typer.Option("--refinement", min=1, max=6, help="Mesh level (default: the FEM's).")] = None,
-    h_min: Annotated[Optional[str], typer.Option("--h-min", metavar="LENGTH", help="Smallest element (default 1e-4 l_s).")] = None,
-    far_gap: Annotated[Optional[str], typer.Option("--far-gap", metavar="LENGTH", help="L - rho (default 40 h).")] = None,
-    geometry: Annotated[str, typer.Option("--geometry", help="axi (default) or plane (local plane-strain model).")] = "axi",
-    tip: Annotated[str, typer.Option("--tip", help="Tip model: sliding (default) or material.")] = "sliding",
-    delta: Annotated[Optional[List[str]], typer.Option("--delta", metavar="LENGTH...", help="Observation distance(s) for theta(delta), default 1um.")] = None,
-    eshelby: Annotated[bool, typer.Option("--eshelby/--no-eshelby", help="Eshelby force and tip balances (default on).")] = True,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress lines on stderr.")] = False,
+    stretch: Annotated[Optional[str], typer.Option(
+        "--stretch", metavar="LAM", help="Equibiaxial prestretch lam (one value).  [default: the scene's, 1]")] = None,
+    refinement: Annotated[Optional[str], typer.Option(
+        "--refinement", metavar="1..6", help=f"Mesh level.  [default: {DEFAULT_REFINEMENT}]")] = None,
+    h_min: Annotated[Optional[str], typer.Option(
+        "--h-min", metavar="LENGTH", help="Smallest element at the tip.  [default: 1e-4 l_s]")] = None,
+    far_gap: Annotated[Optional[str], typer.Option(
+        "--far-gap", metavar="LENGTH", help="Distance L - rho from the contact line to the outer edge.  "
+                                            "[default: 40 H]")] = None,
+    geometry: Annotated[str, typer.Option(
+        "--geometry", metavar="|".join(GEOMETRIES), help="axi: the axisymmetric drop; plane: the local "
+                                                         "plane-strain model of a straight contact line.",
+        show_default=True)] = "axi",
+    tip: Annotated[str, typer.Option(
+        "--tip", metavar="|".join(TIP_MODELS), help="Tip model: sliding (the ring's horizontal force is withheld, "
+                                                    "eq. BCTL2) or material (applied to the material point).",
+        show_default=True)] = "sliding",
+    delta: Annotated[Optional[List[str]], typer.Option(
+        "--delta", metavar="LENGTH...", help="Observation distance(s) for theta(delta).  [default: 1um]")] = None,
+    eshelby: Annotated[bool, typer.Option("--eshelby/--no-eshelby", help="Eshelby force and tip balances.",
+                                          show_default=True)] = True,
+    quiet: QuietOpt = False,
     json: JsonOpt = False,
     plot: PlotOpt = None,
     scene_file: SceneFileOpt = None,
@@ -133,33 +157,43 @@ def fem_command(
     volume: VolumeOpt = None,
     contact_angle: ContactAngleOpt = None,
 ):
-    """Solve the full nonlinear problem (eq. 1) by FEM and report theta, height, forces and balances."""
+    """Solve the full nonlinear problem (eq. 1) by FEM and report theta, theta(delta), the height and the forces.
+
+    Progress (steps, load fraction, elapsed time, ETA) is shown on stderr when it is a terminal (-q: off).
+    --plot FILE.png draws the ridge near the tip against the incremental profile, the shear stress
+    (Fig. 3A), theta(delta) and the vertical force balance at the tip with the Eshelby force.
+    """
     check_plot_path(plot)
-    lam = None if stretch is None else parse_quantity(stretch, "dimensionless", "--stretch")
+    if geometry not in GEOMETRIES:
+        raise ValueError(f"--geometry must be one of {', '.join(GEOMETRIES)}, got {geometry!r}")
+    if tip not in TIP_MODELS:
+        raise ValueError(f"--tip must be one of {', '.join(TIP_MODELS)}, got {tip!r}")
+    level = parse_refinement(refinement, "--refinement")
+    if level is not None and level > 6:
+        raise ValueError(f"--refinement must be between 1 and 6, got {level}")
+    lam = None if stretch is None else _one_stretch(stretch)
     scene = build_scene(scene_file, gamma_l=gamma_l, gamma_s=gamma_s, mu=mu, thickness=thickness, radius=radius,
                         volume=volume, contact_angle=contact_angle, stretch=lam)
     if scene.half_space:
         raise ValueError("--thickness must be finite for the FEM, got inf")
-    deltas = [parse_quantity(d, "length", "--delta") for p in (delta or ["1um"]) for d in p.replace(",", " ").split()]
+    deltas = [read_quantity(d, "length", "--delta") for p in (delta or ["1um"]) for d in p.replace(",", " ").split()]
     for d in deltas:
         if not (math.isfinite(d) and d > 0):
             raise ValueError(f"--delta must be > 0, got {d!r}")
     opts = {"geometry": geometry, "tip": tip}
-    if refinement is not None:
-        opts["refinement"] = refinement
+    if level is not None:
+        opts["refinement"] = level
     if h_min is not None:
-        opts["h_min"] = parse_quantity(h_min, "length", "--h-min")
+        opts["h_min"] = read_quantity(h_min, "length", "--h-min")
     if far_gap is not None:
-        opts["far_gap"] = parse_quantity(far_gap, "length", "--far-gap")
+        opts["far_gap"] = read_quantity(far_gap, "length", "--far-gap")
 
     from .. import fem
-
-    def progress(step, n_steps, t):
-        if not quiet:
-            typer.echo(f"fem: step {step}/~{n_steps}: gamma_l fraction {t:.4g}", err=True)
+    from . import _progress
 
     try:
-        result = fem.solve(scene, progress=progress, **opts)
+        with _progress.FemProgress("fem", _progress.enabled(quiet)) as bar:
+            result = fem.solve(scene, progress=bar, **opts)
     except fem.FemConvergenceError as exc:
         typer.echo(f"error: {fem.convergence_summary(exc)}", err=True)
         raise typer.Exit(code=2) from None
@@ -169,26 +203,93 @@ def fem_command(
 
         balances = tip_balances(result)
     rows = _result_rows(result, deltas, balances)
+    title = (f"FEM ({result.options.geometry}, tip={result.options.tip}, refinement {result.options.refinement}); "
+             f"{describe_scene(scene, stretch=True)}")
+    notes = ["theta_tip is the angle between the P2 tangents at the tip (scale h_min); theta at delta is between "
+             "chords to the surface points at that distance (current configuration)."] + list(result.notes)
     if json:
-        doc = {"scene": {k: v for k, v in vars(scene).items()}, "options": dict(vars(result.options)),
-               "results": {key: value for key, _, value, _ in rows},
-               "units": {key: unit for key, _, _, unit in rows},
-               "theta_profile_deg": {f"{d:g}": math.degrees(result.angle_at(d)) for d in deltas},
-               "newton_history": result.newton_history, "timings": result.timings, "notes": list(result.notes)}
+        details = {"options": dict(vars(result.options)), "newton_history": result.newton_history,
+                   "timings": result.timings}
         if balances is not None:
-            doc["balances"] = balances
-        typer.echo(_json.dumps(doc, indent=2, default=float))
+            details["balances"] = balances
+        typer.echo(json_text("fem", scene, [{key: value for key, _, value, _ in rows}],
+                             {key: unit or "1" for key, _, _, unit in rows}, title=title, notes=notes,
+                             parameters={"delta": ([d * 1e6 for d in deltas], "um")}, details=details), nl=False)
     else:
         cols = [OutputColumn("label", "quantity"), OutputColumn("value", "value", "", 6), OutputColumn("unit", "unit")]
-        emit(cols, [{"label": label, "value": f"{v:.7g}" if isinstance(v, float) else str(v), "unit": unit}
-                    for _, label, v, unit in rows], "table",
-             title=f"FEM ({result.options.geometry}, tip={result.options.tip}, refinement "
-                   f"{result.options.refinement}); {describe_scene(scene, stretch=True)}",
-             notes=["theta_tip is the angle between the P2 tangents at the tip (scale h_min); theta at delta "
-                    "is between chords to the surface points at that distance (current configuration)."]
-             + list(result.notes))
+        table = [{"label": label, "value": f"{v:.7g}" if isinstance(v, float) else
+                  ("yes" if v else "no") if isinstance(v, bool) else str(v), "unit": unit} for _, label, v, unit in rows]
+        emit(Report("fem", scene, cols, table, title=title, notes=notes))
     if plot is not None:
         from ..plot_fem import plot_fem
 
         trz, xy = shear_stress(result)
-        plot_fem(Path(plot), result, trz, xy, incremental=_incremental_near_tip(result))
+        plot_fem(Path(plot), result, trz, xy, incremental=_incremental_near_tip(result),
+                 theta_delta=_theta_of_delta(result), references=_reference_angles(scene),
+                 balance=_vertical_balance(result, balances))
+
+
+def _reference_angles(scene) -> dict:
+    """The closed-form opening angles (rad, None where a model has no answer) for the theta(delta) panel."""
+    from .. import nonlinear_approx as na
+
+    out = {}
+    for name, fn in (("Neumann", na.neumann_angle), ("linear theory", na.linear_angle),
+                     ("Masurel et al. approx.", na.opening_angle)):
+        try:
+            out[name] = fn(scene)
+        except ValueError:
+            out[name] = None
+    return out
+
+
+def _one_stretch(text):
+    if ":" in str(text) or len(str(text).replace(",", " ").split()) > 1:
+        raise ValueError(f"--stretch: fem solves one stretch, got {text!r} (run it once per stretch, or "
+                         f"'softridge theta --model fem --stretch {text}')")
+    value = parse_quantity(text, "dimensionless", "--stretch")
+    if not math.isfinite(value):
+        raise ValueError(f"--stretch must be finite, got {text!r}")
+    return value
+
+
+def _theta_of_delta(result):
+    """(delta [m], theta(delta) [rad]) on a log grid from 3 h_min to 3 l_s, for the figure's theta(delta) panel.
+
+    Distances where the surface has no point at that distance (beyond the mesh) are left out.
+    """
+    import numpy as np
+
+    ls = result.scene.elastocapillary_length
+    grid = np.geomspace(3.0 * result.h_min, 3.0 * ls, 40)
+    out = []
+    for d in grid:
+        try:
+            out.append((d, result.angle_at(float(d))))
+        except (ValueError, IndexError):
+            continue
+    return np.array(out).reshape(-1, 2).T
+
+
+def _vertical_balance(result, balances):
+    """The vertical Eshelby force at the tip for the figure (N/m), with its closed forms and the balance.
+
+    ``eshelby``: the FEM's f^E_z (EDI mean) and its spread over the integration domains; ``closed_forms``:
+    eq. (eshelbyfinal) with the FEM's theta and height, and with the approximate theta and estimated
+    height (Masurel et al.); ``terms``: ring gamma_l sin(alpha), surface gamma_s (sin theta- + sin theta+),
+    Eshelby and residual of eq. BCTL1.  None without ``--eshelby``.
+    """
+    from .. import nonlinear_approx as na
+
+    if balances is None:
+        return None
+    b1 = balances["bctl1"]
+    s = result.scene
+    closed = {"eq. (eshelbyfinal), FEM theta and height": balances["eshelbyfinal"]}
+    try:
+        closed["Masurel et al. approx."] = na.eshelby_force_z(s, na.opening_angle(s))
+    except ValueError:
+        pass
+    return {"eshelby": (b1["eshelby_z"], b1["eshelby_z_spread"]), "closed_forms": closed,
+            "terms": {"ring": b1["ring"], "surface": b1["surface"], "Eshelby": b1["eshelby_z"],
+                      "residual": b1["residual"]}}

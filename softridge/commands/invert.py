@@ -7,35 +7,38 @@ eq. (solution) (:func:`softridge.inverse.surface_energy_from_height`).
 
 from __future__ import annotations
 
+import contextlib
 import math
 from typing import Annotated, Optional
 
 import typer
 
 from ..inverse import ANGLE_MODELS, surface_energy_from_angle, surface_energy_from_height
-from ..units import parse_quantity
 from ._support import (
-    ContactAngleOpt, CsvOpt, FemRefinementOpt, GammaLOpt, JsonOpt, ModelOpt, MuOpt, OutputColumn, RadiusOpt,
-    SceneFileOpt, StretchOpt, ThicknessOpt, VolumeOpt, build_scene, cli_errors, emit, finite_or_str, model_names, model_table,
-    output_format, parse_refinement, scene_meta, stretches_or_default,
+    ContactAngleOpt, CsvOpt, FemRefinementOpt, GammaLOpt, JsonOpt, ModelOpt, MuOpt, OutputColumn, QuietOpt, RadiusOpt,
+    Report, SceneFileOpt, StretchOpt, ThicknessOpt, VolumeOpt, build_scene, cli_errors, emit, model_names,
+    model_table, output_format, parse_refinement, read_quantity, stretches_or_default,
 )
 
 __all__ = ["invert_command", "invert_height", "VARIADIC"]
 
 VARIADIC = ("--stretch", "--model")
+_UNKNOWN = {"gamma_s": "the unknown: see results (mN/m)"}
 
 
 @cli_errors
 def invert_command(
-    theta: Annotated[Optional[str], typer.Option("--theta", metavar="ANGLE", help="Measured opening angle, e.g. 91.2deg (bare number: rad).")] = None,
+    theta: Annotated[Optional[str], typer.Option(
+        "--theta", metavar="ANGLE", help="Measured opening angle, e.g. 91.2deg (a bare number is in rad).")] = None,
     height: Annotated[Optional[str], typer.Option(
-        "--height", metavar="LENGTH", help="Instead of --theta: measured ridge height zeta(rho), e.g. 3.2um "
-                                           "(incremental profile, eq. solution; uses mu, H, rho).")] = None,
+        "--height", metavar="LENGTH", help="Instead of --theta: the measured ridge height zeta(rho), e.g. 3.2um "
+                                           "(incremental profile of eq. (solution); uses mu, H and rho).")] = None,
     stretch: StretchOpt = None,
     model: ModelOpt = None,
     fem_refinement: FemRefinementOpt = None,
     json: JsonOpt = False,
     csv: CsvOpt = False,
+    quiet: QuietOpt = False,
     scene_file: SceneFileOpt = None,
     gamma_l: GammaLOpt = None,
     mu: MuOpt = None,
@@ -44,10 +47,12 @@ def invert_command(
     volume: VolumeOpt = None,
     contact_angle: ContactAngleOpt = None,
 ):
-    """The solid surface energy gamma_s [mN/m] that each model needs to give the measured angle --theta.
+    """The solid surface energy gamma_s [mN/m] that each model needs to reproduce a measured angle or height.
 
     Without --stretch: the scene file's stretch if it sets one, else 1.  mu, H and rho matter only for
-    models that use them (not approx, linear, neumann).
+    models that use them (fem, and the incremental height of --height).  A gamma_s with
+    gamma_l/(2 gamma_s) > 0.9 is flagged in the notes (beyond the range where the incremental theory is
+    validated; above 1 there is no Neumann triangle).
     """
     fmt = output_format(json, csv)
     if (theta is None) == (height is None):
@@ -60,9 +65,9 @@ def invert_command(
             raise ValueError("--fem-refinement applies to --theta with --model fem only")
         scene = build_scene(scene_file, gamma_l=gamma_l, mu=mu, thickness=thickness, radius=radius, volume=volume,
                             contact_angle=contact_angle)
-        invert_height(height, scene, stretches_or_default(stretch, scene_file, scene, ("1",)), fmt)
+        invert_height(height, scene, stretches_or_default(stretch, scene_file, scene, ("1",)), fmt, quiet)
         return
-    theta_rad = parse_quantity(theta, "angle", "--theta")
+    theta_rad = read_quantity(theta, "angle", "--theta")
     if not (math.isfinite(theta_rad) and 0.0 < theta_rad < math.pi):
         raise ValueError(f"--theta must be in (0, 180) deg, got {theta!r}")
     scene = build_scene(scene_file, gamma_l=gamma_l, mu=mu, thickness=thickness, radius=radius, volume=volume,
@@ -82,35 +87,92 @@ def invert_command(
                                        scene=scene, options=options.get(name))
         return gs * 1e3
 
-    values, notes = model_table(names, explicit, lams, compute)
+    slow = [n for n in names if ANGLE_MODELS[n].uses_scene]
+    with _progress(slow, lams, quiet) as step:
+        values, reasons, notes = model_table(names, explicit, lams, compute, progress=step)
     rows = [{"stretch": lam, **v} for lam, v in zip(lams, values)]
+    notes += _ratio_notes(scene.gamma_l, rows, names)
     out_cols = [OutputColumn("stretch", "stretch", "", 4)] + [OutputColumn(n, n, "mN/m", 3) for n in names]
     title = (f"gamma_s [mN/m] reproducing theta = {math.degrees(theta_rad):.6g} deg; "
              f"gamma_l={scene.gamma_l * 1e3:.4g} mN/m, alpha={math.degrees(scene.contact_angle):.4g} deg")
-    meta = {**scene_meta(scene), "theta_deg": math.degrees(theta_rad), "unit": "mN/m"}
-    meta["scene"].pop("gamma_s")
-    emit(out_cols, rows, fmt, title=title, notes=notes, meta=meta)
+    report = Report("invert", scene, out_cols, rows, title=title, notes=notes, reasons=reasons, stretch_per_row=True,
+                    parameters={"theta": (math.degrees(theta_rad), "deg")}, unknown=_UNKNOWN)
+    emit(report, fmt)
 
 
-def invert_height(height_text: str, scene, lams, fmt: str) -> None:
-    """``softridge invert --height``: gamma_s (mN/m) per stretch from the incremental ridge height."""
-    height = parse_quantity(height_text, "length", "--height")
+def _ratio_notes(gamma_l, rows, names) -> list[str]:
+    """Notes for every gamma_s (mN/m) with gamma_l/(2 gamma_s) > 0.9: outside the validated range."""
+    notes = []
+    for row in rows:
+        for name in names:
+            gs = row.get(name)
+            if gs is None or not gs > 0.0:
+                continue
+            ratio = gamma_l * 1e3 / (2.0 * gs)
+            if ratio > 0.9:
+                beyond = "beyond the Neumann limit 1 (no Neumann triangle)" if ratio > 1.0 else \
+                    "near the Neumann limit 1"
+                notes.append(f"{name} at stretch {row['stretch']:g}: gamma_l/(2 gamma_s) = {ratio:.3g}, {beyond}; "
+                             f"the incremental theory is validated up to ~0.9 (paper), treat this gamma_s with care")
+    return notes
+
+
+@contextlib.contextmanager
+def _progress(slow, points, quiet):
+    """A bar over the cells of the models that run solves (fem, incremental) when stderr is a terminal."""
+    from . import _progress as progress
+
+    if not slow or not progress.enabled(quiet):
+        yield None
+        return
+    label = "invert"
+    if progress.numba_cache_is_cold():
+        label += " (first run compiles the Numba kernels, ~20 s)"
+    with progress.Steps(label, len(slow) * len(points)) as bar:
+        yield lambda name, point: bar.step(name, point) if name in slow else None
+
+
+def invert_height(height_text: str, scene, lams, fmt: str, quiet: bool = False) -> None:
+    """``softridge invert --height``: gamma_s (mN/m) per stretch from the incremental ridge height.
+
+    A gamma_s for which the linear angle pi - gamma_l sin(alpha)/gamma_s is <= 0 is n/a (no ridge the
+    incremental theory can describe); gamma_l/(2 gamma_s) > 0.9 is flagged in the notes.
+    """
+    height = read_quantity(height_text, "length", "--height")
     if not scene.gamma_l > 0.0:
         raise ValueError("--gamma-l must be > 0 to infer gamma_s from a height")
     scenes = [scene.replace(stretch=lam) for lam in lams]  # validates every stretch (Biot)
-    rows = []
-    for lam, s in zip(lams, scenes):
+
+    def compute(name, s):
         gs = surface_energy_from_height(height, s.gamma_l, s.stretch, s.contact_angle, model="incremental", scene=s)
-        rows.append({"stretch": lam, "incremental": gs * 1e3,
-                     "theta_linear": math.degrees(math.pi - s.gamma_l * math.sin(s.contact_angle) / gs)})
+        load = s.gamma_l * math.sin(s.contact_angle) / gs
+        if load >= math.pi:
+            raise ValueError(f"gamma_s = {gs * 1e3:.4g} mN/m reproduces the height but gives gamma_l sin(alpha)/"
+                             f"gamma_s = {load:.3g} >= pi: no opening angle, far outside the incremental theory")
+        return gs * 1e3
+
+    with _progress(["incremental"], scenes, quiet) as step:
+        values, reasons, notes = model_table(["incremental"], False, scenes, compute,
+                                             point_label=lambda s: f"{s.stretch:g}", progress=step)
+    rows = []
+    for lam, s, v in zip(lams, scenes, values):
+        gs = v["incremental"]
+        rows.append({"stretch": lam, "incremental": gs,
+                     "theta_linear": None if gs is None else
+                     math.degrees(math.pi - s.gamma_l * math.sin(s.contact_angle) / (gs * 1e-3)),
+                     "gamma_l_over_2gamma_s": None if gs is None else s.gamma_l * 1e3 / (2.0 * gs)})
+    for row, why in zip(rows, reasons):
+        if "incremental" in why:
+            why["theta_linear"] = why["gamma_l_over_2gamma_s"] = "no gamma_s (see incremental)"
+    notes += _ratio_notes(scene.gamma_l, rows, ["incremental"])
     columns = [OutputColumn("stretch", "stretch", "", 4), OutputColumn("incremental", "incremental", "mN/m", 3),
-               OutputColumn("theta_linear", "theta(linear)", "deg", 3)]
+               OutputColumn("theta_linear", "theta(linear)", "deg", 3),
+               OutputColumn("gamma_l_over_2gamma_s", "gamma_l/2gamma_s", "", 3)]
     h = "inf" if scene.half_space else f"{scene.thickness * 1e6:.4g} um"
     title = (f"gamma_s [mN/m] whose incremental ridge height zeta(rho) (eq. solution) is {height * 1e6:.6g} um; "
              f"mu={scene.shear_modulus:.4g} Pa, H={h}, gamma_l={scene.gamma_l * 1e3:.4g} mN/m, "
              f"rho={scene.drop_radius * 1e3:.4g} mm, alpha={math.degrees(scene.contact_angle):.4g} deg")
-    meta = {"height_um": height * 1e6, "unit": "mN/m",
-            "scene": {k: finite_or_str(getattr(scene, k)) for k in ("shear_modulus", "thickness", "gamma_l",
-                                                                    "drop_radius", "contact_angle")}}
-    emit(columns, rows, fmt, title=title, meta=meta,
-         notes=["theta(linear) = pi - gamma_l sin(alpha)/gamma_s with that gamma_s"] if fmt == "table" else ())
+    notes.append("theta(linear) = pi - gamma_l sin(alpha)/gamma_s with that gamma_s")
+    report = Report("invert", scene, columns, rows, title=title, notes=notes, reasons=reasons, stretch_per_row=True,
+                    parameters={"height": (height * 1e6, "um")}, unknown=_UNKNOWN)
+    emit(report, fmt)

@@ -12,8 +12,8 @@ import typer
 
 from ..units import parse_quantity
 from ._support import (
-    ContactAngleOpt, CsvOpt, GammaLOpt, GammaSOpt, JsonOpt, MuOpt, OutputColumn, PlotOpt, RadiusOpt,
-    SceneFileOpt, ThicknessOpt, VolumeOpt, build_scene, cli_errors, describe_scene, emit, finite_or_str,
+    ContactAngleOpt, CsvOpt, GammaLOpt, GammaSOpt, JsonOpt, MuOpt, OutputColumn, PlotOpt, QuietOpt, RadiusOpt,
+    Report, SceneFileOpt, ThicknessOpt, VolumeOpt, build_scene, check_plot_path, cli_errors, describe_scene, emit,
     output_format,
 )
 
@@ -87,20 +87,50 @@ def _run_profile(scene, r, rtol, half_space):
         raise ValueError(f"{exc} (a larger --rtol may resolve it)") from None
 
 
-def _summary(res) -> dict:
-    return {
-        "height_um": res.height * 1e6,
-        "height_error_um": res.height_error * 1e6,
+def _summary(res) -> tuple[dict, dict]:
+    """(summary values, their units) of a ProfileResult, in the units of the table."""
+    values = {
+        "height": res.height * 1e6,
+        "height_error": res.height_error * 1e6,
         "slope_inner": res.slope_inner,
         "slope_outer": res.slope_outer,
         "slope_error": res.slope_error,
-        "theta_deg": math.degrees(res.theta),
-        "theta_expected_deg": math.degrees(res.theta_expected),
-        "max_error_um": res.max_error * 1e6,
+        "theta": math.degrees(res.theta),
+        "theta_expected": math.degrees(res.theta_expected),
+        "max_error": res.max_error * 1e6,
         "rtol": res.rtol,
         "half_space": bool(res.half_space),
         "neglected": list(res.neglected),
     }
+    units = {"height": "um", "height_error": "um", "slope_inner": "1", "slope_outer": "1", "slope_error": "1",
+             "theta": "deg", "theta_expected": "deg", "max_error": "um", "rtol": "1"}
+    return values, units
+
+
+# H below this fraction of l_s: the quadrature of eq. (solution) cannot separate the two scales cheaply
+MIN_THICKNESS_OVER_LS = 1e-3
+
+
+def check_thickness(scene) -> None:
+    """Refuse at once a layer much thinner than the elastocapillary length (H / l_s < 1e-3), naming H."""
+    ls = scene.elastocapillary_length
+    if not scene.half_space and scene.thickness < MIN_THICKNESS_OVER_LS * ls:
+        raise ValueError(f"--thickness {scene.thickness * 1e6:.3g} um is {scene.thickness / ls:.2g} l_s (l_s = "
+                         f"gamma_s/(2 mu) = {ls * 1e6:.3g} um): a layer thinner than {MIN_THICKNESS_OVER_LS:g} l_s "
+                         f"is outside what the incremental quadrature resolves; use a thicker layer")
+
+
+def _stretch_value(text):
+    """``--stretch`` of profile: ONE value (a list or a start:stop:n range is refused with a hint)."""
+    if text is None:
+        return None
+    if ":" in str(text) or len(str(text).replace(",", " ").split()) > 1:
+        raise ValueError(f"--stretch: profile takes one stretch, got {text!r} (run it once per stretch, or use "
+                         f"'softridge theta --model height --stretch {text}' for the height at several)")
+    lam = parse_quantity(text, "dimensionless", "--stretch")
+    if not math.isfinite(lam):
+        raise ValueError(f"--stretch must be finite, got {text!r}")
+    return lam
 
 
 @cli_errors
@@ -117,6 +147,7 @@ def profile_command(
     json: JsonOpt = False,
     csv: CsvOpt = False,
     plot: PlotOpt = None,
+    quiet: QuietOpt = False,
     window: Annotated[str, typer.Option("--window", metavar="W", help="Half-width of the --plot window in units of l_s.")] = "20",
     scene_file: SceneFileOpt = None,
     gamma_l: GammaLOpt = None,
@@ -134,9 +165,8 @@ def profile_command(
     the tip (like the paper's Fig. 2B-C) with a true-aspect-ratio inset over a width of l_s.
     """
     fmt = output_format(json, csv)
-    lam = None if stretch is None else parse_quantity(stretch, "dimensionless", "--stretch")
-    if lam is not None and not math.isfinite(lam):
-        raise ValueError(f"--stretch must be finite, got {stretch!r}")
+    check_plot_path(plot)
+    lam = _stretch_value(stretch)
     scene = build_scene(scene_file, gamma_l=gamma_l, gamma_s=gamma_s, mu=mu, thickness=thickness,
                         radius=radius, volume=volume, contact_angle=contact_angle, stretch=lam)
     n = parse_points(points)
@@ -147,19 +177,22 @@ def profile_command(
         half = parse_quantity(window, "dimensionless", "--window")
         if not (math.isfinite(half) and half > 0.0):
             raise ValueError(f"--window must be a number > 0 (units of l_s), got {window!r}")
-        if plot.parent and not plot.parent.exists():
-            raise ValueError(f"--plot: directory {str(plot.parent)!r} does not exist")
     if not scene.gamma_l > 0.0:
         raise ValueError("--gamma-l must be > 0 (zeta is proportional to gamma_l: the profile is flat)")
+    if not half_space:
+        check_thickness(scene)
 
     import numpy as np
 
+    from . import _progress
+
     r = np.linspace(lo, hi, n)
-    res = _run_profile(scene, r, tol, half_space)
+    with _progress.numba_status("profile: incremental quadrature", _progress.enabled(quiet)):
+        res = _run_profile(scene, r, tol, half_space)
     rho = scene.drop_radius
     rows = [{"r": float(ri * 1e6), "r_over_rho": float(ri / rho), "zeta": float(zi * 1e6), "error": float(ei * 1e6)}
             for ri, zi, ei in zip(r, res.zeta, res.error)]
-    summary = _summary(res)
+    summary, summary_units = _summary(res)
     columns = [OutputColumn("r", "r'", "um", 4), OutputColumn("r_over_rho", "r'/rho", "", 6),
                OutputColumn("zeta", "zeta", "um", 6), OutputColumn("error", "error", "um", 1)]
     kernel = "half-space g_inf" if res.half_space else "finite thickness"
@@ -182,16 +215,17 @@ def profile_command(
         idx = set(np.linspace(0, n - 1, SUMMARY_ROWS).round().astype(int).tolist())
         idx.add(int(np.argmin(np.abs(r - rho))))  # the point nearest the tip
         short = [{**rows[i], "error": f"{rows[i]['error']:.1e}"} for i in sorted(idx)]
-        emit(columns, short, "table", title=f"{len(short)} of {n} points (full list: --csv or --json)")
+        emit(Report("profile", scene, columns, short, title=f"{len(short)} of {n} points (full list: --csv or --json)"))
     else:
-        meta = {"scene": {k: finite_or_str(getattr(scene, k)) for k in ("shear_modulus", "thickness", "gamma_s", "gamma_l",
-                                                          "drop_radius", "contact_angle")},
-                "stretch": scene.stretch, "units": {"r": "um", "zeta": "um", "error": "um"},
-                "summary": summary}
-        emit(columns, rows, fmt, title=title, meta=meta)
+        report = Report("profile", scene, columns, rows, title=title, summary=summary, summary_units=summary_units,
+                        notes=[f"neglected: {item}" for item in res.neglected],
+                        parameters={"points": (n, ""), "r_min": (lo * 1e6, "um"), "r_max": (hi * 1e6, "um"),
+                                    "rtol": (tol, ""), "half_space": (bool(half_space), "")})
+        emit(report, fmt)
     if plot is not None:
         from ..plot_profile import plot_points, plot_profile
 
         rp = plot_points(scene, window=half)
-        resp = _run_profile(scene, rp, tol, half_space)
+        with _progress.numba_status("profile: the figure's points", _progress.enabled(quiet)):
+            resp = _run_profile(scene, rp, tol, half_space)
         plot_profile(plot, rp, resp.zeta, scene, height=res.height, theta=res.theta, window=half)

@@ -8,6 +8,7 @@ models are closed forms: ``softridge theta`` imports neither numba, scipy nor th
 
 from __future__ import annotations
 
+import contextlib
 import math
 from dataclasses import dataclass
 from typing import Annotated
@@ -17,8 +18,8 @@ import typer
 from ..inverse import ANGLE_MODELS, HEIGHT_MODELS, AngleModel
 from ._support import (
     DEFAULT_STRETCHES, ContactAngleOpt, CsvOpt, FemRefinementOpt, GammaLOpt, GammaSOpt, JsonOpt, ModelOpt, MuOpt,
-    OutputColumn, PlotOpt, RadiusOpt, SceneFileOpt, StretchOpt, ThicknessOpt, VolumeOpt, build_scene, check_plot_path,
-    cli_errors, describe_scene, emit, model_names, model_table, output_format, parse_refinement, scene_meta,
+    OutputColumn, PlotOpt, QuietOpt, RadiusOpt, SceneFileOpt, StretchOpt, ThicknessOpt, VolumeOpt, build_scene, check_plot_path,
+    Report, cli_errors, describe_scene, emit, model_names, model_table, output_format, parse_refinement,
     stretches_or_default,
 )
 
@@ -65,6 +66,7 @@ def theta_command(
     json: JsonOpt = False,
     csv: CsvOpt = False,
     plot: PlotOpt = None,
+    quiet: QuietOpt = False,
     scene_file: SceneFileOpt = None,
     gamma_l: GammaLOpt = None,
     gamma_s: GammaSOpt = None,
@@ -100,7 +102,10 @@ def theta_command(
             return value if radians else math.degrees(value)
         return value * col.scale
 
-    values, notes = model_table(names, explicit, scenes, display, point_label=lambda s: f"{s.stretch:g}")
+    slow = [n for n in names if n == "fem" or columns[n].quantity == "length"]
+    with _progress(slow, scenes, quiet) as step:
+        values, reasons, notes = model_table(names, explicit, scenes, display,
+                                             point_label=lambda s: f"{s.stretch:g}", progress=step)
     rows = [{"stretch": lam, **v} for lam, v in zip(lams, values)]
     out_cols = [OutputColumn("stretch", "stretch", "", 4)]
     for name in names:
@@ -108,11 +113,41 @@ def theta_command(
         unit = angle_unit if c.quantity == "angle" else c.unit
         decimals = (6 if radians else 4) if c.quantity == "angle" else c.decimals
         out_cols.append(OutputColumn(c.name, c.name, unit, decimals))
-    title = f"opening angle theta [{angle_unit}] by model; {describe_scene(scene)}"
-    meta = {**scene_meta(scene), "angle_unit": angle_unit}
-    emit(out_cols, rows, fmt, title=title, notes=notes, meta=meta)
+    heights = [n for n in names if columns[n].quantity == "length"]
+    angles = [n for n in names if columns[n].quantity == "angle"]
+    what = (f"opening angle theta [{angle_unit}]" if angles else "") + (" and " if angles and heights else "") + \
+        ("ridge height zeta(rho) [um]" if heights else "")
+    title = f"{what} by model; {describe_scene(scene)}"
+    report = Report("theta", scene, out_cols, rows, title=title, notes=notes, reasons=reasons, stretch_per_row=True)
+    emit(report, fmt)
     if plot is not None:
         from ..plotting import plot_theta
 
-        series = {n: [r[n] for r in rows] for n in names if columns[n].quantity == "angle"}
-        plot_theta(plot, lams, series, unit=angle_unit, title=describe_scene(scene))
+        series = {n: [r[n] for r in rows] for n in angles}
+        height_series = {n: [r[n] for r in rows] for n in heights}
+        plot_theta(plot, lams, series, unit=angle_unit, scene=scene, heights=height_series,
+                   markers=_markers(scene) if angles else None)
+
+
+def _markers(scene) -> dict:
+    """The stretches to mark on theta(lambda): the Biot point and where the apparent tension Upsilon -> 0."""
+    from .. import nonlinear_approx as na
+    from ..incremental import BIOT_STRETCH
+
+    return {"Biot point": BIOT_STRETCH,
+            r"$\Upsilon \to 0$, end of the approx.": na.zero_tension_stretch(scene)}
+
+
+@contextlib.contextmanager
+def _progress(slow, scenes, quiet):
+    """A bar over the slow cells (FEM solves, Numba heights) when stderr is a terminal; yields the callback."""
+    from . import _progress as progress
+
+    if not slow or not progress.enabled(quiet):
+        yield None
+        return
+    label = "theta"
+    if any(n != "fem" for n in slow) and progress.numba_cache_is_cold():
+        label += " (first run compiles the Numba kernels, ~20 s)"
+    with progress.Steps(label, len(slow) * len(scenes)) as bar:
+        yield lambda name, point: bar.step(name, point) if name in slow else None
