@@ -19,8 +19,13 @@ from softridge import nonlinear_approx as na
 from softridge.commands._support import expand_variadic, parse_stretches
 from softridge.inverse import surface_energy_from_angle
 
-from cli_helpers import ok, run
+from cli_helpers import check_schema, ok, read_csv, run
 
+
+
+def keys(doc):
+    """The value keys of the first result row of a JSON document (without 'reasons')."""
+    return [k for k in doc["results"][0] if k != "reasons"]
 
 
 def api_row(scene, lam):
@@ -57,12 +62,12 @@ def test_table_default_scene_agrees_with_api():
 def test_json_and_csv_agree_with_api_and_with_each_other():
     args = ["theta", "--stretch", "0.95", "1", "1.37", "--gamma-l", "41mN/m", "--gamma-s", "24mN/m"]
     scene = PAPER_SCENE.replace(gamma_l=41e-3, gamma_s=24e-3)
-    doc = json.loads(ok(*args, "--json"))
-    assert doc["angle_unit"] == "deg" and doc["scene"]["gamma_l"] == pytest.approx(41e-3)
-    assert [c["key"] for c in doc["columns"]] == ["stretch", "approx", "linear", "neumann"]
-    rows = list(csv.DictReader(io.StringIO(ok(*args, "--csv"))))
-    assert len(rows) == len(doc["rows"]) == 3
-    for jrow, crow, lam in zip(doc["rows"], rows, (0.95, 1.0, 1.37)):
+    doc = check_schema(ok(*args, "--json"), "theta")
+    assert doc["units"]["approx"] == "deg" and doc["scene"]["gamma_l"]["value"] == pytest.approx(41e-3)
+    assert keys(doc) == ["stretch", "approx", "linear", "neumann"]
+    rows, _ = read_csv(ok(*args, "--csv"))
+    assert len(rows) == len(doc["results"]) == 3
+    for jrow, crow, lam in zip(doc["results"], rows, (0.95, 1.0, 1.37)):
         ref = api_row(scene, lam)
         assert jrow["stretch"] == float(crow["stretch"]) == lam
         for name in ("approx", "linear", "neumann"):
@@ -71,11 +76,11 @@ def test_json_and_csv_agree_with_api_and_with_each_other():
 
 
 def test_radians_and_model_subset():
-    doc = json.loads(ok("theta", "--stretch", "1.2", "--radians", "--model", "linear,approx", "--json"))
-    assert doc["angle_unit"] == "rad"
-    assert [c["key"] for c in doc["columns"]] == ["stretch", "linear", "approx"]
+    doc = check_schema(ok("theta", "--stretch", "1.2", "--radians", "--model", "linear,approx", "--json"), "theta")
+    assert doc["units"]["approx"] == doc["units"]["linear"] == "rad"
+    assert keys(doc) == ["stretch", "linear", "approx"]
     s = PAPER_SCENE.replace(stretch=1.2)
-    assert doc["rows"][0]["approx"] == pytest.approx(na.opening_angle(s), rel=1e-15)
+    assert doc["results"][0]["approx"] == pytest.approx(na.opening_angle(s), rel=1e-15)
     text = ok("theta", "--stretch", "1.2", "--radians", "--model", "neumann")
     assert "neumann [rad]" in text and "approx" not in text.splitlines()[1]
 
@@ -83,9 +88,9 @@ def test_radians_and_model_subset():
 def test_stretch_syntax():
     """Lists and start:stop:n ranges (inclusive, numpy.linspace), mixed, after one flag or several."""
     doc = json.loads(ok("theta", "--stretch", "1:1.5:11", "--json"))
-    assert [r["stretch"] for r in doc["rows"]] == pytest.approx(np.linspace(1, 1.5, 11), abs=1e-15)
+    assert [r["stretch"] for r in doc["results"]] == pytest.approx(np.linspace(1, 1.5, 11), abs=1e-15)
     doc = json.loads(ok("theta", "--stretch", "1", "1.1", "--json", "--stretch", "1.2:1.3:2", "0.9"))
-    assert [r["stretch"] for r in doc["rows"]] == pytest.approx([1, 1.1, 1.2, 1.3, 0.9])
+    assert [r["stretch"] for r in doc["results"]] == pytest.approx([1, 1.1, 1.2, 1.3, 0.9])
     assert parse_stretches(["2:2:1"]) == [2.0]
     assert expand_variadic(["--stretch", "1", "2", "--json", "--model", "a", "b"], ["--stretch", "--model"]) == \
         ["--stretch", "1", "--stretch", "2", "--json", "--model", "a", "--model", "b"]
@@ -97,12 +102,13 @@ def test_units_and_volume_flags():
     """--mu 1kPa --thickness 80um --radius 1.33mm --contact-angle 60deg reach the scene; --volume replaces --radius."""
     doc = json.loads(ok("theta", "--stretch", "1", "--json", "--mu", "2kPa", "--thickness", "inf",
                         "--radius", "1.33mm", "--contact-angle", "60deg", "--gamma-l", "0.041"))
-    sc = doc["scene"]
-    assert sc["shear_modulus"] == 2000.0 and sc["thickness"] == "inf" and sc["gamma_l"] == 0.041
+    sc = {k: v["value"] for k, v in doc["scene"].items()}
+    assert sc["shear_modulus"] == 2000.0 and sc["thickness"] is None and sc["gamma_l"] == 0.041
+    assert "half-space" in doc["scene"]["thickness"]["reason"]
     assert sc["drop_radius"] == pytest.approx(1.33e-3) and sc["contact_angle"] == pytest.approx(math.pi / 3)
-    assert doc["rows"][0]["linear"] == pytest.approx(180 - math.degrees(0.041 * math.sin(math.pi / 3) / 0.03))
+    assert doc["results"][0]["linear"] == pytest.approx(180 - math.degrees(0.041 * math.sin(math.pi / 3) / 0.03))
     doc = json.loads(ok("theta", "--stretch", "1", "--json", "--volume", "5uL"))
-    assert doc["scene"]["drop_radius"] == pytest.approx(PAPER_SCENE.drop_radius, rel=1e-12)
+    assert doc["scene"]["drop_radius"]["value"] == pytest.approx(PAPER_SCENE.drop_radius, rel=1e-12)
 
 
 def test_scene_toml(tmp_path):
@@ -111,12 +117,13 @@ def test_scene_toml(tmp_path):
     f.write_text('[scene]\nshear_modulus = "3kPa"\nthickness = "40um"\ngamma_s = "24mN/m"\n'
                  'gamma_l = "41mN/m"\ndrop_radius = "1mm"\nstretch = 1.25\n')
     doc = json.loads(ok("theta", "--scene", f, "--json"))
-    assert doc["scene"]["gamma_s"] == pytest.approx(24e-3) and doc["scene"]["shear_modulus"] == 3000.0
-    assert [r["stretch"] for r in doc["rows"]] == [1.25]
+    assert doc["scene"]["gamma_s"]["value"] == pytest.approx(24e-3) and doc["scene"]["shear_modulus"]["value"] == 3000.0
+    assert [r["stretch"] for r in doc["results"]] == [1.25]
     scene = PAPER_SCENE.replace(shear_modulus=3e3, thickness=40e-6, gamma_s=24e-3, gamma_l=41e-3, drop_radius=1e-3)
-    assert doc["rows"][0]["approx"] == pytest.approx(api_row(scene, 1.25)["approx"], rel=1e-14)
+    assert doc["results"][0]["approx"] == pytest.approx(api_row(scene, 1.25)["approx"], rel=1e-14)
     doc = json.loads(ok("theta", "--scene", f, "--gamma-s", "30mN/m", "--stretch", "1", "--json"))
-    assert doc["scene"]["gamma_s"] == pytest.approx(30e-3) and doc["scene"]["gamma_l"] == pytest.approx(41e-3)
+    assert doc["scene"]["gamma_s"]["value"] == pytest.approx(30e-3)
+    assert doc["scene"]["gamma_l"]["value"] == pytest.approx(41e-3)
 
 
 def test_neumann_na_in_default_table():
@@ -124,10 +131,10 @@ def test_neumann_na_in_default_table():
     text = ok("theta", "--stretch", "1", "--gamma-l", "70mN/m")
     assert "n/a" in text and "no Neumann triangle" in text
     doc = json.loads(ok("theta", "--stretch", "1", "--gamma-l", "70mN/m", "--json"))
-    assert doc["rows"][0]["neumann"] is None and doc["notes"]
+    assert doc["results"][0]["neumann"] is None and doc["notes"]
     # approx below the zero-tension stretch: n/a by default (explicit --model approx is an error, see BAD_INPUTS)
     doc = json.loads(ok("theta", "--stretch", "0.8", "1", "--json"))
-    assert doc["rows"][0]["approx"] is None and doc["rows"][1]["approx"] is not None
+    assert doc["results"][0]["approx"] is None and doc["results"][1]["approx"] is not None
     assert any("approx n/a at stretch 0.8" in n for n in doc["notes"])
 
 
@@ -140,13 +147,13 @@ def test_invert_agrees_with_api_and_xu_numbers():
     assert values["neumann"] == pytest.approx(41 / (2 * math.sin(math.radians(44.4))), abs=1e-3)
     assert values["linear"] == pytest.approx(41 / math.radians(88.8), abs=1e-3) == values["approx"]
     doc = json.loads(ok("invert", "--theta", "1.6", "--gamma-l", "41mN/m", "--stretch", "1", "1.2", "--json"))
-    for row in doc["rows"]:
+    for row in doc["results"]:
         for model in ("approx", "linear", "neumann"):
             ref = surface_energy_from_angle(1.6, 41e-3, row["stretch"], model=model) * 1e3
             assert row[model] == pytest.approx(ref, rel=1e-14)
     # the approx model cannot reach 91.2 deg at lam = 1.5: n/a in the default listing
     doc = json.loads(ok("invert", "--theta", "91.2deg", "--gamma-l", "41mN/m", "--stretch", "1.5", "--json"))
-    assert doc["rows"][0]["approx"] is None and "attainable" in doc["notes"][0]
+    assert doc["results"][0]["approx"] is None and "attainable" in doc["notes"][0]
 
 
 BAD_INPUTS = [
@@ -219,7 +226,7 @@ def test_python_dash_m():
     proc = subprocess.run([sys.executable, "-m", "softridge", "theta", "--stretch", "1", "--csv"],
                           capture_output=True, text=True, timeout=60)
     assert proc.returncode == 0, proc.stderr
-    rows = list(csv.DictReader(io.StringIO(proc.stdout)))
+    rows, _ = read_csv(proc.stdout)
     assert float(rows[0]["linear_deg"]) == pytest.approx(math.degrees(na.linear_angle(PAPER_SCENE)), rel=1e-15)
 
 
@@ -230,9 +237,9 @@ def test_theta_columns_follow_the_inverse_registries(monkeypatch):
     monkeypatch.setitem(inverse.ANGLE_MODELS, "right", inverse.AngleModel("right", lambda s: math.pi / 2,
                                                                           default=False))
     doc = json.loads(ok("theta", "--model", "right,linear", "--stretch", "1", "--json"))
-    assert doc["rows"][0]["right"] == 90.0
-    assert doc["rows"][0]["linear"] == pytest.approx(math.degrees(na.linear_angle(PAPER_SCENE)), rel=1e-15)
-    assert "right" not in [c["key"] for c in json.loads(ok("theta", "--stretch", "1", "--json"))["columns"]]
+    assert doc["results"][0]["right"] == 90.0
+    assert doc["results"][0]["linear"] == pytest.approx(math.degrees(na.linear_angle(PAPER_SCENE)), rel=1e-15)
+    assert "right" not in keys(json.loads(ok("theta", "--stretch", "1", "--json")))
 
 
 def test_support_module_imports_no_command():

@@ -11,6 +11,8 @@ from typer.testing import CliRunner
 from softridge.cli import app
 from softridge.scene import PAPER_SCENE
 
+from cli_helpers import check_schema
+
 from softridge import fem
 
 runner = CliRunner()
@@ -28,14 +30,16 @@ def test_fem_json_matches_the_api(api_result):
     res = runner.invoke(app, ["fem", "--refinement", "1", "--gamma-l", GL, "--stretch", "1.2", "--json",
                               "--delta", "1um", "3um"])
     assert res.exit_code == 0, res.output
-    doc = json.loads(res.stdout)
-    r = doc["results"]
+    doc = check_schema(res.stdout, "fem")
+    (r,) = doc["results"]
+    assert doc["units"]["theta_tip"] == doc["units"]["theta_3um"] == "deg" and doc["units"]["height"] == "um"
     assert r["theta_tip"] == pytest.approx(math.degrees(api_result.theta), abs=1e-9)
     assert r["theta_1um"] == pytest.approx(math.degrees(api_result.angle_at(1e-6)), abs=1e-9)
     assert r["theta_3um"] == pytest.approx(math.degrees(api_result.angle_at(3e-6)), abs=1e-9)
     assert r["height"] == pytest.approx(api_result.height * 1e6, rel=1e-12)
-    assert doc["balances"]["global_z"]["residual_rel"] < 1e-10
-    assert "gamma_l fraction 1" in res.stderr  # progress lines on stderr
+    assert doc["details"]["balances"]["global_z"]["residual_rel"] < 1e-10
+    assert r["tip_tie"] in (True, False)
+    assert res.stderr == ""  # no progress display when stderr is not a terminal
 
 
 def test_fem_table_and_plot(tmp_path):
@@ -90,7 +94,7 @@ def test_theta_model_fem(api_result):
     res = runner.invoke(app, ["theta", "--model", "fem", "--fem-refinement", "1", "--gamma-l", GL,
                               "--stretch", "1.2", "--json"])
     assert res.exit_code == 0, res.output
-    row = json.loads(res.stdout)["rows"][0]
+    row = json.loads(res.stdout)["results"][0]
     assert row["fem"] == pytest.approx(math.degrees(api_result.theta), abs=1e-9)
 
 
@@ -113,5 +117,5 @@ def test_invert_model_fem_plumbing(monkeypatch):
     _stand_in(monkeypatch, lambda s: math.pi - s.gamma_l / s.gamma_s)
     res = runner.invoke(app, ["invert", "--model", "fem", "--theta", "150deg", "--gamma-l", "41mN/m", "--json"])
     assert res.exit_code == 0, res.output
-    gs = json.loads(res.stdout)["rows"][0]["fem"]
+    gs = json.loads(res.stdout)["results"][0]["fem"]
     assert gs == pytest.approx(41.0 / math.radians(30.0), rel=1e-9)

@@ -19,14 +19,16 @@ import pytest
 from softridge import PAPER_SCENE
 from softridge.incremental import profile, ridge_height
 
-from cli_helpers import ok, run
+from cli_helpers import check_schema, ok, run
+from cli_helpers import read_csv as read_cli_csv
 
 RHO = PAPER_SCENE.drop_radius
 
 
 def read_csv(text):
-    rows = list(csv.DictReader(io.StringIO(text)))
-    return {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}
+    """Numeric columns of the CLI's CSV as arrays (the '#' header lines and the n/a-reason column skipped)."""
+    rows, _ = read_cli_csv(text)
+    return {k: np.array([float(r[k]) for r in rows]) for k in rows[0] if k != "na_reason"}
 
 
 def test_csv_units_and_values_agree_with_api():
@@ -45,17 +47,19 @@ def test_csv_units_and_values_agree_with_api():
 def test_json_summary_agrees_with_api_and_linear_angle():
     """JSON: units, summary (height = ridge_height, theta = pi - gamma_l/gamma_s), rows equal to the CSV's."""
     args = ("profile", "--points", 5, "--range", "0.5:1.5", "--stretch", "1.5")
-    doc = json.loads(ok(*args, "--json"))
+    doc = check_schema(ok(*args, "--json"), "profile")
     scene = PAPER_SCENE.replace(stretch=1.5)
-    assert doc["units"] == {"r": "um", "zeta": "um", "error": "um"} and doc["stretch"] == 1.5
+    assert {k: doc["units"][k] for k in ("r", "zeta", "error")} == {"r": "um", "zeta": "um", "error": "um"}
+    assert doc["scene"]["stretch"]["value"] == 1.5
     s = doc["summary"]
-    assert s["height_um"] == pytest.approx(ridge_height(scene) * 1e6, rel=1e-9)
-    assert s["theta_deg"] == pytest.approx(math.degrees(math.pi - 48e-3 / 30e-3), abs=1e-6)
+    assert doc["units"]["height"] == "um" and doc["units"]["theta"] == "deg"
+    assert s["height"] == pytest.approx(ridge_height(scene) * 1e6, rel=1e-9)
+    assert s["theta"] == pytest.approx(math.degrees(math.pi - 48e-3 / 30e-3), abs=1e-6)
     assert s["slope_inner"] - s["slope_outer"] == pytest.approx(48e-3 / 30e-3, rel=1e-8)
     assert any("tangential" in item for item in s["neglected"])
     data = read_csv(ok(*args, "--csv"))
-    np.testing.assert_array_equal([row["zeta"] for row in doc["rows"]], data["zeta_um"])
-    np.testing.assert_array_equal([row["r"] for row in doc["rows"]], data["r_um"])
+    np.testing.assert_array_equal([row["zeta"] for row in doc["results"]], data["zeta_um"])
+    np.testing.assert_array_equal([row["r"] for row in doc["results"]], data["r_um"])
 
 
 def test_default_table_has_summary_and_short_table():
@@ -103,8 +107,8 @@ def test_scene_file(tmp_path):
     from softridge import Scene
 
     scene = Scene(2e3, 40e-6, 20e-3, 10e-3, 1e-3, stretch=1.2)
-    assert doc["stretch"] == 1.2
-    assert doc["summary"]["height_um"] == pytest.approx(ridge_height(scene) * 1e6, rel=1e-9)
+    assert doc["scene"]["stretch"]["value"] == 1.2
+    assert doc["summary"]["height"] == pytest.approx(ridge_height(scene) * 1e6, rel=1e-9)
 
 
 def test_plot_writes_png(tmp_path):

@@ -272,11 +272,11 @@ def test_cli_explain_text_and_json():
     r = runner.invoke(app, ["explain", "--json", "--quantity", "height"])
     assert r.exit_code == 0, r.output
     doc = json.loads(r.output)
-    (a,) = doc["assessments"]
+    (a,) = doc["results"]
     assert a["quantity"] == "height" and a["recommended_model"] == "incremental"
     th = {e["name"]: e for e in a["effects"]}["thickness"]
-    assert th["impact_display"] == pytest.approx(th["impact"] * 1e6)
-    assert th["impact"] == pytest.approx(ridge_height(S) - ridge_height(S, half_space=True), rel=1e-12)
+    assert a["unit"] == doc["units"]["height"] == "um"  # display units: the impact is in um
+    assert th["impact"] == pytest.approx((ridge_height(S) - ridge_height(S, half_space=True)) * 1e6, rel=1e-12)
 
 
 @pytest.mark.parametrize("args, word", [

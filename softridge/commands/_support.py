@@ -38,7 +38,7 @@ from ..units import parse_quantity
 __all__ = [
     "SoftridgeGroup", "cli_errors", "variadic_command", "expand_variadic",
     "SceneFileOpt", "GammaLOpt", "GammaSOpt", "MuOpt", "ThicknessOpt", "RadiusOpt", "VolumeOpt",
-    "ContactAngleOpt", "StretchOpt", "ModelOpt", "FemRefinementOpt", "QuietOpt", "JsonOpt", "CsvOpt", "PlotOpt", "SCENE_FLAG_NAMES",
+    "ContactAngleOpt", "StretchOpt", "model_option", "FemRefinementOpt", "QuietOpt", "JsonOpt", "CsvOpt", "PlotOpt", "SCENE_FLAG_NAMES",
     "build_scene", "scene_file_fields", "describe_scene", "parse_stretches", "parse_models", "parse_tolerance",
     "parse_refinement", "OutputColumn", "Report", "emit", "output_format", "finite_or_str", "jsonable",
     "scene_document", "model_table", "stretches_or_default", "model_names", "check_plot_path", "read_quantity",
@@ -58,16 +58,16 @@ class SoftridgeGroup(TyperGroup):
         return super().parse_args(ctx, args)
 
     def main(self, args=None, prog_name=None, complete_var=None, standalone_mode=True, **extra):
-        import click
+        from typer.core import Abort, _click  # typer's own click: the exceptions its parser raises
 
         try:
             rv = super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
-        except click.ClickException as exc:
+        except _click.ClickException as exc:
             if not standalone_mode:
                 raise
             typer.echo(f"error: {usage_error_line(exc)}", err=True)
             sys.exit(exc.exit_code)
-        except click.exceptions.Abort:
+        except Abort:
             if not standalone_mode:
                 raise
             typer.echo("Aborted!", err=True)
@@ -77,7 +77,7 @@ class SoftridgeGroup(TyperGroup):
         sys.exit(rv if isinstance(rv, int) else 0)
 
 
-_EXTRA_ARGS = re.compile(r"unexpected extra arguments? \((.*)\)")
+_EXTRA_ARGS = re.compile(r"unexpected extra argument(?:s|\(s\))? \((.*)\)")
 
 
 def usage_error_line(exc) -> str:
@@ -202,31 +202,56 @@ def variadic_command(*flags: str) -> type[TyperCommand]:
 
 
 # ---- shared options --------------------------------------------------------------------------------------
+def _paper(value: float, scale: float, unit: str) -> str:
+    return f"{value * scale:.4g}{unit}"
+
+
+_P = PAPER_SCENE
 SceneFileOpt = Annotated[Optional[Path], typer.Option(
-    "--scene", metavar="FILE.toml", help="TOML file with scene fields (shear_modulus, thickness, gamma_s, gamma_l, drop_radius or "
-                    "volume, stretch, contact_angle; values with units). Flags override it.")]
-GammaLOpt = Annotated[Optional[str], typer.Option("--gamma-l", metavar="TENSION", help="Liquid surface tension, e.g. 41mN/m.")]
-GammaSOpt = Annotated[Optional[str], typer.Option("--gamma-s", metavar="TENSION", help="Solid surface energy, e.g. 24mN/m.")]
-MuOpt = Annotated[Optional[str], typer.Option("--mu", metavar="MODULUS", help="Shear modulus, e.g. 1kPa.")]
+    "--scene", metavar="FILE.toml", help="TOML file with scene fields (shear_modulus, thickness, gamma_s, gamma_l, "
+                                         "drop_radius or volume, stretch, contact_angle; values with units).  "
+                                         "Flags override it.  [default: the paper's scene]")]
+GammaLOpt = Annotated[Optional[str], typer.Option(
+    "--gamma-l", metavar="TENSION",
+    help=f"Liquid surface tension gamma_l, e.g. 41mN/m.  [default: {_paper(_P.gamma_l, 1e3, 'mN/m')}]")]
+GammaSOpt = Annotated[Optional[str], typer.Option(
+    "--gamma-s", metavar="TENSION",
+    help=f"Solid surface energy gamma_s, e.g. 24mN/m.  [default: {_paper(_P.gamma_s, 1e3, 'mN/m')}]")]
+MuOpt = Annotated[Optional[str], typer.Option(
+    "--mu", metavar="MODULUS", help=f"Shear modulus mu, e.g. 1kPa.  [default: {_paper(_P.shear_modulus, 1e-3, 'kPa')}]")]
 ThicknessOpt = Annotated[Optional[str], typer.Option(
-    "--thickness", metavar="LENGTH", help="Unstretched layer thickness H, e.g. 80um ('inf' for a half-space).")]
+    "--thickness", metavar="LENGTH", help="Unstretched layer thickness H, e.g. 80um ('inf' for a half-space).  "
+                                          f"[default: {_paper(_P.thickness, 1e6, 'um')}]")]
 RadiusOpt = Annotated[Optional[str], typer.Option(
-    "--radius", metavar="LENGTH", help="Contact-line radius rho in the prestretched state, e.g. 1.33mm.")]
+    "--radius", metavar="LENGTH", help="Contact-line radius rho in the prestretched state, e.g. 1.33mm.  "
+                                       f"[default: {_paper(_P.drop_radius, 1e3, 'mm')}]")]
 VolumeOpt = Annotated[Optional[str], typer.Option(
-    "--volume", metavar="VOLUME", help="Drop volume (spherical cap with the contact angle), e.g. 5uL; replaces --radius.")]
+    "--volume", metavar="VOLUME", help="Drop volume (a spherical cap with the contact angle), e.g. 5uL; replaces "
+                                       "--radius.")]
 ContactAngleOpt = Annotated[Optional[str], typer.Option(
-    "--contact-angle", metavar="ANGLE", help="Macroscopic contact angle alpha of the drop, e.g. 90deg.")]
+    "--contact-angle", metavar="ANGLE", help="Macroscopic contact angle alpha of the drop, e.g. 90deg.  "
+                                             f"[default: {_paper(_P.contact_angle, 180 / math.pi, 'deg')}]")]
 StretchOpt = Annotated[Optional[List[str]], typer.Option(
-    "--stretch", metavar="LAM... | START:STOP:N", help="Equibiaxial prestretch(es): a list '1 1.1 1.2' and/or ranges start:stop:n (inclusive).")]
-ModelOpt = Annotated[Optional[List[str]], typer.Option(
-    "--model", metavar="NAME...", help="Model(s) to include (names or comma lists); default: all default models.")]
-JsonOpt = Annotated[bool, typer.Option("--json", help="Print JSON.")]
-CsvOpt = Annotated[bool, typer.Option("--csv", help="Print CSV.")]
+    "--stretch", metavar="LAM... | START:STOP:N",
+    help="Equibiaxial prestretch(es): a list '1 1.1 1.2' and/or ranges start:stop:n (n points, both ends).")]
+JsonOpt = Annotated[bool, typer.Option("--json", help="Print JSON (the schema of every command: see the README).")]
+CsvOpt = Annotated[bool, typer.Option("--csv", help="Print CSV, with the scene and units in '#' comment lines.")]
 FemRefinementOpt = Annotated[Optional[str], typer.Option(
-    "--fem-refinement", metavar="N", help="Mesh level of the 'fem' model (default: the FEM's).")]
+    "--fem-refinement", metavar="N", help="Mesh level of the 'fem' model, 1-6.  [default: 2]")]
 QuietOpt = Annotated[bool, typer.Option("--quiet", "-q", help="No progress display on stderr (it is shown only "
                                                                "when stderr is a terminal).")]
-PlotOpt = Annotated[Optional[Path], typer.Option("--plot", metavar="FILE.png", help="Also draw a figure into this PNG file.")]
+PlotOpt = Annotated[Optional[Path], typer.Option(
+    "--plot", metavar="FILE.png", help="Also draw a figure into this file (.png, .pdf, .svg, ...).")]
+
+
+def model_option(registry: dict, *, default_text: str | None = None):
+    """The ``--model`` option type for a registry of models: its help lists the names, and the default ones."""
+    names = ", ".join(registry)
+    defaults = ", ".join(n for n, m in registry.items() if getattr(m, "default", True))
+    return Annotated[Optional[List[str]], typer.Option(
+        "--model", metavar="NAME...", help=f"Model(s) to include, names or comma lists: {names}.  "
+                                           f"[default: {default_text or defaults}]")]
+
 
 SCENE_FLAG_NAMES = ("scene_file", "gamma_l", "gamma_s", "mu", "thickness", "radius", "volume", "contact_angle")
 

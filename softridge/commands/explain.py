@@ -20,9 +20,10 @@ from ._support import (
     build_scene, cli_errors, describe_scene, json_text, parse_tolerance, warn,
 )
 
-__all__ = ["explain_command", "assessment_to_dict", "format_assessment", "VARIADIC"]
+__all__ = ["explain_command", "assessment_to_dict", "format_assessment", "VARIADIC", "SUMMARY"]
 
 VARIADIC = ()
+SUMMARY = "Which physics the scene needs, and the cheapest model within a tolerance."
 
 _DISPLAY = {"rad": ("deg", math.degrees), "m": ("um", lambda v: v * 1e6)}
 

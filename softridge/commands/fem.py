@@ -27,9 +27,10 @@ from ._support import (
     json_text, parse_refinement, read_quantity,
 )
 
-__all__ = ["fem_command", "shear_stress", "VARIADIC"]
+__all__ = ["fem_command", "shear_stress", "VARIADIC", "SUMMARY"]
 
 VARIADIC = ("--delta",)
+SUMMARY = "Full nonlinear FEM: tip angle, theta(delta), height, Eshelby force and balances."
 
 
 def shear_stress(result) -> tuple[np.ndarray, np.ndarray]:
@@ -132,7 +133,7 @@ def fem_command(
         "--h-min", metavar="LENGTH", help="Smallest element at the tip.  [default: 1e-4 l_s]")] = None,
     far_gap: Annotated[Optional[str], typer.Option(
         "--far-gap", metavar="LENGTH", help="Distance L - rho from the contact line to the outer edge.  "
-                                            "[default: 40 H]")] = None,
+                                            "[default: 40 times the prestretched thickness]")] = None,
     geometry: Annotated[str, typer.Option(
         "--geometry", metavar="|".join(GEOMETRIES), help="axi: the axisymmetric drop; plane: the local "
                                                          "plane-strain model of a straight contact line.",

@@ -9,21 +9,25 @@ from __future__ import annotations
 
 import contextlib
 import math
-from typing import Annotated, Optional
+from typing import Annotated, List, Optional
 
 import typer
 
 from ..inverse import ANGLE_MODELS, surface_energy_from_angle, surface_energy_from_height
 from ._support import (
-    ContactAngleOpt, CsvOpt, FemRefinementOpt, GammaLOpt, JsonOpt, ModelOpt, MuOpt, OutputColumn, QuietOpt, RadiusOpt,
-    Report, SceneFileOpt, StretchOpt, ThicknessOpt, VolumeOpt, build_scene, cli_errors, emit, model_names,
+    ContactAngleOpt, CsvOpt, FemRefinementOpt, GammaLOpt, JsonOpt, MuOpt, OutputColumn, QuietOpt, RadiusOpt,
+    Report, SceneFileOpt, ThicknessOpt, VolumeOpt, build_scene, cli_errors, emit, model_names, model_option,
     model_table, output_format, parse_refinement, read_quantity, stretches_or_default,
 )
 
-__all__ = ["invert_command", "invert_height", "VARIADIC"]
+__all__ = ["invert_command", "invert_height", "VARIADIC", "SUMMARY"]
 
 VARIADIC = ("--stretch", "--model")
+SUMMARY = "Solid surface energy gamma_s that reproduces a measured angle or ridge height."
 _UNKNOWN = {"gamma_s": "the unknown: see results (mN/m)"}
+
+
+ModelOpt = model_option(ANGLE_MODELS)
 
 
 @cli_errors
@@ -33,7 +37,10 @@ def invert_command(
     height: Annotated[Optional[str], typer.Option(
         "--height", metavar="LENGTH", help="Instead of --theta: the measured ridge height zeta(rho), e.g. 3.2um "
                                            "(incremental profile of eq. (solution); uses mu, H and rho).")] = None,
-    stretch: StretchOpt = None,
+    stretch: Annotated[Optional[List[str]], typer.Option(
+        "--stretch", metavar="LAM... | START:STOP:N",
+        help="Equibiaxial prestretch(es): a list '1 1.1 1.2' and/or ranges start:stop:n (n points, both ends).  "
+             "[default: the scene file's stretch, else 1]")] = None,
     model: ModelOpt = None,
     fem_refinement: FemRefinementOpt = None,
     json: JsonOpt = False,
@@ -120,9 +127,12 @@ def _ratio_notes(gamma_l, rows, names) -> list[str]:
 @contextlib.contextmanager
 def _progress(slow, points, quiet):
     """A bar over the cells of the models that run solves (fem, incremental) when stderr is a terminal."""
+    if not slow:
+        yield None
+        return
     from . import _progress as progress
 
-    if not slow or not progress.enabled(quiet):
+    if not progress.enabled(quiet):
         yield None
         return
     label = "invert"

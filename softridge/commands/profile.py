@@ -17,9 +17,10 @@ from ._support import (
     output_format,
 )
 
-__all__ = ["parse_range", "parse_points", "profile_command", "DEFAULT_RANGE", "VARIADIC"]
+__all__ = ["parse_range", "parse_points", "profile_command", "DEFAULT_RANGE", "VARIADIC", "SUMMARY"]
 
 VARIADIC = ()
+SUMMARY = "Incremental ridge profile zeta(r') with its error estimate (the paper's eq. 'solution')."
 DEFAULT_RANGE = "0:3"
 SUMMARY_ROWS = 12
 

@@ -11,21 +11,22 @@ from __future__ import annotations
 import contextlib
 import math
 from dataclasses import dataclass
-from typing import Annotated
+from typing import Annotated, List, Optional
 
 import typer
 
 from ..inverse import ANGLE_MODELS, HEIGHT_MODELS, AngleModel
 from ._support import (
-    DEFAULT_STRETCHES, ContactAngleOpt, CsvOpt, FemRefinementOpt, GammaLOpt, GammaSOpt, JsonOpt, ModelOpt, MuOpt,
-    OutputColumn, PlotOpt, QuietOpt, RadiusOpt, SceneFileOpt, StretchOpt, ThicknessOpt, VolumeOpt, build_scene, check_plot_path,
-    Report, cli_errors, describe_scene, emit, model_names, model_table, output_format, parse_refinement,
+    DEFAULT_STRETCHES, ContactAngleOpt, CsvOpt, FemRefinementOpt, GammaLOpt, GammaSOpt, JsonOpt, MuOpt,
+    OutputColumn, PlotOpt, QuietOpt, RadiusOpt, SceneFileOpt, ThicknessOpt, VolumeOpt, build_scene, check_plot_path,
+    Report, cli_errors, describe_scene, emit, model_names, model_option, model_table, output_format, parse_refinement,
     stretches_or_default,
 )
 
-__all__ = ["theta_command", "theta_columns", "ThetaColumn", "VARIADIC"]
+__all__ = ["theta_command", "theta_columns", "ThetaColumn", "VARIADIC", "SUMMARY"]
 
 VARIADIC = ("--stretch", "--model")
+SUMMARY = "Opening angle theta(lambda) of the ridge by every model, side by side."
 
 @dataclass(frozen=True)
 class ThetaColumn:
@@ -57,9 +58,15 @@ def theta_columns() -> dict[str, ThetaColumn]:
     return columns
 
 
+ModelOpt = model_option(theta_columns())
+
+
 @cli_errors
 def theta_command(
-    stretch: StretchOpt = None,
+    stretch: Annotated[Optional[List[str]], typer.Option(
+        "--stretch", metavar="LAM... | START:STOP:N",
+        help="Equibiaxial prestretch(es): a list '1 1.1 1.2' and/or ranges start:stop:n (n points, both ends).  "
+             "[default: the scene file's stretch, else 1:1.5:6]")] = None,
     model: ModelOpt = None,
     radians: Annotated[bool, typer.Option("--radians", help="Print angles in radians (default degrees).")] = False,
     fem_refinement: FemRefinementOpt = None,
@@ -141,9 +148,12 @@ def _markers(scene) -> dict:
 @contextlib.contextmanager
 def _progress(slow, scenes, quiet):
     """A bar over the slow cells (FEM solves, Numba heights) when stderr is a terminal; yields the callback."""
+    if not slow:
+        yield None
+        return
     from . import _progress as progress
 
-    if not slow or not progress.enabled(quiet):
+    if not progress.enabled(quiet):
         yield None
         return
     label = "theta"
