@@ -217,7 +217,7 @@ _DESCRIPTIONS = {
     "incremental-half-space": ("eq. (solution) with g_inf (H -> inf)", "~ms"),
     "incremental-plane": ("incremental, straight contact line (plane strain)", "~ms"),
     "incremental": ("eq. (solution), axisymmetric, finite H", "~ms"),
-    "fem-plane": ("nonlinear FEM, plane strain", "~s"),
+    "fem-plane": ("nonlinear FEM, plane strain", "~5 s-5 min"),
     "fem-axi": ("nonlinear FEM, axisymmetric (the reference)", "~10-60 s"),
 }
 
