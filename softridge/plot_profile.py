@@ -1,8 +1,9 @@
 """The ridge-profile figure of ``softridge profile --plot`` (like Fig. 2 B-C of the paper).
 
-Main axes: zeta / (gamma_l / mu) against (r' - rho) / l_s over a window around the contact line (default
-+-20 l_s), l_s = gamma_s / (2 mu).  Inset: the tip region over a total width of l_s at TRUE aspect ratio
-(both axes divided by l_s, equal scales), with the height measured from the tip.
+Left: zeta / (gamma_l / mu) against (r' - rho) / l_s over a window around the contact line (default
++-20 l_s), l_s = gamma_s / (2 mu).  Right, in its own panel (so that it hides no data): the tip region over
+a total width of l_s at TRUE aspect ratio (both axes divided by l_s, equal scales), with the height
+measured from the tip.
 
 matplotlib (Agg) is imported only inside the functions.
 """
@@ -47,10 +48,10 @@ def plot_profile(path: str | Path, r, zeta, scene, *, height: float | None = Non
     window : float
         Half-width of the main axes in units of l_s.
     inset_width : float
-        Total width of the inset in units of l_s (the paper uses 1).
+        Total width of the tip panel in units of l_s (the paper uses 1).
     title : str
     """
-    from .plotting import new_figure, save_figure
+    from .plotting import MODEL_NAMES, new_figure, save_figure, scene_label
 
     r = np.asarray(r, float)
     zeta = np.asarray(zeta, float)
@@ -59,13 +60,16 @@ def plot_profile(path: str | Path, r, zeta, scene, *, height: float | None = Non
     x = (r - rho) / ls
     tip = int(np.argmin(np.abs(r - rho)))
 
-    fig, ax = new_figure(figsize=(6.4, 4.4))
+    fig, (ax, ins) = new_figure(figsize=(9.0, 4.2), ncols=2, gridspec_kw={"width_ratios": [2.3, 1.0]})
     sel = np.abs(x) <= window
-    label = "incremental theory, eq. (solution)"
+    label = MODEL_NAMES["incremental"] + ", eq. (solution)"
+    facts = []
     if height is not None:
-        label += f"\nheight d = {height * 1e6:.4g} um"
+        facts.append(rf"$\zeta(\rho) - \zeta(\infty)$ = {height * 1e6:.4g} µm")
     if theta is not None:
-        label += f", theta = {math.degrees(theta):.4g} deg"
+        facts.append(rf"$\theta$ = {math.degrees(theta):.4g}°")
+    if facts:
+        label += "\n" + ", ".join(facts)
     ax.plot(x[sel], zeta[sel] / scale, color="C0", lw=1.6, label=label)
     ax.axvline(0.0, color="0.6", lw=0.6, ls=":")
     ax.set_xlim(-window, window)
@@ -73,14 +77,12 @@ def plot_profile(path: str | Path, r, zeta, scene, *, height: float | None = Non
     ax.set_ylabel(r"$\zeta\,/\,(\gamma_\ell/\mu)$")
     ax.grid(True, alpha=0.25)
     ax.legend(loc="upper left", fontsize=8, frameon=False)
-    lam = scene.stretch
-    head = (f"$\\lambda$ = {lam:.4g}, H = {'inf' if scene.half_space else f'{scene.thickness * 1e6:.4g} um'}, "
-            f"$\\ell_s$ = {ls * 1e6:.3g} um, $\\gamma_\\ell/2\\gamma_s$ = {scene.gamma_l / (2 * scene.gamma_s):.3g}")
-    ax.set_title(title or head, fontsize=9)
+    ratio = scene.gamma_l / (2 * scene.gamma_s)
+    ax.set_title(rf"$\ell_s$ = {ls * 1e6:.3g} µm, $\gamma_\ell/2\gamma_s$ = {ratio:.3g}", fontsize=9, loc="left")
+    fig.suptitle(title or scene_label(scene, stretch=True), fontsize=8)
 
-    # inset: true aspect ratio, both axes / l_s, over a total width inset_width l_s
+    # the tip over a total width inset_width l_s, at true aspect ratio, in its own panel (hides no data)
     half = 0.5 * inset_width
-    ins = ax.inset_axes([0.60, 0.50, 0.38, 0.46])
     isel = np.abs(x) <= half * 1.001
     yi = (zeta[isel] - zeta[tip]) / ls
     ins.plot(x[isel], yi, color="C0", lw=1.4)
@@ -90,9 +92,8 @@ def plot_profile(path: str | Path, r, zeta, scene, *, height: float | None = Non
     ins.set_xlim(-half, half)
     ins.set_ylim(lo - pad, hi + pad)
     ins.set_aspect("equal", adjustable="box")  # true aspect ratio: the box takes the data's shape
-    ins.set_xlabel(r"$(r'-\rho)/\ell_s$", fontsize=7, labelpad=1)
-    ins.set_ylabel(r"$(\zeta-\zeta(\rho))/\ell_s$", fontsize=7, labelpad=1)
-    ins.tick_params(labelsize=6, length=2, pad=1)
-    ins.set_title("tip, true aspect ratio", fontsize=7, pad=2)
+    ins.set_xlabel(r"$(r'-\rho)\,/\,\ell_s$")
+    ins.set_ylabel(r"$(\zeta-\zeta(\rho))\,/\,\ell_s$")
+    ins.set_title("tip, true aspect ratio", fontsize=9)
     ins.grid(True, alpha=0.25)
     return save_figure(fig, path)

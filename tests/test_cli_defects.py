@@ -283,3 +283,26 @@ def test_every_command_json_follows_the_schema(command, args):
         assert "theta_profile_deg" not in json.dumps(doc)
     if command == "invert":
         assert doc["scene"]["gamma_s"]["value"] is None  # the unknown
+
+
+def test_profile_tip_panel_hides_no_data(monkeypatch, tmp_path):
+    """The true-aspect-ratio view of the tip is a panel of its own, not an inset over the profile."""
+    figures = _captured_figures(monkeypatch)
+    ok("profile", "--points", 5, "--window", 2, "--plot", tmp_path / "p.png")
+    (fig,) = figures
+    fig.canvas.draw()
+    boxes = [ax.get_window_extent() for ax in fig.axes]
+    assert len(boxes) == 2 and not boxes[0].overlaps(boxes[1])
+    assert "µm" in fig.axes[0].get_legend().get_texts()[0].get_text()
+
+
+def test_help_defaults_are_the_real_ones():
+    """Help shows real defaults: the FEM refinement the solver uses, the paper scene's values."""
+    from softridge import fem
+    from softridge.commands import fem as fem_command
+
+    assert fem_command.DEFAULT_REFINEMENT == fem.DEFAULT_REFINEMENT
+    text = " ".join(ok("fem", "--help").split())
+    assert f"[default: {fem.DEFAULT_REFINEMENT}]" in text and "axi|plane" in text and "sliding|material" in text
+    text = " ".join(ok("theta", "--help").split())
+    assert "[default: 48mN/m]" in text and "approx, linear, neumann, fem, height" in text
