@@ -20,7 +20,7 @@ __all__ = ["plot_points", "plot_profile"]
 
 def plot_points(scene, window: float = 20.0, inset_width: float = 1.0, n_main: int = 801,
                 n_inset: int = 241) -> np.ndarray:
-    """Sorted r' (m) for the figure: uniform over rho +- window l_s, denser over the inset, rho exactly.
+    """Sorted r' (m) for the figure: uniform over rho +- window l_s, denser over the tip panel, rho exactly.
 
     Points below r' = 0 are dropped (a window wider than rho / l_s starts at the axis).
     """
@@ -40,7 +40,7 @@ def plot_profile(path: str | Path, r, zeta, scene, *, height: float | None = Non
     path : str or Path
     r, zeta : array_like
         r' (m, prestretched coordinates) and zeta(r') (m), e.g. from ``softridge.incremental.profile`` on
-        :func:`plot_points`; must include r' = rho for the inset's origin.
+        :func:`plot_points`; must include r' = rho for the tip panel's origin.
     scene : softridge.Scene
         Gives rho, l_s = gamma_s / (2 mu) and the height scale gamma_l / mu.
     height, theta : float, optional

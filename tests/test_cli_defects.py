@@ -216,6 +216,12 @@ def test_fem_progress_has_a_fixed_total_and_a_steady_eta():
             etas.append(bar.eta())
     assert etas == pytest.approx([18.0, 16.0, 14.0, 12.0, 10.0], rel=1e-12)
     assert "step 5" in bar.info() and "elapsed 0:10" in bar.info() and "ETA 0:10" in bar.info()
+    now[0] += 1.0  # a retried continuation (load fraction back near 0) is a new attempt, its rate fresh
+    bar(1, 8, 0.05)
+    assert bar.attempt == 2 and "attempt 2" in bar.info() and bar.eta() is None
+    now[0] += 1.0
+    bar(2, 8, 0.25)
+    assert bar.eta() == pytest.approx(0.75 / 0.2, rel=1e-12)
 
 
 def test_slow_commands_show_progress_on_a_terminal(monkeypatch):

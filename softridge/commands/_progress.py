@@ -68,13 +68,15 @@ class FemProgress:
     The bar measures the load fraction t in [0, 1] (the continuation's real progress; its step count is
     only an estimate that changes as steps grow or shrink).  ETA = (1 - t) / rate, the rate of t per
     second smoothed over the steps (exponential average, weight 1/2), so one slow step does not swing it.
-    Use as a context manager.
+    A load fraction below the last one is a new attempt (the solver retries a stalled continuation on
+    another mesh): the display says "attempt 2" and the rate starts afresh.  Use as a context manager.
     """
 
     def __init__(self, label: str = "FEM", show: bool = True, stream=None, clock=time.perf_counter):
         self.label, self.show, self.stream, self.clock = label, show, stream, clock
         self.start = None
         self.steps = 0
+        self.attempt = 1
         self.fraction = 0.0
         self.rate = None
         self._last = None
@@ -85,13 +87,14 @@ class FemProgress:
         self.start = self.clock()
         self._last = (self.start, 0.0)
         if self.show:
-            from rich.progress import BarColumn, Progress, TextColumn
+            from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
             self._progress = Progress(TextColumn("{task.description}"), BarColumn(),
-                                      TextColumn("{task.fields[info]}"), console=_console(self.stream),
-                                      transient=True)
+                                      TextColumn("{task.fields[status]}"), TextColumn("elapsed"),
+                                      TimeElapsedColumn(), TextColumn("ETA {task.fields[eta]}"),
+                                      console=_console(self.stream), transient=True)
             self._progress.__enter__()
-            self._task = self._progress.add_task(self.label, total=1.0, info=self.info())
+            self._task = self._progress.add_task(self.label, total=1.0, status=self.status(), eta=_clock(None))
         return self
 
     def __exit__(self, *exc):
@@ -105,14 +108,23 @@ class FemProgress:
             return None
         return max(0.0, (1.0 - self.fraction) / self.rate)
 
+    def status(self) -> str:
+        """'[attempt n, ]step k, load t'."""
+        attempt = f"attempt {self.attempt}, " if self.attempt > 1 else ""
+        return f"{attempt}step {self.steps}, load {self.fraction:.3f}"
+
     def info(self) -> str:
+        """The status with the elapsed time and the ETA (m:ss)."""
         elapsed = 0.0 if self.start is None else self.clock() - self.start
-        return (f"step {self.steps}, load {self.fraction:.3f}, elapsed {_clock(elapsed)}, "
-                f"ETA {_clock(self.eta())}")
+        return f"{self.status()}, elapsed {_clock(elapsed)}, ETA {_clock(self.eta())}"
 
     def __call__(self, step: int, n_steps: int, load_fraction: float) -> None:
         now = self.clock()
         t = float(load_fraction)
+        if t < self.fraction:  # a new attempt of the continuation
+            self.attempt += 1
+            self.rate = None
+            self._last = (now, 0.0)
         last_time, last_t = self._last
         if now > last_time and t > last_t:
             rate = (t - last_t) / (now - last_time)
@@ -120,7 +132,7 @@ class FemProgress:
         self._last = (now, t)
         self.steps, self.fraction = int(step), t
         if self._progress is not None:
-            self._progress.update(self._task, completed=t, info=self.info())
+            self._progress.update(self._task, completed=t, status=self.status(), eta=_clock(self.eta()))
 
 
 class Steps:

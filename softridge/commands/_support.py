@@ -4,16 +4,22 @@ Imported by the command modules of :mod:`softridge.commands` (never the other wa
 ``softridge.cli``).  Light at import (typer and the closed-form parts of the library only): heavy libraries
 belong inside the command functions.
 
-* :func:`cli_errors` -- a command's ValueError/OSError becomes ONE line ``error: ...`` on stderr, exit 2.
+* Errors: :func:`cli_errors` turns a command's ValueError/OSError into ONE line ``error: ...`` on stderr, exit
+  2; :class:`SoftridgeGroup` does the same for click's usage errors (a bad flag, a detached unit).
 * :func:`variadic_command` -- the command class: ``--stretch 1 1.1 1.2`` (several values after one flag)
-  and a plain coercion of string options (cold start).  :class:`SoftridgeGroup` is the group's class.
+  and a plain coercion of string options (cold start).
 * Scene flags as ``Annotated`` option types (``SceneFileOpt``, ``GammaLOpt``, ... with the parameter names
-  of :data:`SCENE_FLAG_NAMES`) and :func:`build_scene` (PAPER_SCENE, then the TOML file, then the flags).
-* :func:`parse_stretches` (lists and ``start:stop:n`` ranges), :func:`parse_models`,
-  :func:`parse_tolerance` (``1%``, ``0.5deg``, ``0.1um``).
-* :class:`OutputColumn`, :func:`emit` (aligned table, JSON or CSV), :func:`output_format`,
-  :func:`model_table` (the n/a rule: a model without an answer prints n/a with a note, unless it was asked
-  for explicitly with ``--model``, then it is an error).
+  of :data:`SCENE_FLAG_NAMES`, their help showing the paper scene's values) and :func:`build_scene`
+  (PAPER_SCENE, then the TOML file, then the flags).  :func:`read_quantity` reads a flag's value: a bare
+  number is SI, with a "did you mean ...?" for an angle outside (0, pi) rad (error) or a value outside its
+  plausible SI range (warning).
+* :func:`parse_stretches` (lists and ``start:stop:n`` ranges), :func:`parse_models`, :func:`model_option`,
+  :func:`parse_tolerance` (``1%``, ``0.5deg``, ``0.1um``), :func:`parse_refinement`, :func:`check_plot_path`
+  (suffix and writability, before any computation).
+* Output: :class:`Report` + :func:`emit` (aligned table, JSON or CSV) and :func:`json_text`, the one JSON
+  schema of every command (README, "Machine-readable output"); :func:`model_table` (the n/a rule: a model
+  without an answer is n/a with its reason, unless it was asked for explicitly with ``--model``, then it
+  is an error).
 """
 
 from __future__ import annotations
@@ -38,11 +44,11 @@ from ..units import parse_quantity
 __all__ = [
     "SoftridgeGroup", "cli_errors", "variadic_command", "expand_variadic",
     "SceneFileOpt", "GammaLOpt", "GammaSOpt", "MuOpt", "ThicknessOpt", "RadiusOpt", "VolumeOpt",
-    "ContactAngleOpt", "StretchOpt", "model_option", "FemRefinementOpt", "QuietOpt", "JsonOpt", "CsvOpt", "PlotOpt", "SCENE_FLAG_NAMES",
-    "build_scene", "scene_file_fields", "describe_scene", "parse_stretches", "parse_models", "parse_tolerance",
-    "parse_refinement", "OutputColumn", "Report", "emit", "output_format", "finite_or_str", "jsonable",
+    "ContactAngleOpt", "StretchOpt", "model_option", "FemRefinementOpt", "QuietOpt", "JsonOpt", "CsvOpt", "PlotOpt",
+    "SCENE_FLAG_NAMES", "build_scene", "scene_file_fields", "describe_scene", "parse_stretches", "parse_models",
+    "parse_tolerance", "parse_refinement", "OutputColumn", "Report", "emit", "json_text", "output_format", "jsonable",
     "scene_document", "model_table", "stretches_or_default", "model_names", "check_plot_path", "read_quantity",
-    "warn", "usage_error_line", "DEFAULT_STRETCHES", "SCENE_UNITS", "PLOT_FORMATS", "SCHEMA_KEYS",
+    "warn", "usage_error_line", "DEFAULT_STRETCHES", "SCENE_UNITS", "PLOT_FORMATS",
 ]
 
 
@@ -304,6 +310,7 @@ def read_quantity(text: str, kind: str, flag: str) -> float:
 
 
 def scene_file_fields(path: Path) -> set[str]:
+    """The scene fields a TOML file sets (top level or under ``[scene]``)."""
     import tomllib
 
     data = tomllib.loads(Path(path).read_text())
@@ -440,11 +447,6 @@ def parse_refinement(text: str | None, flag: str = "--fem-refinement") -> int | 
     return n
 
 
-def finite_or_str(value: float):
-    """JSON has no inf: write it as the string 'inf' (for messages and titles)."""
-    return value if not isinstance(value, float) or math.isfinite(value) else str(value)
-
-
 # formats matplotlib writes (no import needed to check a suffix)
 PLOT_FORMATS = ("png", "pdf", "svg", "svgz", "eps", "ps", "jpg", "jpeg", "tif", "tiff", "webp", "pgf")
 
@@ -479,7 +481,6 @@ def check_plot_path(plot: Path | None) -> None:
 # units of the Scene fields in JSON/CSV (SI; "1" = dimensionless)
 SCENE_UNITS = {"shear_modulus": "Pa", "thickness": "m", "gamma_s": "N/m", "gamma_l": "N/m", "drop_radius": "m",
                "stretch": "1", "contact_angle": "rad"}
-SCHEMA_KEYS = ("softridge", "command", "scene", "parameters", "results", "units", "summary", "notes")
 
 
 @dataclass(frozen=True)

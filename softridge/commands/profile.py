@@ -163,7 +163,8 @@ def profile_command(
 
     r' is the prestretched radius.  Output units: r' in um, zeta and its error estimate in um (the
     CSV header and JSON say so).  --plot FILE.png draws zeta/(gamma_l/mu) against (r' - rho)/l_s around
-    the tip (like the paper's Fig. 2B-C) with a true-aspect-ratio inset over a width of l_s.
+    the tip (like the paper's Fig. 2B-C) and, in a panel of its own, the tip at true aspect ratio over a
+    width of l_s.
     """
     fmt = output_format(json, csv)
     check_plot_path(plot)
