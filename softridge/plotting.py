@@ -90,16 +90,18 @@ def plot_theta(path: str | Path, stretches: Sequence[float], series: Mapping[str
     title : str, optional
         Overrides the scene title.
     """
-    panels = 2 if heights else 1
-    fig, axes = new_figure(figsize=(6.4, 4.4 if panels == 1 else 6.6), nrows=panels, sharex=True)
-    axes = [axes] if panels == 1 else list(axes)
+    kinds = (["angle"] if series or not heights else []) + (["height"] if heights else [])
+    fig, axes = new_figure(figsize=(6.4, 4.4 if len(kinds) == 1 else 6.6), nrows=len(kinds), sharex=True)
+    axes = [axes] if len(kinds) == 1 else list(axes)
     few = len(stretches) <= 12
+    for a, kind in zip(axes, kinds):
+        if kind == "angle":
+            _draw_series(a, stretches, series, few)
+            a.set_ylabel(r"opening angle $\theta$ " + ("(°)" if unit == "deg" else "(rad)"))
+        else:
+            _draw_series(a, stretches, heights, few)
+            a.set_ylabel(r"ridge height $\zeta(\rho)$ (µm)")
     ax = axes[0]
-    _draw_series(ax, stretches, series, few)
-    ax.set_ylabel(r"opening angle $\theta$ " + ("(°)" if unit == "deg" else "(rad)"))
-    if heights:
-        _draw_series(axes[1], stretches, heights, few)
-        axes[1].set_ylabel(r"ridge height $\zeta(\rho)$ (µm)")
     axes[-1].set_xlabel(r"prestretch $\lambda$")
     lo, hi = min(stretches), max(stretches)
     pad = 0.04 * (hi - lo) if hi > lo else 0.05

@@ -31,7 +31,7 @@ import json as _json
 import math
 import re
 import sys
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, List, Optional, Sequence
 
@@ -494,7 +494,6 @@ class OutputColumn:
     decimals: int = 4
 
 
-@dataclass
 class Report:
     """What a command prints, in every format (see :func:`emit`).
 
@@ -503,21 +502,18 @@ class Report:
     command-level results (units in ``summary_units``).  ``details``: raw diagnostics (JSON only).
     ``stretch_per_row``: the stretch varies per row (the scene's stretch is then not one value).
     ``unknown``: scene fields the command solves for (e.g. gamma_s in ``invert``) -> reason; they are null.
+    (A plain class, not a dataclass: the dataclass machinery costs ~1 ms of every cold start.)
     """
 
-    command: str
-    scene: Scene
-    columns: list
-    rows: list
-    title: str = ""
-    notes: list = field(default_factory=list)
-    reasons: list | None = None
-    parameters: dict = field(default_factory=dict)
-    summary: dict = field(default_factory=dict)
-    summary_units: dict = field(default_factory=dict)
-    details: dict = field(default_factory=dict)
-    stretch_per_row: bool = False
-    unknown: dict = field(default_factory=dict)
+    def __init__(self, command: str, scene: Scene, columns: list, rows: list, *, title: str = "", notes=(),
+                 reasons: list | None = None, parameters: dict | None = None, summary: dict | None = None,
+                 summary_units: dict | None = None, details: dict | None = None, stretch_per_row: bool = False,
+                 unknown: dict | None = None):
+        self.command, self.scene, self.columns, self.rows, self.title = command, scene, list(columns), list(rows), title
+        self.notes, self.reasons = list(notes), reasons
+        self.parameters, self.summary = dict(parameters or {}), dict(summary or {})
+        self.summary_units, self.details = dict(summary_units or {}), dict(details or {})
+        self.stretch_per_row, self.unknown = stretch_per_row, dict(unknown or {})
 
 
 def jsonable(value):
