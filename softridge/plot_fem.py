@@ -125,8 +125,8 @@ def plot_fem(path, result, shear, vertices, *, incremental=None, theta_delta=Non
         fem_value, spread = balance["eshelby"]
         names = [r"FEM (domain integral)"] + list(balance.get("closed_forms", {}))
         values = [fem_value * 1e3] + [v * 1e3 for v in balance.get("closed_forms", {}).values()]
-        errors = [spread * 1e3] + [0.0] * (len(values) - 1)
-        bars = ax4.bar(range(len(values)), values, yerr=errors, capsize=5, color=["C3", "C0", "C2", "C1"][: len(values)])
+        bars = ax4.bar(range(len(values)), values, color=["C3", "C0", "C2", "C1"][: len(values)])
+        ax4.errorbar([0], [values[0]], yerr=[spread * 1e3], fmt="none", ecolor="k", capsize=5)
         for bar, v in zip(bars, values):
             ax4.annotate(f"{v:.3g}", (bar.get_x() + bar.get_width() / 2, v), xytext=(0, 3 if v >= 0 else -3),
                          textcoords="offset points", ha="center", va="bottom" if v >= 0 else "top", fontsize=8)

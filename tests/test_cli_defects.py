@@ -145,6 +145,12 @@ def test_usage_errors_are_one_line(args, word):
     assert word in one_line_error(run(*args))
 
 
+def test_no_arguments_print_the_help():
+    """`softridge` alone still prints the whole help (on stderr, exit 2, as click does), not an error line."""
+    result = run()
+    assert result.exit_code == 2 and "Commands:" in result.stderr and "error:" not in result.stderr
+
+
 # ---- 10. CSV keeps the n/a reasons and the scene; heights are labelled and drawn -------------------------------
 def test_csv_has_scene_units_and_na_reasons():
     """CSV dropped the n/a reasons (empty Neumann cells for gamma_l > 2 gamma_s) and carried no scene."""

@@ -71,7 +71,10 @@ class SoftridgeGroup(TyperGroup):
         except _click.ClickException as exc:
             if not standalone_mode:
                 raise
-            typer.echo(f"error: {usage_error_line(exc)}", err=True)
+            if type(exc).__name__ == "NoArgsIsHelpError":  # `softridge` alone: the help, as click prints it
+                exc.show()
+            else:
+                typer.echo(f"error: {usage_error_line(exc)}", err=True)
             sys.exit(exc.exit_code)
         except Abort:
             if not standalone_mode:

@@ -286,7 +286,7 @@ def _vertical_balance(result, balances):
         return None
     b1 = balances["bctl1"]
     s = result.scene
-    closed = {"eq. (eshelbyfinal), FEM theta and height": balances["eshelbyfinal"]}
+    closed = {r"eq. (eshelbyfinal), FEM $\theta$ and $\zeta$": balances["eshelbyfinal"]}
     try:
         closed["Masurel et al. approx."] = na.eshelby_force_z(s, na.opening_angle(s))
     except ValueError:
