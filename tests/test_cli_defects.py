@@ -63,6 +63,8 @@ def test_profile_on_a_1nm_layer_is_refused_quickly():
     line = one_line_error(run("profile", "--thickness", "1nm", "--points", 3))
     assert time.perf_counter() - t0 < 5.0
     assert "--thickness" in line and "l_s" in line
+    line = one_line_error(run("theta", "--model", "height", "--stretch", "1", "--thickness", "1nm"))
+    assert "--thickness" in line and time.perf_counter() - t0 < 10.0
 
 
 # ---- 4. bare numbers are SI: say so -------------------------------------------------------------------------

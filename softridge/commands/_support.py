@@ -48,7 +48,8 @@ __all__ = [
     "SCENE_FLAG_NAMES", "build_scene", "scene_file_fields", "describe_scene", "parse_stretches", "parse_models",
     "parse_tolerance", "parse_refinement", "OutputColumn", "Report", "emit", "json_text", "output_format", "jsonable",
     "scene_document", "model_table", "stretches_or_default", "model_names", "check_plot_path", "read_quantity",
-    "warn", "usage_error_line", "DEFAULT_STRETCHES", "SCENE_UNITS", "PLOT_FORMATS",
+    "warn", "usage_error_line", "check_thickness", "MIN_THICKNESS_OVER_LS", "DEFAULT_STRETCHES", "SCENE_UNITS",
+    "PLOT_FORMATS",
 ]
 
 
@@ -448,6 +449,19 @@ def parse_refinement(text: str | None, flag: str = "--fem-refinement") -> int | 
     if n < 1:
         raise ValueError(f"{flag} must be an integer >= 1, got {n}")
     return n
+
+
+# H below this fraction of l_s: the quadrature of eq. (solution) cannot separate the two scales cheaply
+MIN_THICKNESS_OVER_LS = 1e-3
+
+
+def check_thickness(scene) -> None:
+    """Refuse at once a layer much thinner than the elastocapillary length (H / l_s < 1e-3), naming H."""
+    ls = scene.elastocapillary_length
+    if not scene.half_space and scene.thickness < MIN_THICKNESS_OVER_LS * ls:
+        raise ValueError(f"--thickness {scene.thickness * 1e6:.3g} um is {scene.thickness / ls:.2g} l_s (l_s = "
+                         f"gamma_s/(2 mu) = {ls * 1e6:.3g} um): a layer thinner than {MIN_THICKNESS_OVER_LS:g} l_s "
+                         f"is outside what the incremental quadrature resolves; use a thicker layer")
 
 
 # formats matplotlib writes (no import needed to check a suffix)

@@ -13,8 +13,8 @@ import typer
 from ..units import parse_quantity
 from ._support import (
     ContactAngleOpt, CsvOpt, GammaLOpt, GammaSOpt, JsonOpt, MuOpt, OutputColumn, PlotOpt, QuietOpt, RadiusOpt,
-    Report, SceneFileOpt, ThicknessOpt, VolumeOpt, build_scene, check_plot_path, cli_errors, describe_scene, emit,
-    output_format,
+    Report, SceneFileOpt, ThicknessOpt, VolumeOpt, build_scene, check_plot_path, check_thickness, cli_errors,
+    describe_scene, emit, output_format,
 )
 
 __all__ = ["parse_range", "parse_points", "profile_command", "DEFAULT_RANGE", "VARIADIC", "SUMMARY"]
@@ -106,19 +106,6 @@ def _summary(res) -> tuple[dict, dict]:
     units = {"height": "um", "height_error": "um", "slope_inner": "1", "slope_outer": "1", "slope_error": "1",
              "theta": "deg", "theta_expected": "deg", "max_error": "um", "rtol": "1"}
     return values, units
-
-
-# H below this fraction of l_s: the quadrature of eq. (solution) cannot separate the two scales cheaply
-MIN_THICKNESS_OVER_LS = 1e-3
-
-
-def check_thickness(scene) -> None:
-    """Refuse at once a layer much thinner than the elastocapillary length (H / l_s < 1e-3), naming H."""
-    ls = scene.elastocapillary_length
-    if not scene.half_space and scene.thickness < MIN_THICKNESS_OVER_LS * ls:
-        raise ValueError(f"--thickness {scene.thickness * 1e6:.3g} um is {scene.thickness / ls:.2g} l_s (l_s = "
-                         f"gamma_s/(2 mu) = {ls * 1e6:.3g} um): a layer thinner than {MIN_THICKNESS_OVER_LS:g} l_s "
-                         f"is outside what the incremental quadrature resolves; use a thicker layer")
 
 
 def _stretch_value(text):

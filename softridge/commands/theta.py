@@ -19,6 +19,7 @@ from ..inverse import ANGLE_MODELS, HEIGHT_MODELS, AngleModel
 from ._support import (
     DEFAULT_STRETCHES, ContactAngleOpt, CsvOpt, FemRefinementOpt, GammaLOpt, GammaSOpt, JsonOpt, MuOpt,
     OutputColumn, PlotOpt, QuietOpt, RadiusOpt, SceneFileOpt, ThicknessOpt, VolumeOpt, build_scene, check_plot_path,
+    check_thickness,
     Report, cli_errors, describe_scene, emit, model_names, model_option, model_table, output_format, parse_refinement,
     stretches_or_default,
 )
@@ -104,6 +105,8 @@ def theta_command(
 
     def display(name, s):
         col = columns[name]
+        if col.quantity == "length":
+            check_thickness(s)  # refuse at once what the quadrature cannot resolve
         value = float(col.model(s, **options.get(name, {})))
         if col.quantity == "angle":
             return value if radians else math.degrees(value)
