@@ -75,12 +75,14 @@ def test_bare_angle_suggests_degrees():
 
 
 @pytest.mark.parametrize("flag, value, suggestion", [("--gamma-s", "24", "24mN/m"), ("--thickness", "80", "80um"),
-                                                      ("--mu", "1e12", "1e12kPa")])
+                                                      ("--mu", "0.5", "0.5kPa"), ("--mu", "1e12", None)])
 def test_implausible_bare_number_warns(flag, value, suggestion):
-    """`--gamma-s 24` is 24 N/m (theta = 179.9 deg) without a word; outside the plausible SI range it warns."""
+    """`--gamma-s 24` is 24 N/m (theta = 179.9 deg) without a word; outside the plausible SI range it warns
+    (and suggests the lab unit where that makes the value plausible)."""
     result = run("theta", "--stretch", "1", flag, value)
     assert result.exit_code == 0, result.output
-    assert result.stderr.startswith("warning: ") and f"did you mean {suggestion}?" in result.stderr
+    assert result.stderr.startswith("warning: ") and "bare numbers are SI" in result.stderr
+    assert (f"did you mean {suggestion}?" in result.stderr) if suggestion else ("did you mean" not in result.stderr)
     assert len(result.stderr.splitlines()) == 1
     assert run("theta", "--stretch", "1", "--gamma-s", "0.024").stderr == ""  # plausible: silent
 

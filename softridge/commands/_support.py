@@ -12,7 +12,7 @@ belong inside the command functions.
   of :data:`SCENE_FLAG_NAMES`, their help showing the paper scene's values) and :func:`build_scene`
   (PAPER_SCENE, then the TOML file, then the flags).  :func:`read_quantity` reads a flag's value: a bare
   number is SI, with a "did you mean ...?" for an angle outside (0, pi) rad (error) or a value outside its
-  plausible SI range (warning).
+  plausible SI range (warning; the lab unit is suggested where it makes the value plausible).
 * :func:`parse_stretches` (lists and ``start:stop:n`` ranges), :func:`parse_models`, :func:`model_option`,
   :func:`parse_tolerance` (``1%``, ``0.5deg``, ``0.1um``), :func:`parse_refinement`, :func:`check_plot_path`
   (suffix and writability, before any computation).
@@ -277,12 +277,12 @@ _SCENE_FLAGS = {
 
 
 # bare numbers are SI; outside these ranges a bare number was probably meant in lab units
-# kind -> (low, high, SI unit, the lab unit to suggest)
+# kind -> (low, high, SI unit, the lab unit to suggest, its factor to SI)
 _PLAUSIBLE_SI = {
-    "tension": (1e-4, 1.0, "N/m", "mN/m"),
-    "modulus": (1.0, 1e10, "Pa", "kPa"),
-    "length": (1e-9, 1.0, "m", "um"),
-    "volume": (1e-15, 1e-3, "m3", "uL"),
+    "tension": (1e-4, 1.0, "N/m", "mN/m", 1e-3),
+    "modulus": (1.0, 1e10, "Pa", "kPa", 1e3),
+    "length": (1e-9, 1.0, "m", "um", 1e-6),
+    "volume": (1e-15, 1e-3, "m3", "uL", 1e-9),
 }
 _BARE_NUMBER = re.compile(r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*$")
 
@@ -306,10 +306,11 @@ def read_quantity(text: str, kind: str, flag: str) -> float:
         raise ValueError(f"{flag} {text} is read as {value:g} rad (bare numbers are SI), outside (0, pi); "
                          f"did you mean {str(text).strip()}deg?")
     if kind in _PLAUSIBLE_SI and value > 0.0:
-        low, high, si, lab = _PLAUSIBLE_SI[kind]
+        low, high, si, lab, factor = _PLAUSIBLE_SI[kind]
         if not low <= value <= high:
+            hint = f"; did you mean {str(text).strip()}{lab}?" if low <= value * factor <= high else ""
             warn(f"{flag} {text} is read as {value:g} {si} (bare numbers are SI), outside the usual "
-                 f"{low:g}-{high:g} {si}; did you mean {str(text).strip()}{lab}?")
+                 f"{low:g}-{high:g} {si}{hint}")
     return value
 
 

@@ -25,6 +25,7 @@ __all__ = ["invert_command", "invert_height", "VARIADIC", "SUMMARY"]
 VARIADIC = ("--stretch", "--model")
 SUMMARY = "Solid surface energy gamma_s that reproduces a measured angle or ridge height."
 _UNKNOWN = {"gamma_s": "the unknown: see results (mN/m)"}
+_ROOT_FIND = {"fem": "fem (a root find over gamma_s: ~10-20 FEM solves)"}
 
 
 ModelOpt = model_option(ANGLE_MODELS)
@@ -139,7 +140,7 @@ def _progress(slow, points, quiet):
     if progress.numba_cache_is_cold():
         label += " (first run compiles the Numba kernels, ~20 s)"
     with progress.Steps(label, len(slow) * len(points)) as bar:
-        yield lambda name, point: bar.step(name, point) if name in slow else None
+        yield lambda name, point: bar.step(_ROOT_FIND.get(name, name), point) if name in slow else None
 
 
 def invert_height(height_text: str, scene, lams, fmt: str, quiet: bool = False) -> None:
