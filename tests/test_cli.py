@@ -4,8 +4,6 @@ References: the API functions (softridge.nonlinear_approx, softridge.inverse), n
 Xu et al. closed forms (see tests/test_inverse.py), the PNG file signature.
 """
 
-import csv
-import io
 import json
 import math
 import subprocess

@@ -8,8 +8,6 @@ when every length (H, rho, r') and gamma_s are scaled by the same factor (substi
 integral); the PNG file signature.
 """
 
-import csv
-import io
 import json
 import math
 

@@ -571,6 +571,8 @@ def scene_document(scene: Scene, *, stretch_per_row: bool = False, unknown: dict
 
 
 def _si_text(value, unit):
+    """'value unit' for the CSV comment lines (no unit shown for a dimensionless value)."""
+    unit = "" if unit == "1" else unit
     if value is None:
         return "n/a"
     return f"{value!r} {unit}".rstrip() if isinstance(value, float) else f"{value} {unit}".rstrip()
