@@ -210,10 +210,12 @@ def test_plot_writes_png(tmp_path):
 
 
 def test_cold_theta_imports_nothing_heavy():
-    """A fresh `softridge theta` imports neither numba, scipy (sparse or optimize), matplotlib nor the FEM."""
+    """A fresh `softridge theta` imports neither numba, scipy (sparse or optimize), matplotlib, the FEM, rich
+    (progress displays import it on slow paths only) nor the standalone click (typer brings its own)."""
     code = ("import sys\nfrom softridge.cli import app\n"
             "try:\n    app(['theta', '--stretch', '1', '1.2'])\nexcept SystemExit as e:\n    assert e.code in (0, None)\n"
-            "heavy = [m for m in ('numba', 'scipy', 'scipy.sparse', 'matplotlib', 'softridge.fem', 'softridge.kernels')"
+            "heavy = [m for m in ('numba', 'scipy', 'scipy.sparse', 'matplotlib', 'softridge.fem', 'softridge.kernels',"
+            " 'rich', 'click')"
             " if m in sys.modules]\nprint('HEAVY', heavy)\n")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert proc.returncode == 0, proc.stderr
