@@ -4,8 +4,6 @@ The app uses plain click help and errors (rich is imported only by progress disp
 start).  Shared options, scene building and output live in :mod:`softridge.commands._support`.
 """
 
-from __future__ import annotations
-
 from typing import Annotated
 
 import typer

@@ -7,8 +7,6 @@ the model ladder with each model's stated error, and the recommended model for `
 softridge.effects (scipy, Numba) is imported inside the command.
 """
 
-from __future__ import annotations
-
 import math
 from typing import Annotated, Optional
 

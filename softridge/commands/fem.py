@@ -12,8 +12,6 @@ residual-history summary, exit code 2.
 The FEM (scipy.sparse, numba) and matplotlib are imported inside the functions only.
 """
 
-from __future__ import annotations
-
 import math
 from pathlib import Path
 from typing import Annotated, List, Optional
@@ -33,7 +31,7 @@ VARIADIC = ("--delta",)
 SUMMARY = "Full nonlinear FEM: tip angle, theta(delta), height, Eshelby force and balances."
 
 
-def shear_stress(result) -> tuple[np.ndarray, np.ndarray]:
+def shear_stress(result) -> "tuple[np.ndarray, np.ndarray]":
     """Element-centroid Cauchy shear stress T_rz (Pa) and the current vertex positions (n_vertices, 2).
 
     T = J^-1 P' A^T with P' = dL/dA the first Piola stress with respect to the prestretched coordinates

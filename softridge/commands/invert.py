@@ -5,8 +5,6 @@
 eq. (solution) (:func:`softridge.inverse.surface_energy_from_height`).
 """
 
-from __future__ import annotations
-
 import contextlib
 import math
 from typing import Annotated, List, Optional

@@ -3,8 +3,6 @@
 numba, the profile quadrature and matplotlib are imported inside the command only.
 """
 
-from __future__ import annotations
-
 import math
 from typing import Annotated, Optional
 

@@ -6,8 +6,6 @@ of :data:`~softridge.inverse.HEIGHT_MODELS` (opt-in; ``incremental`` is the colu
 models are closed forms: ``softridge theta`` imports neither numba, scipy nor the FEM (cold start).
 """
 
-from __future__ import annotations
-
 import contextlib
 import math
 from dataclasses import dataclass
