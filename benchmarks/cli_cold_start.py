@@ -8,10 +8,14 @@ Runs, N times each and interleaved (so that load from other processes hits both 
 and prints min / median / max wall time, then the heaviest imports of one ``python -X importtime -m softridge
 theta`` run (cumulative microseconds, top --top entries) and which heavy modules got imported at all.
 
+With ``--callgrind`` it also counts the instructions of one run of each (``valgrind --tool=callgrind``, ~50x
+slower but deterministic: the comparison to use on a loaded machine, where wall times scatter by tens of ms).
+
 The tree under test is the one holding this file (run from its root with ``PYTHONPATH`` set to it; ``python -m``
 puts the working directory first on sys.path, so every command runs from its own tree's root).
 
-Usage:  .venv/bin/python benchmarks/cli_cold_start.py [-n 15] [--top 15] [--compare DIR] [-- extra theta args]
+Usage:  .venv/bin/python benchmarks/cli_cold_start.py [-n 15] [--top 15] [--compare DIR] [--callgrind]
+        [-- extra theta args]
 """
 
 from __future__ import annotations
@@ -56,6 +60,7 @@ def main() -> None:
     ap.add_argument("-n", type=int, default=15, help="runs per command (default 15)")
     ap.add_argument("--top", type=int, default=15, help="heaviest imports to list (default 15)")
     ap.add_argument("--compare", metavar="DIR", help="another source tree to time side by side (PYTHONPATH=DIR)")
+    ap.add_argument("--callgrind", action="store_true", help="also count instructions with valgrind (deterministic)")
     ap.add_argument("theta_args", nargs="*", help="extra arguments for `softridge theta` (after --)")
     opts = ap.parse_args()
 
@@ -92,6 +97,17 @@ def main() -> None:
     print(f"{'command':<{width}}  {'min':>7}  {'median':>7}  {'max':>7}")
     for name, ts in times.items():
         print(f"{name:<{width}}  {min(ts):7.3f}  {statistics.median(ts):7.3f}  {max(ts):7.3f}")
+
+    if opts.callgrind:
+        print("\ninstructions of one run (valgrind --tool=callgrind, Ir)")
+        for name, cmd in commands.items():
+            if name.startswith("console script"):
+                continue
+            env, cwd = runs[name]
+            proc = subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null", *cmd], env=env,
+                                  cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+            ir = [ln.split()[-1] for ln in proc.stderr.splitlines() if "Collected" in ln]
+            print(f"{name:<{width}}  {int(ir[0]) / 1e6:9.1f} M" if ir else f"{name:<{width}}  (valgrind failed)")
 
     rows = importtime(opts.theta_args, opts.top)
     print(f"\nheaviest imports of `python -X importtime -m softridge theta` (cumulative, top {opts.top})")
