@@ -318,6 +318,7 @@ def test_help_defaults_are_the_real_ones():
     from softridge.commands import fem as fem_command
 
     assert fem_command.DEFAULT_REFINEMENT == fem.DEFAULT_REFINEMENT
+    assert fem_command.TIP_MODELS == fem.TIP_MODELS  # listed without importing the FEM (cold start)
     text = " ".join(ok("fem", "--help").split())
     assert f"[default: {fem.DEFAULT_REFINEMENT}]" in text and "axi|plane" in text and "sliding|material" in text
     text = " ".join(ok("theta", "--help").split())
