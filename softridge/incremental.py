@@ -23,6 +23,7 @@ import numpy as np
 
 from .material import BIOT_STRETCH, biot_stretch, g_inf
 from .scene import Scene
+from .surface_law import NEGLECTED_INCREMENTAL, incremental_scene
 
 __all__ = ["profile", "ridge_height", "ProfileResult", "NEGLECTED", "tip_parts", "plane_strain_height",
            "tangential_coupling", "tangential_coupling_half_space", "g_inf", "biot_stretch", "BIOT_STRETCH",
@@ -176,12 +177,14 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
     ra = _validate_r(r)
     from ._hankel.problem import solve_profile
 
-    sol = solve_profile(scene, ra.reshape(-1) / scene.drop_radius, rtol, half_space)
+    kscene = incremental_scene(scene)  # a surface law: the base-state surface stress Upsilon0 for gamma_s
+    sol = solve_profile(kscene, ra.reshape(-1) / scene.drop_radius, rtol, half_space)
     pref = sol["pref"]
-    slope_fac = -scene.gamma_l * math.sin(scene.contact_angle) / scene.gamma_s  # d zeta/dr' = fac * dZ/dx
+    slope_fac = -scene.gamma_l * math.sin(scene.contact_angle) / kscene.gamma_s  # d zeta/dr' = fac * dZ/dx
     slope_in = slope_fac * sol["slope_in"]
     slope_out = slope_fac * sol["slope_out"]
-    neglected = NEGLECTED + (("finite thickness: the half-space kernel g_inf was used",) if sol["half"]
+    neglected = NEGLECTED + (NEGLECTED_INCREMENTAL if kscene is not scene else ())
+    neglected = neglected + (("finite thickness: the half-space kernel g_inf was used",) if sol["half"]
                              and not scene.half_space else ())
     meta = MappingProxyType({
         "equation": "eq. (solution), normal load only",
@@ -191,13 +194,20 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
         "g_inf": g_inf(scene.stretch), "angle_scale": "linear theory: at the tip",
         "tangential_load_neglected": scene.gamma_l * math.cos(scene.contact_angle),
     })
+    zeta = (-pref * sol["z"]).reshape(ra.shape)
+    height = -pref * sol["z_tip"]
+    if kscene is not scene:  # the surface elasticity of the law (softridge._hankel.surface)
+        from ._hankel.surface import surface_elastic_correction
+
+        zeta = zeta + surface_elastic_correction(scene, ra.reshape(-1)).reshape(ra.shape)
+        height = height + float(surface_elastic_correction(scene, [scene.drop_radius])[0])
     return ProfileResult(
-        r=_readonly(ra.copy()), zeta=_readonly((-pref * sol["z"]).reshape(ra.shape)),
+        r=_readonly(ra.copy()), zeta=_readonly(zeta),
         error=_readonly((pref * sol["err"]).reshape(ra.shape)),
-        height=-pref * sol["z_tip"], height_error=pref * sol["err_tip"],
+        height=height, height_error=pref * sol["err_tip"],
         slope_inner=slope_in, slope_outer=slope_out, slope_error=abs(slope_fac) * sol["slope_err"],
         theta=math.pi - (slope_in - slope_out),
-        theta_expected=math.pi - scene.gamma_l * math.sin(scene.contact_angle) / scene.gamma_s,
+        theta_expected=math.pi - scene.gamma_l * math.sin(scene.contact_angle) / kscene.gamma_s,
         scene=scene, rtol=rtol, half_space=sol["half"], neglected=neglected, metadata=meta)
 
 
@@ -209,4 +219,10 @@ def ridge_height(scene: Scene, rtol: float = 1e-9, half_space: bool = False) -> 
     rtol = _validate(scene, rtol)
     from ._hankel.problem import solve_height
 
-    return solve_height(scene, rtol, half_space)
+    kscene = incremental_scene(scene)
+    height = solve_height(kscene, rtol, half_space)
+    if kscene is not scene:
+        from ._hankel.surface import surface_elastic_correction
+
+        height += float(surface_elastic_correction(scene, [scene.drop_radius])[0])
+    return height

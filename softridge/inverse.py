@@ -158,16 +158,38 @@ def _load(template: Scene) -> float:
     return c
 
 
+def _surfaces(template: Scene):
+    """(c, d): the surface-law stress factor Upsilon(lam^2)/gamma0 and Young's gamma_SV - gamma_SL =
+    gamma_l cos(alpha) of the template (``softridge.surface_law``)."""
+    from .surface_law import law_of, young_gamma_sl
+
+    law = law_of(template)
+    c = 1.0 if law.constant else float(law.stress_factor(template.stretch**2))
+    return c, template.gamma_l - young_gamma_sl(template.gamma_l, template.gamma_l, template.contact_angle)
+
+
 def _inverse_linear(theta: float, template: Scene) -> float:
-    """theta = pi - gamma_l sin(alpha)/gamma_s  =>  gamma_s = gamma_l sin(alpha)/(pi - theta); any theta in (0, pi)."""
-    return _load(template) / (math.pi - theta)
+    """theta = pi - gamma_l sin(alpha)/gamma_s  =>  gamma_s = gamma_l sin(alpha)/(pi - theta); any theta in (0, pi).
+    Two surfaces and a surface law (``nonlinear_approx.linear_angle``): Upsilon_SL + Upsilon_SV =
+    c (2 gamma_SV - d) = 2 gamma_l sin(alpha)/(pi - theta)."""
+    c, d = _surfaces(template)
+    if c == 1.0 and d == 0.0:
+        return _load(template) / (math.pi - theta)
+    return _load(template) / ((math.pi - theta) * c) + 0.5 * d
 
 
 def _inverse_neumann(theta: float, template: Scene) -> float:
-    """theta = pi - 2 arcsin(gamma_l/(2 gamma_s))  =>  gamma_s = gamma_l / (2 sin((pi - theta)/2)); any theta in (0, pi)."""
+    """theta = pi - 2 arcsin(gamma_l/(2 gamma_s))  =>  gamma_s = gamma_l / (2 sin((pi - theta)/2)); any theta in (0, pi).
+    Three tensions (``nonlinear_approx.neumann_angle``) with b = c gamma_SV, a = b - D, D = c d: the law of
+    cosines is the quadratic 2 (1 + cos theta) b^2 - 2 D (1 + cos theta) b + D^2 - gamma_l^2 = 0."""
     if not template.gamma_l > 0.0:
         raise ValueError("gamma_l must be > 0 to infer gamma_s from an angle (no load, no ridge)")
-    return template.gamma_l / (2.0 * math.sin(0.5 * (math.pi - theta)))
+    c, d = _surfaces(template)
+    if c == 1.0 and d == 0.0:
+        return template.gamma_l / (2.0 * math.sin(0.5 * (math.pi - theta)))
+    p, D, gl = 1.0 + math.cos(theta), c * d, template.gamma_l
+    b = 0.5 * D + math.sqrt(D * D * p * p - 2.0 * p * (D * D - gl * gl)) / (2.0 * p)
+    return b / c
 
 
 def _inverse_approx(theta: float, template: Scene) -> float:

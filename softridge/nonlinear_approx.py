@@ -181,11 +181,28 @@ def opening_angle(scene: Scene, a: float = PAPER_A) -> float:
     return theta
 
 
+def _base_stresses(scene: Scene):
+    """(Upsilon_SL, Upsilon_SV): the surface stresses of the wet and dry solid surfaces in the flat
+    prestretched state, J = lam^2 (``softridge.surface_law``; gamma_sl, gamma_s when k1 = 0)."""
+    from .surface_law import base_surface_stress
+
+    ups = base_surface_stress(scene, scene.gamma_sl), base_surface_stress(scene, scene.gamma_s)
+    if not ups[0] > 0.0:
+        raise ValueError(f"gamma_sl = {1e3 * scene.gamma_sl:.4g} mN/m (Young's gamma_sv - gamma_l cos(alpha)) is not "
+                         f"positive: no partial wetting with a stable wet surface")
+    return ups
+
+
 def linear_angle(scene: Scene) -> float:
     """Opening angle of the linear (incremental) theory, theta = pi - gamma_l sin(alpha)/gamma_s, rad.
 
     Independent of H, rho and lam (paper, below eq. (solution)); the paper writes pi - gamma_l/gamma_s
-    (alpha = pi/2).
+    (alpha = pi/2).  With two solid surfaces (gamma_SL under the drop, gamma_SV = gamma_s outside) and a
+    surface law, theta = pi - 2 gamma_l sin(alpha) / (Upsilon_SL + Upsilon_SV), the surface stresses of the
+    flat prestretched state (J = lam^2): the vertical balance Upsilon_SL s- + Upsilon_SV s+ =
+    gamma_l sin(alpha) fixes the sum of the two tip slopes to first order in gamma_l (their split changes it
+    only at second order, since Upsilon_SV - Upsilon_SL = O(gamma_l) by Young's law).  It reduces to
+    pi - gamma_l sin(alpha)/gamma_s for k1 = 0 and gamma_SL = gamma_SV.
 
     Raises
     ------
@@ -197,9 +214,14 @@ def linear_angle(scene: Scene) -> float:
     Model error: first order in gamma_l/gamma_s; the paper finds it within ~5 % of the nonlinear theta
     at lam = 1 up to gamma_l/(2 gamma_s) ~ 0.9, but it misses the opening of the ridge with prestretch.
     """
-    theta = math.pi - _normal_load(scene) / scene.gamma_s
+    ups_sl, ups_sv = _base_stresses(scene)
+    if ups_sl == scene.gamma_s and ups_sv == scene.gamma_s:
+        slope_jump = _normal_load(scene) / scene.gamma_s
+    else:
+        slope_jump = 2.0 * _normal_load(scene) / (ups_sl + ups_sv)
+    theta = math.pi - slope_jump
     if not theta > 0.0:
-        raise ValueError(f"linear theory: gamma_l sin(alpha)/gamma_s = {_normal_load(scene) / scene.gamma_s:.4g} "
+        raise ValueError(f"linear theory: gamma_l sin(alpha)/gamma_s = {slope_jump:.4g} "
                          f">= pi gives no ridge (theta <= 0)")
     return theta
 
@@ -207,22 +229,41 @@ def linear_angle(scene: Scene) -> float:
 def neumann_angle(scene: Scene) -> float:
     """Opening angle by Neumann's triangle, theta = pi - 2 arcsin(gamma_l / (2 gamma_s)), rad.
 
+    With two solid surfaces and a surface law the triangle has three sides: the liquid's gamma_l and the
+    surface stresses Upsilon_SL (wet side), Upsilon_SV (dry side) of the flat prestretched state (J = lam^2;
+    the stretch at the tip differs, the FEM reports it), and the angle between the two solid faces is
+
+        cos theta = (gamma_l^2 - Upsilon_SL^2 - Upsilon_SV^2) / (2 Upsilon_SL Upsilon_SV),
+
+    which is pi - 2 arcsin(gamma_l / (2 gamma_s)) for Upsilon_SL = Upsilon_SV = gamma_s.
+
     Raises
     ------
     ValueError
-        "no Neumann triangle" when gamma_l > 2 gamma_s.
+        "no Neumann triangle" when gamma_l > 2 gamma_s (three sides: when they violate the triangle
+        inequality).
 
     Notes
     -----
     Model error: treats the solid as a liquid (force balance of three tensions at the tip, no
-    elasticity); independent of alpha, H, rho, mu, lam.  The paper finds it ~30 deg off the nonlinear theta
-    at gamma_l/(2 gamma_s) ~ 0.9 (a tip-scale study, Pandey et al. 2020, finds it holds right at the tip).
+    elasticity); independent of alpha, H, rho, mu, lam for k1 = 0.  The paper finds it ~30 deg off the
+    nonlinear theta at gamma_l/(2 gamma_s) ~ 0.9 (a tip-scale study, Pandey et al. 2020, finds it holds
+    right at the tip).
     """
-    ratio = scene.gamma_l / (2.0 * scene.gamma_s)
-    if ratio > 1.0:
-        raise ValueError(f"no Neumann triangle: gamma_l/(2 gamma_s) = {ratio:.4g} > 1 "
-                         f"(needs gamma_l <= 2 gamma_s = {2e3 * scene.gamma_s:.4g} mN/m)")
-    return math.pi - 2.0 * math.asin(ratio)
+    ups_sl, ups_sv = _base_stresses(scene)
+    if ups_sl == scene.gamma_s and ups_sv == scene.gamma_s:
+        ratio = scene.gamma_l / (2.0 * scene.gamma_s)
+        if ratio > 1.0:
+            raise ValueError(f"no Neumann triangle: gamma_l/(2 gamma_s) = {ratio:.4g} > 1 "
+                             f"(needs gamma_l <= 2 gamma_s = {2e3 * scene.gamma_s:.4g} mN/m)")
+        return math.pi - 2.0 * math.asin(ratio)
+    gl = scene.gamma_l
+    if not (abs(ups_sv - ups_sl) <= gl <= ups_sl + ups_sv):
+        raise ValueError(f"no Neumann triangle: gamma_l = {1e3 * gl:.4g} mN/m, Upsilon_SL = {1e3 * ups_sl:.4g} mN/m "
+                         f"and Upsilon_SV = {1e3 * ups_sv:.4g} mN/m (at stretch {scene.stretch:g}) violate the "
+                         f"triangle inequality")
+    c = (gl * gl - ups_sl * ups_sl - ups_sv * ups_sv) / (2.0 * ups_sl * ups_sv)
+    return math.acos(max(-1.0, min(1.0, c)))
 
 
 def zero_tension_stretch(scene: Scene, a: float = PAPER_A) -> float | None:

@@ -27,7 +27,10 @@ FIELD_KINDS = {
     "drop_radius": "length",
     "stretch": "dimensionless",
     "contact_angle": "angle",
+    "gamma_sl": "tension",
+    "shuttleworth": "dimensionless",
 }
+_OPTIONAL = ("gamma_sl",)  # None: derived (Young's value)
 
 
 @dataclass(frozen=True)
@@ -50,6 +53,16 @@ class Scene:
         Equibiaxial prestretch lam, strictly above the Biot stretch 0.66614...
     contact_angle : float
         Macroscopic contact angle alpha of the drop, rad, in (0, pi).
+    gamma_sl : float or None
+        Solid-liquid surface energy under the drop (r' < rho), N/m; ``gamma_s`` is then the solid-vapour
+        gamma_SV outside it.  Default (None): Young's value gamma_SV - gamma_l cos(alpha) (equal to gamma_s
+        at alpha = pi/2), stored in the field; an explicit value inconsistent with Young's law (relative
+        mismatch > 1e-9) is a ValueError.  Both are the energies gamma0 of the unstretched surfaces.
+    shuttleworth : float or softridge.surface_law.SurfaceLaw
+        k1 >= 0 of the linear Shuttleworth law of both solid surfaces, gamma(J) = gamma0 (1 + k1 (J - 1))
+        per current area, J the area stretch from the unstretched state (``softridge.surface_law``);
+        0 (default): constant gamma.  The hook for another law: a ``SurfaceLaw`` instance instead of k1
+        (Python only, not a TOML value).
     """
 
     shear_modulus: float
@@ -59,10 +72,14 @@ class Scene:
     drop_radius: float
     stretch: float = 1.0
     contact_angle: float = math.pi / 2
+    gamma_sl: float | None = None
+    shuttleworth: float = 0.0
 
     def __post_init__(self):
         for name in FIELD_KINDS:
             value = getattr(self, name)
+            if (name in _OPTIONAL and value is None) or (name == "shuttleworth" and _is_law(value)):
+                continue
             if isinstance(value, bool) or not isinstance(value, numbers.Real):  # numpy scalars are Real
                 raise ValueError(f"{name} must be a real number, got {value!r}")
             value = float(value)
@@ -79,6 +96,28 @@ class Scene:
                              f"compressed layer), got {self.stretch!r}")
         if not 0.0 < self.contact_angle < math.pi:
             raise ValueError(f"contact_angle must be in (0, pi) rad, got {self.contact_angle!r}")
+        self._validate_surfaces()
+
+    def _validate_surfaces(self):
+        """gamma_sl against Young's law, the Shuttleworth coefficient and the surface-law hook."""
+        from .surface_law import young_gamma_sl
+
+        if not _is_law(self.shuttleworth) and not self.shuttleworth >= 0.0:
+            raise ValueError(f"shuttleworth must be >= 0 (or a softridge.surface_law.SurfaceLaw), got "
+                             f"{self.shuttleworth!r}")
+        young = young_gamma_sl(self.gamma_s, self.gamma_l, self.contact_angle)
+        given = self.gamma_sl is not None
+        object.__setattr__(self, "_gamma_sl_given", given)
+        if given:
+            scale = max(abs(self.gamma_s), abs(self.gamma_l), abs(young))
+            if abs(self.gamma_sl - young) > 1e-9 * scale:
+                raise ValueError(
+                    f"gamma_sl = {1e3 * self.gamma_sl:.6g} mN/m is inconsistent with Young's law gamma_sv - gamma_sl "
+                    f"= gamma_l cos(alpha) for gamma_sv = {1e3 * self.gamma_s:.6g} mN/m, gamma_l = "
+                    f"{1e3 * self.gamma_l:.6g} mN/m, alpha = {math.degrees(self.contact_angle):.6g} deg "
+                    f"(Young's gamma_sl = {1e3 * young:.6g} mN/m)")
+        else:
+            object.__setattr__(self, "gamma_sl", young)
 
     # ---- derived quantities -------------------------------------------------------------------------
     @property
@@ -96,7 +135,10 @@ class Scene:
         return math.isinf(self.thickness)
 
     def replace(self, **changes) -> "Scene":
-        """A copy with some fields changed (validated again)."""
+        """A copy with some fields changed (validated again); a gamma_sl that was Young's default is derived
+        again from the new fields."""
+        if "gamma_sl" not in changes and not getattr(self, "_gamma_sl_given", True):
+            changes["gamma_sl"] = None
         return dataclasses.replace(self, **changes)
 
     # ---- constructors -------------------------------------------------------------------------------
@@ -130,6 +172,8 @@ class Scene:
                              f"(known: {', '.join(FIELD_KINDS)}, volume)")
         parsed = {k: parse_quantity(v, FIELD_KINDS[k], k) for k, v in values.items() if k != "volume"}
         merged = {**(dataclasses.asdict(base) if base is not None else {}), **parsed}
+        if base is not None and not getattr(base, "_gamma_sl_given", True) and "gamma_sl" not in parsed:
+            merged["gamma_sl"] = None
         if "volume" in values:
             if "drop_radius" in values:
                 raise ValueError("give either drop_radius or volume, not both")
@@ -154,6 +198,8 @@ class Scene:
             gamma_l = "48mN/m"
             volume = "5uL"        # or drop_radius = "1.33mm"
             stretch = 1.2
+            shuttleworth = 0.5    # optional: k1 of the surface law
+            gamma_sl = "30mN/m"   # optional: checked against Young's law
         """
         path = Path(path)
         try:
@@ -163,6 +209,12 @@ class Scene:
         except tomllib.TOMLDecodeError as exc:
             raise ValueError(f"scene file {path} is not valid TOML: {exc}") from None
         return cls.from_mapping(data.get("scene", data), base=base)
+
+
+def _is_law(value) -> bool:
+    from .surface_law import SurfaceLaw
+
+    return isinstance(value, SurfaceLaw)
 
 
 # The scene of the paper's Fig. 2 B-C: H = 80 um, 5 uL drop (rho ~ 1.33 mm), alpha = pi/2, mu = 1 kPa,

@@ -128,17 +128,20 @@ def test_opening_angle_errors_below_zero_tension():
 
 
 def test_linear_and_neumann():
-    """Linear: pi - gamma_l sin(alpha)/gamma_s, independent of mu, H, rho, lam.  Neumann: pi - 2 arcsin(gamma_l/2gamma_s),
+    """Linear: pi - gamma_l sin(alpha)/gamma_s (alpha = pi/2; else with the mean of gamma_SL and gamma_SV),
+    independent of mu, H, rho, lam.  Neumann: pi - 2 arcsin(gamma_l/2gamma_s),
     0 at gamma_l = 2 gamma_s, error above; differs from the linear angle by x^3/24 + O(x^5), x = gamma_l/gamma_s (Taylor series of arcsin)."""
     s = PAPER_SCENE
     ref = math.pi - s.gamma_l / s.gamma_s
     for other in (s.replace(stretch=2.0), s.replace(thickness=math.inf), s.replace(shear_modulus=7.0, drop_radius=1e-6)):
         assert na.linear_angle(other) == pytest.approx(ref, rel=1e-15)
-    assert na.linear_angle(s.replace(contact_angle=0.5)) == pytest.approx(
-        math.pi - s.gamma_l * math.sin(0.5) / s.gamma_s, rel=1e-15)
+    # alpha != pi/2: Young's gamma_SL = gamma_s - gamma_l cos(alpha) under the drop (tests/test_surface_law.py)
+    assert na.linear_angle(s.replace(contact_angle=1.2)) == pytest.approx(
+        math.pi - 2 * s.gamma_l * math.sin(1.2) / (2 * s.gamma_s - s.gamma_l * math.cos(1.2)), rel=1e-15)
     assert na.neumann_angle(s) == pytest.approx(math.pi - 2 * math.asin(0.8), rel=1e-15)
     assert na.neumann_angle(s.replace(gamma_l=2 * s.gamma_s)) == pytest.approx(0.0, abs=1e-15)
-    assert na.neumann_angle(s.replace(contact_angle=0.3)) == na.neumann_angle(s)
+    with pytest.raises(ValueError, match="gamma_sl"):  # Young's gamma_SL < 0: no partial wetting
+        na.neumann_angle(s.replace(contact_angle=0.3))
     with pytest.raises(ValueError, match="no Neumann triangle"):
         na.neumann_angle(s.replace(gamma_l=2.01 * s.gamma_s))
     for x in (1e-2, 1e-3):

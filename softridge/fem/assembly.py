@@ -77,10 +77,16 @@ class Assembler:
         Apply the Laplace pressure under the drop (True for the physical problem).
     backend : {"numba", "numpy"}
         Bulk element loop: compiled kernel (``_numba_bulk``) or the vectorised numpy reference.
+    gamma_sl : float, optional
+        Energy gamma0 of the wet surface (r' < rho), N/m; default ``gamma_s`` (which is then that of the dry
+        surface r' > rho).
+    surface_law : softridge.surface_law.SurfaceLaw, optional
+        Law gamma(J) = gamma0 f(J) of both solid surfaces (``softridge.fem.surface``); default constant.
     """
 
     def __init__(self, mesh: Mesh, mu, lam, gamma_s, contact_angle, *, geometry="axi", drop_radius=None,
-                 tip="sliding", tip_tie=False, laplace_pressure=True, backend="numba"):
+                 tip="sliding", tip_tie=False, laplace_pressure=True, backend="numba", gamma_sl=None,
+                 surface_law=None):
         if tip not in TIP_MODELS:
             raise ValueError(f"tip must be one of {TIP_MODELS}, got {tip!r}")
         if tip_tie and tip != "sliding":
@@ -179,6 +185,20 @@ class Assembler:
             self.f_unit[self.tip_rdof] = 0.0
         self.timings = {"assembly": 0.0, "n_assembly": 0}
         self.surface_terms = kin.surface_energy_terms  # (Xe, Ue, gamma_s, hessian) -> E, g, K
+        self._gamma_surf = self.gamma_s
+        self.gamma_sl = self.gamma_s if gamma_sl is None else float(gamma_sl)
+        self.surface_law = surface_law
+        if (surface_law is not None and not surface_law.constant) or self.gamma_sl != self.gamma_s:
+            from ..surface_law import LinearShuttleworth
+            from .surface import surface_law_terms
+
+            law = surface_law if surface_law is not None else LinearShuttleworth(0.0)
+            self._gamma_surf = np.where(np.arange(len(te)) < mesh.tip_edge, self.gamma_sl, self.gamma_s)
+
+            def terms(Xe, Ue, gamma0, *, hessian=True):
+                return surface_law_terms(Xe, Ue, gamma0, law, self.lam, kin.axisymmetric, hessian=hessian)
+
+            self.surface_terms = terms
 
     @staticmethod
     def _tip_tie_terms(mesh, gamma_s, kin):
@@ -219,7 +239,7 @@ class Assembler:
         u, A, w, P = self._fields(x)
         d = bulk_density(A, w, P, self.mu, self.lam, hessian=False)
         te = self.mesh.top_edges
-        Es, _, _ = self.surface_terms(self.mesh.nodes[te], u[te], self.gamma_s, hessian=False)
+        Es, _, _ = self.surface_terms(self.mesh.nodes[te], u[te], self._gamma_surf, hessian=False)
         return float((self.wt * d["W"]).sum() + Es.sum() - load * self.f_unit @ x)
 
     def evaluate(self, x, load, *, tangent=True):
@@ -244,7 +264,7 @@ class Assembler:
             R = np.bincount(self.edofs.ravel(), weights=np.concatenate([Ru, Rp], axis=1).ravel(),
                             minlength=self.ndof)
         te = self.mesh.top_edges
-        _, gs, Ks = self.surface_terms(self.mesh.nodes[te], u[te], self.gamma_s, hessian=tangent)
+        _, gs, Ks = self.surface_terms(self.mesh.nodes[te], u[te], self._gamma_surf, hessian=tangent)
         Rs = np.bincount(self.sdofs.ravel(), weights=gs.reshape(-1), minlength=self.n_u)
         f_surf_tip = Rs[2 * self.mesh.tip: 2 * self.mesh.tip + 2].copy()
         R[: self.n_u] += Rs

@@ -34,6 +34,8 @@ from .post import kink_force as _kink_force
 from .post import surface as _surface
 from .post import tip_face_angles, vertical_force_balance
 from .solver import FemConvergenceError, NewtonOptions, continuation
+from .surface import tip_surface_state
+from ..surface_law import law_of
 
 __all__ = ["solve", "FemResult", "FemOptions", "DEFAULT_REFINEMENT"]
 
@@ -119,7 +121,8 @@ class FemResult:
     height : float
         zeta(tip) - zeta(L), m.
     kink_force : float
-        gamma_s (cos theta+ - cos theta-), N/m (per unit length of contact line, +e_r).
+        gamma_s (cos theta+ - cos theta-), N/m (per unit length of contact line, +e_r); with a surface law or
+        gamma_sl != gamma_s, Upsilon+ cos theta+ - Upsilon- cos theta- (the tip surface stresses).
     kink_force_total : float
         2 pi r_tip kink_force, N.
     tip_surface_force : ndarray (2,)
@@ -149,6 +152,15 @@ class FemResult:
     timings : dict
         Seconds: ``mesh``, ``setup``, ``assembly``, ``solve`` (factorisation + triangular solves), ``total``;
         and counts ``n_assembly``, ``n_factor``.
+    tip_surface : dict
+        The two solid surfaces at the tip (minus: r' < rho, wet; plus: dry): ``J_minus``, ``J_plus`` (area
+        stretches from the unstretched state, lam^2 in the flat prestretched state), ``stress_minus``,
+        ``stress_plus`` (surface stresses Upsilon of ``softridge.surface_law``, N/m), ``gamma0_minus``,
+        ``gamma0_plus``; ``neumann_residual_z`` = gamma_l sin(alpha) - Upsilon- sin(theta-) -
+        Upsilon+ sin(theta+) (N/m, the vertical Neumann balance at the tip) and ``neumann_residual_z_rel``
+        (divided by gamma_l sin(alpha)); ``neumann_residual_r`` =
+        -gamma_l cos(alpha) - Upsilon- cos(theta-) + Upsilon+ cos(theta+) (N/m, what the sliding tip withholds
+        per unit length: the kink left after Young).
     """
 
     scene: object
@@ -178,6 +190,7 @@ class FemResult:
     attempts: list
     timings: dict = field(default_factory=dict)
     notes: list = field(default_factory=list)
+    tip_surface: dict = field(default_factory=dict)
 
     def angle_at(self, delta: float) -> float:
         """Opening angle (rad) seen at Euclidean distance ``delta`` (m) from the deformed tip (chords to the
@@ -208,6 +221,7 @@ class FemResult:
                 "tip_force_withheld": self.tip_force_withheld,
                 "min_angle_deg": self.min_angle_deg, "h_min": self.h_min, "tip_tie": self.tip_tie,
                 "ndofs": self.ndofs,
+                **{f"tip_{k}": v for k, v in self.tip_surface.items()},
                 "n_steps": len(self.steps), "newton_iterations": sum(s["iterations"] for s in self.steps),
                 "force_balance_residual": self.force_balance["residual_z"] / self.force_balance["scale"]
                 if self.force_balance["scale"] else self.force_balance["residual_z"],
@@ -282,13 +296,19 @@ def solve(scene, *, progress=None, **options) -> FemResult:
                           max_step=o.max_step)
     f_ref = m_tip * scene.gamma_s
     notes = []
+    law = law_of(scene)
+    gamma_sl = getattr(scene, "gamma_sl", None)
+    if gamma_sl is not None and not gamma_sl > 0.0:
+        raise ValueError(f"gamma_sl must be > 0 for the FEM, got {1e3 * gamma_sl:.4g} mN/m (Young's gamma_sv - gamma_l "
+                         f"cos(alpha))")
     for i, (h_min, tie) in enumerate(candidates):
         t_try = time.perf_counter()
         mesh = build_mesh(far_gap if plane else rho, h, (far_gap if plane else rho) + far_gap,
                           refinement=o.refinement, h_min=h_min)
         t_mesh = time.perf_counter()
         asm = Assembler(mesh, mu, lam, scene.gamma_s, scene.contact_angle, geometry=o.geometry, drop_radius=rho,
-                        tip=o.tip, tip_tie=tie, laplace_pressure=o.laplace_pressure)
+                        tip=o.tip, tip_tie=tie, laplace_pressure=o.laplace_pressure, gamma_sl=gamma_sl,
+                        surface_law=law)
         t_setup = time.perf_counter()
         try:
             # the first of several attempts gives up early (larger min_step) so that the fallback is cheap
@@ -313,6 +333,15 @@ def solve(scene, *, progress=None, **options) -> FemResult:
     p = x[asm.n_u:].copy()
     tm, tp = tip_face_angles(mesh, u)
     kf, kf_total = _kink_force(mesh, u, scene.gamma_s, tm, tp)
+    tip_surface = tip_surface_state(mesh, u, lam, not plane, law, asm.gamma_sl, asm.gamma_s)
+    if not (law.constant and asm.gamma_sl == asm.gamma_s):  # the surface stresses of the two sides
+        kf = tip_surface["stress_plus"] * math.cos(tp) - tip_surface["stress_minus"] * math.cos(tm)
+        kf_total = 2.0 * math.pi * (mesh.nodes[mesh.tip, 0] + u[mesh.tip, 0]) * kf
+    nz = (load * math.sin(scene.contact_angle) - tip_surface["stress_minus"] * math.sin(tm)
+          - tip_surface["stress_plus"] * math.sin(tp))
+    tip_surface["neumann_residual_z"] = nz
+    tip_surface["neumann_residual_z_rel"] = nz / (load * math.sin(scene.contact_angle)) if load else nz
+    tip_surface["neumann_residual_r"] = -load * math.cos(scene.contact_angle) + kf
     if plane:
         kf_total = kf
     reaction, applied = vertical_force_balance(mesh, parts["f_int"], load * asm.f_unit[1: asm.n_u: 2].sum())
@@ -333,4 +362,4 @@ def solve(scene, *, progress=None, **options) -> FemResult:
                        "scale": m_tip * load * math.sin(scene.contact_angle)},
         min_angle_deg=mesh.min_angle_deg, h_min=mesh.h_min, tip_tie=asm.tip_tie, ndofs=asm.ndof,
         newton_history=[s["residuals"] for s in steps], steps=steps, attempts=stats.history, timings=timings,
-        notes=notes)
+        notes=notes, tip_surface=tip_surface)
