@@ -43,7 +43,16 @@ Effects (impacts on the ridge height zeta(rho) - zeta(inf); on theta at incremen
 ``nonlinearity``  gamma_l/(2 gamma_s) not small, prestretch: theta: indicator = spread of the closed forms
                   (linear, approx, Neumann); height: not estimated (the paper reports < 5 % at lam = 1 up to
                   gamma_l/(2 gamma_s) ~ 0.9); computed against the FEM when ``fem=True``.
-``shuttleworth``  never modelled (the paper's assumption: gamma_s per current area, constant).
+``shuttleworth``  a surface energy that grows with the area stretch (``Scene.shuttleworth`` = k1,
+                  ``softridge.surface_law``): theta: computed at incremental order, linear theta with the base
+                  surface stress Upsilon0 = gamma0 (1 + k1 (2 lam^2 - 1)) minus with gamma0; height: computed,
+                  incremental height with the surface law (Upsilon0 and the surface elasticity) minus without.
+                  For k1 = 0 the impact is exactly 0 and ``why`` says what k1 = 0.5 would change.
+``wet_dry``       gamma_SL (Young's value gamma_SV - gamma_l cos(alpha)) under the drop against gamma_SV outside:
+                  theta: computed, linear theta with the two surface stresses minus with gamma_SV on both sides;
+                  height: indicator, incremental height with the mean surface stress minus with gamma_SV (the
+                  two-surface incremental problem is not diagonal in Hankel space: only the FEM solves it).
+                  Exactly 0 at alpha = pi/2.
 
 Model ladder (by cost): closed forms linear/neumann/approx/estimate (us) < incremental, incremental on a
 half-space, incremental plane strain (ms) < FEM plane strain (s, if available) < FEM axisymmetric (tens of
@@ -67,7 +76,8 @@ __all__ = [
     "Effect", "ModelEstimate", "Assessment", "assess", "EFFECT_NAMES", "MODEL_LADDER",
 ]
 
-EFFECT_NAMES = ("thickness", "curvature", "laplace_pressure", "tangential_force", "nonlinearity", "shuttleworth")
+EFFECT_NAMES = ("thickness", "curvature", "laplace_pressure", "tangential_force", "nonlinearity", "shuttleworth",
+                "wet_dry")
 
 
 # ---- result types ---------------------------------------------------------------------------------------
@@ -221,16 +231,17 @@ _DESCRIPTIONS = {
     "fem-axi": ("nonlinear FEM, axisymmetric (the reference)", "~10-60 s"),
 }
 
-# which effects each model neglects (shuttleworth: every model; not counted in errors, it is the
-# assumption of the whole calculator)
+# which effects each model neglects
 _NEGLECTS = {
     "linear": ("tangential_force", "nonlinearity"),
     "neumann": ("thickness", "curvature", "laplace_pressure", "tangential_force", "nonlinearity"),
-    "approx": ("thickness", "curvature", "laplace_pressure", "tangential_force", "nonlinearity"),
-    "estimate": ("thickness", "curvature", "laplace_pressure", "tangential_force", "nonlinearity"),
-    "incremental-half-space": ("thickness", "tangential_force", "nonlinearity"),
-    "incremental-plane": ("curvature", "tangential_force", "nonlinearity"),
-    "incremental": ("tangential_force", "nonlinearity"),
+    "approx": ("thickness", "curvature", "laplace_pressure", "tangential_force", "nonlinearity", "shuttleworth",
+               "wet_dry"),
+    "estimate": ("thickness", "curvature", "laplace_pressure", "tangential_force", "nonlinearity", "shuttleworth",
+                 "wet_dry"),
+    "incremental-half-space": ("thickness", "tangential_force", "nonlinearity", "wet_dry"),
+    "incremental-plane": ("curvature", "tangential_force", "nonlinearity", "wet_dry"),
+    "incremental": ("tangential_force", "nonlinearity", "wet_dry"),
     "fem-plane": ("curvature",),
     "fem-axi": (),
 }
@@ -375,11 +386,91 @@ def _fem_reference(scene, fem, fem_options, notes):
     return fem, (getattr(fem, "timings", None) or {}).get("total")
 
 
-def _shuttleworth(unit):
-    return ("the paper's assumption: gamma_s is a constant energy per current area (liquid-like), so surface "
-            "stress = surface energy; no model here has a strain-dependent gamma_s",
-            None, "not estimated: outside every model of softridge (the paper argues there is no large "
-            "Shuttleworth effect in elastomers)")
+def _shuttleworth_theta(scene):
+    """(why, impact, basis) of the Shuttleworth effect on theta (module docstring)."""
+    from .surface_law import base_surface_stress, law_of
+
+    law = law_of(scene)
+    if law.constant:
+        hyp = scene.replace(shuttleworth=0.5)
+        try:
+            d_lin = na.linear_angle(hyp) - na.linear_angle(scene)
+            d_neu = na.neumann_angle(hyp) - na.neumann_angle(scene)
+            what = (f"; with k1 = 0.5 the linear theta would change by {_fmt_deg(d_lin)} and Neumann's by "
+                    f"{_fmt_deg(d_neu)} (Upsilon0 = {1e3 * base_surface_stress(hyp):.4g} mN/m)")
+        except ValueError:
+            what = ""
+        return ("k1 = 0: a constant surface energy per current area (the paper's assumption), surface stress = "
+                "surface energy" + what, 0.0, "exact: k1 = 0 (Scene.shuttleworth)")
+    ups0 = base_surface_stress(scene)
+    try:
+        impact = na.linear_angle(scene) - na.linear_angle(scene.replace(shuttleworth=0.0))
+        basis = ("computed: linear theta with the surface stresses Upsilon(lam^2) minus with gamma0 "
+                 "(softridge.nonlinear_approx.linear_angle); the FEM resolves the stretch at the tip")
+    except ValueError as exc:
+        impact, basis = None, "not estimated: " + " ".join(str(exc).split())
+    return (f"surface law {law!r}: base surface stress Upsilon0 = {1e3 * ups0:.4g} mN/m against gamma0 = "
+            f"{1e3 * scene.gamma_s:.4g} mN/m; the paper's approximate formula ignores it", impact, basis)
+
+
+def _shuttleworth_height(scene):
+    from .incremental import ridge_height
+    from .surface_law import law_of
+
+    if law_of(scene).constant:
+        return ("k1 = 0: a constant surface energy per current area (the paper's assumption)", 0.0,
+                "exact: k1 = 0 (Scene.shuttleworth)")
+    try:
+        with_law = ridge_height(scene)
+        without = ridge_height(scene.replace(shuttleworth=0.0))
+    except RuntimeError as exc:
+        return ("surface law of the scene", None, "not estimated: " + " ".join(str(exc).split()))
+    return (f"surface law {law_of(scene)!r}: the surface stress Upsilon0 in the normal balance and the surface "
+            f"elasticity through the layer's coupling", with_law - without,
+            f"computed: incremental height with the surface law minus with gamma0 = {_fmt_len(with_law)} - "
+            f"{_fmt_len(without)} (softridge.incremental.ridge_height, softridge.surface_law)")
+
+
+def _wet_dry_theta(scene):
+    if scene.gamma_sl == scene.gamma_s:
+        return ("gamma_SL = gamma_SV (alpha = pi/2 with Young's law): one solid surface energy", 0.0,
+                "exact: gamma_SL = gamma_SV")
+    from .surface_law import base_surface_stress
+
+    why = (f"gamma_SL = {1e3 * scene.gamma_sl:.4g} mN/m under the drop (Young's law) against gamma_SV = "
+           f"{1e3 * scene.gamma_s:.4g} mN/m outside: Neumann's triangle has three sides; the incremental profile "
+           f"keeps gamma_SV on both sides (the two-surface problem is not diagonal in Hankel space: only the FEM "
+           f"solves it)")
+    try:
+        one = math.pi - _normal_load(scene) / base_surface_stress(scene)
+        impact = na.linear_angle(scene) - one
+        basis = ("computed: linear theta with the two surface stresses minus with gamma_SV on both sides "
+                 "(softridge.nonlinear_approx.linear_angle)")
+    except ValueError as exc:
+        impact, basis = None, "not estimated: " + " ".join(str(exc).split())
+    return why, impact, basis
+
+
+def _wet_dry_height(scene, h_full):
+    if scene.gamma_sl == scene.gamma_s:
+        return ("gamma_SL = gamma_SV (alpha = pi/2 with Young's law)", 0.0, "exact: gamma_SL = gamma_SV")
+    from .incremental import ridge_height
+
+    mean = 0.5 * (scene.gamma_s + scene.gamma_sl)
+    try:
+        h_mean = ridge_height(scene.replace(gamma_s=mean, gamma_sl=None, contact_angle=math.pi / 2,
+                                            gamma_l=scene.gamma_l * math.sin(scene.contact_angle)))
+    except (RuntimeError, ValueError) as exc:
+        return ("two solid surfaces", None, "not estimated: " + " ".join(str(exc).split()))
+    return (f"gamma_SL = {1e3 * scene.gamma_sl:.4g} mN/m under the drop against gamma_SV = {1e3 * scene.gamma_s:.4g} "
+            f"mN/m outside; the incremental height keeps gamma_SV on both sides (only the FEM resolves the two)",
+            h_mean - h_full,
+            "indicator: incremental height with the mean gamma (gamma_SL + gamma_SV)/2 minus with gamma_SV; "
+            "the two-surface incremental problem is not diagonal in Hankel space (run the FEM)")
+
+
+def _normal_load(scene):
+    return scene.gamma_l * math.sin(scene.contact_angle)
 
 
 def _pick(models, tol_abs, default, neglect_costs=None):
@@ -478,7 +569,8 @@ def _assess_theta(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
                          f"order in gamma_l/gamma_s and blind to lam; the paper reports the linear theta within ~5 % "
                          f"of the nonlinear one at lam = 1 up to gamma_l/(2 gamma_s) ~ 0.9, and theta growing with lam",
                          nl_impact, nl_basis),
-        "shuttleworth": _shuttleworth("rad"),
+        "shuttleworth": _shuttleworth_theta(scene),
+        "wet_dry": _wet_dry_theta(scene),
     }
     for name in ("linear", "neumann", "approx"):
         if cf[name] is None:
@@ -523,7 +615,7 @@ def _assess_theta(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
                  "(its angle_at(delta) gives the angle seen at an observation scale delta)")
     chosen = next(m for m in models if m.name == choice)
     neglected = set(_neglects(choice, fem_options))
-    effects = tuple(Effect(n, n not in neglected and n != "shuttleworth", *effects_raw[n][:1],
+    effects = tuple(Effect(n, n not in neglected, *effects_raw[n][:1],
                            effects_raw[n][1], "rad", effects_raw[n][2]) for n in EFFECT_NAMES)
     return Assessment(scene, "theta", "rad", tol_abs, tol_text, effects, models, choice, chosen.error,
                       chosen.basis, tuple(notes))
@@ -621,7 +713,8 @@ def _assess_height(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
                                f"is first order in the load; with prestretch the paper finds the nonlinear ridge "
                                f"markedly lower (Fig. 2C-D)", None,
                                "not estimated: run with --fem (softridge.fem.solve) to compute FEM - incremental")
-    eff["shuttleworth"] = _shuttleworth("m")
+    eff["shuttleworth"] = _shuttleworth_height(scene)
+    eff["wet_dry"] = _wet_dry_height(scene, h_full)
 
     def impact(name):
         return eff[name][1]
@@ -681,7 +774,7 @@ def _assess_height(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
     notes.append("height = zeta(rho) - zeta(inf) in the prestretched coordinates (zeta(inf) = 0 for these loads)")
     chosen = next(m for m in models if m.name == choice)
     neglected = set(_neglects(choice, fem_options))
-    effects = tuple(Effect(n, n not in neglected and n != "shuttleworth", eff[n][0], eff[n][1], "m", eff[n][2])
+    effects = tuple(Effect(n, n not in neglected, eff[n][0], eff[n][1], "m", eff[n][2])
                     for n in EFFECT_NAMES)
     return Assessment(scene, "height", "m", tol_abs, tol_text, effects, models, choice, chosen.error, chosen.basis,
                       tuple(notes))

@@ -206,7 +206,8 @@ def test_theta_effects_exact_zeros_and_spread_indicator():
         e = a.effect("nonlinearity")
         assert e.impact == pytest.approx(max(vals) - min(vals), rel=1e-14)
         assert e.basis.startswith("indicator") and "not a measured error" in e.basis
-        assert a.effect("shuttleworth").impact is None and not a.effect("shuttleworth").included
+        for name in ("shuttleworth", "wet_dry"):  # k1 = 0, alpha = pi/2 (tests/test_surface_law.py otherwise)
+            assert a.effect(name).impact == 0.0 and a.effect(name).basis.startswith("exact")
         assert [e.name for e in a.effects] == list(EFFECT_NAMES)
 
 

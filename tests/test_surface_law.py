@@ -289,3 +289,37 @@ def test_alpha_80_with_young_gamma_sl_satisfies_the_three_tension_balance():
     # the constant one-gamma answer would be far off: pi - 2 asin(gamma_l sin(alpha) / 2 gamma_s)
     assert abs(res.theta - (math.pi - 2 * math.asin(s.gamma_l * math.sin(s.contact_angle) / (2 * s.gamma_s)))) \
         > math.radians(20)
+
+
+# ---- planner ------------------------------------------------------------------------------------------
+def test_explain_computes_the_shuttleworth_and_wet_dry_impacts():
+    from softridge.effects import assess
+    from softridge.incremental import ridge_height
+
+    s = PAPER_SCENE.replace(shuttleworth=0.5, stretch=1.5)
+    a = assess(s, "theta")
+    e = a.effect("shuttleworth")
+    assert e.basis.startswith("computed") and e.included
+    assert e.impact == pytest.approx(na.linear_angle(s) - (math.pi - s.gamma_l / s.gamma_s), rel=1e-12)
+    h = assess(s, "height").effect("shuttleworth")
+    assert h.impact == pytest.approx(ridge_height(s) - ridge_height(PAPER_SCENE.replace(stretch=1.5)), rel=1e-9)
+    s80 = PAPER_SCENE.replace(contact_angle=math.radians(80))
+    w = assess(s80, "theta").effect("wet_dry")
+    assert w.basis.startswith("computed") and w.impact == pytest.approx(
+        na.linear_angle(s80) - (math.pi - s80.gamma_l * math.sin(s80.contact_angle) / s80.gamma_s), rel=1e-12)
+    wh = assess(s80, "height").effect("wet_dry")
+    assert wh.basis.startswith("indicator") and wh.impact > 0  # a lower mean tension: a higher ridge
+    assert "k1 = 0.5" in assess(PAPER_SCENE, "theta").effect("shuttleworth").why
+
+
+# ---- CLI ----------------------------------------------------------------------------------------------
+def test_cli_flags_gamma_sl_and_shuttleworth():
+    from cli_helpers import ok, run
+
+    out = ok("theta", "--stretch", "1.5", "--shuttleworth", "0.5", "--model", "neumann", "--csv")
+    s = PAPER_SCENE.replace(stretch=1.5, shuttleworth=0.5)
+    assert f"{math.degrees(na.neumann_angle(s)):.4f}" in out
+    res = run("theta", "--stretch", "1", "--gamma-sl", "20mN/m")
+    assert res.exit_code == 2 and "--gamma-sl: gamma_sl = 20 mN/m is inconsistent" in res.output
+    res = run("theta", "--stretch", "1", "--shuttleworth", "-1")
+    assert res.exit_code == 2 and "--shuttleworth" in res.output

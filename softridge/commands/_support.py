@@ -164,7 +164,7 @@ def variadic_command(*flags: str) -> type[TyperCommand]:
 # ---- shared options --------------------------------------------------------------------------------------
 SceneFileOpt = Annotated[Optional[Path], typer.Option(
     "--scene", metavar="FILE.toml", help="TOML file with scene fields (shear_modulus, thickness, gamma_s, gamma_l, drop_radius or "
-                    "volume, stretch, contact_angle; values with units). Flags override it.")]
+                    "volume, stretch, contact_angle, gamma_sl, shuttleworth; values with units). Flags override it.")]
 GammaLOpt = Annotated[Optional[str], typer.Option("--gamma-l", metavar="TENSION", help="Liquid surface tension, e.g. 41mN/m.")]
 GammaSOpt = Annotated[Optional[str], typer.Option("--gamma-s", metavar="TENSION", help="Solid surface energy, e.g. 24mN/m.")]
 MuOpt = Annotated[Optional[str], typer.Option("--mu", metavar="MODULUS", help="Shear modulus, e.g. 1kPa.")]
@@ -176,6 +176,10 @@ VolumeOpt = Annotated[Optional[str], typer.Option(
     "--volume", metavar="VOLUME", help="Drop volume (spherical cap with the contact angle), e.g. 5uL; replaces --radius.")]
 ContactAngleOpt = Annotated[Optional[str], typer.Option(
     "--contact-angle", metavar="ANGLE", help="Macroscopic contact angle alpha of the drop, e.g. 90deg.")]
+GammaSlOpt = Annotated[Optional[str], typer.Option(
+    "--gamma-sl", metavar="TENSION", help="Solid-liquid surface energy under the drop (default Young's gamma_s - gamma_l cos alpha; checked against it).")]
+ShuttleworthOpt = Annotated[Optional[str], typer.Option(
+    "--shuttleworth", metavar="K1", help="Shuttleworth coefficient k1 >= 0: gamma(J) = gamma0 (1 + k1 (J - 1)) (default 0).")]
 StretchOpt = Annotated[Optional[List[str]], typer.Option(
     "--stretch", metavar="LAM... | START:STOP:N", help="Equibiaxial prestretch(es): a list '1 1.1 1.2' and/or ranges start:stop:n (inclusive).")]
 ModelOpt = Annotated[Optional[List[str]], typer.Option(
@@ -196,6 +200,8 @@ _SCENE_FLAGS = {
     "thickness": ("thickness", "length", "--thickness"),
     "radius": ("drop_radius", "length", "--radius"),
     "contact_angle": ("contact_angle", "angle", "--contact-angle"),
+    "gamma_sl": ("gamma_sl", "tension", "--gamma-sl"),
+    "shuttleworth": ("shuttleworth", "dimensionless", "--shuttleworth"),
 }
 
 
@@ -209,7 +215,7 @@ def scene_file_fields(path: Path) -> set[str]:
 def build_scene(scene_file: Path | str | None = None, *, gamma_l: str | None = None, gamma_s: str | None = None,
                 mu: str | None = None, thickness: str | None = None, radius: str | None = None,
                 volume: str | None = None, contact_angle: str | None = None,
-                stretch: float | None = None) -> Scene:
+                stretch: float | None = None, gamma_sl: str | None = None, shuttleworth: str | None = None) -> Scene:
     """The Scene from the common flags: PAPER_SCENE, then the TOML ``scene_file``, then the flags.
 
     Flag values are strings with units (bare numbers are SI); errors name the flag.  ``--volume``
@@ -221,7 +227,7 @@ def build_scene(scene_file: Path | str | None = None, *, gamma_l: str | None = N
         base = Scene.from_toml(scene_file, base=PAPER_SCENE)
     values: dict[str, float] = {}
     flags = dict(gamma_l=gamma_l, gamma_s=gamma_s, mu=mu, thickness=thickness, radius=radius,
-                 contact_angle=contact_angle)
+                 contact_angle=contact_angle, gamma_sl=gamma_sl, shuttleworth=shuttleworth)
     for key, text in flags.items():
         if text is not None:
             field, kind, flag = _SCENE_FLAGS[key]

@@ -17,6 +17,7 @@ import typer
 
 from ..units import parse_quantity
 from ._support import (
+    GammaSlOpt, ShuttleworthOpt,
     ContactAngleOpt, GammaLOpt, GammaSOpt, JsonOpt, MuOpt, RadiusOpt, SceneFileOpt, ThicknessOpt, VolumeOpt,
     build_scene, cli_errors, describe_scene, parse_tolerance,
 )
@@ -124,6 +125,8 @@ def explain_command(
     radius: RadiusOpt = None,
     volume: VolumeOpt = None,
     contact_angle: ContactAngleOpt = None,
+    gamma_sl: GammaSlOpt = None,
+    shuttleworth: ShuttleworthOpt = None,
 ):
     """Which physics the scene needs: each effect's impact on theta and the ridge height, and the cheapest
     model whose stated error fits --tolerance."""
@@ -133,7 +136,8 @@ def explain_command(
     if stretch is not None:
         lam = parse_quantity(stretch, "dimensionless", "--stretch")
     scene = build_scene(scene_file, gamma_l=gamma_l, gamma_s=gamma_s, mu=mu, thickness=thickness, radius=radius,
-                        volume=volume, contact_angle=contact_angle, stretch=lam)
+                        volume=volume, contact_angle=contact_angle, stretch=lam,
+                        gamma_sl=gamma_sl, shuttleworth=shuttleworth)
     fem_options = {}
     if refinement is not None:
         if not fem:

@@ -23,6 +23,7 @@ import typer
 
 from ..units import parse_quantity
 from ._support import (
+    GammaSlOpt, ShuttleworthOpt,
     ContactAngleOpt, GammaLOpt, GammaSOpt, JsonOpt, MuOpt, OutputColumn, PlotOpt, RadiusOpt, SceneFileOpt,
     ThicknessOpt, VolumeOpt, build_scene, check_plot_path, cli_errors, describe_scene, emit,
 )
@@ -132,12 +133,15 @@ def fem_command(
     radius: RadiusOpt = None,
     volume: VolumeOpt = None,
     contact_angle: ContactAngleOpt = None,
+    gamma_sl: GammaSlOpt = None,
+    shuttleworth: ShuttleworthOpt = None,
 ):
     """Solve the full nonlinear problem (eq. 1) by FEM and report theta, height, forces and balances."""
     check_plot_path(plot)
     lam = None if stretch is None else parse_quantity(stretch, "dimensionless", "--stretch")
     scene = build_scene(scene_file, gamma_l=gamma_l, gamma_s=gamma_s, mu=mu, thickness=thickness, radius=radius,
-                        volume=volume, contact_angle=contact_angle, stretch=lam)
+                        volume=volume, contact_angle=contact_angle, stretch=lam,
+                        gamma_sl=gamma_sl, shuttleworth=shuttleworth)
     if scene.half_space:
         raise ValueError("--thickness must be finite for the FEM, got inf")
     deltas = [parse_quantity(d, "length", "--delta") for p in (delta or ["1um"]) for d in p.replace(",", " ").split()]

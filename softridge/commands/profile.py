@@ -12,6 +12,7 @@ import typer
 
 from ..units import parse_quantity
 from ._support import (
+    GammaSlOpt, ShuttleworthOpt,
     ContactAngleOpt, CsvOpt, GammaLOpt, GammaSOpt, JsonOpt, MuOpt, OutputColumn, PlotOpt, RadiusOpt,
     SceneFileOpt, ThicknessOpt, VolumeOpt, build_scene, cli_errors, describe_scene, emit, finite_or_str,
     output_format,
@@ -126,6 +127,8 @@ def profile_command(
     radius: RadiusOpt = None,
     volume: VolumeOpt = None,
     contact_angle: ContactAngleOpt = None,
+    gamma_sl: GammaSlOpt = None,
+    shuttleworth: ShuttleworthOpt = None,
 ):
     """Incremental ridge profile zeta(r') of eq. (solution): summary (height, tip slopes, theta) and a table.
 
@@ -138,7 +141,8 @@ def profile_command(
     if lam is not None and not math.isfinite(lam):
         raise ValueError(f"--stretch must be finite, got {stretch!r}")
     scene = build_scene(scene_file, gamma_l=gamma_l, gamma_s=gamma_s, mu=mu, thickness=thickness,
-                        radius=radius, volume=volume, contact_angle=contact_angle, stretch=lam)
+                        radius=radius, volume=volume, contact_angle=contact_angle, stretch=lam,
+                        gamma_sl=gamma_sl, shuttleworth=shuttleworth)
     n = parse_points(points)
     lo, hi = parse_range(range_, scene.drop_radius)
     tol = _parse_rtol(rtol)

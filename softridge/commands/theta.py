@@ -16,6 +16,7 @@ import typer
 
 from ..inverse import ANGLE_MODELS, HEIGHT_MODELS, AngleModel
 from ._support import (
+    GammaSlOpt, ShuttleworthOpt,
     DEFAULT_STRETCHES, ContactAngleOpt, CsvOpt, FemRefinementOpt, GammaLOpt, GammaSOpt, JsonOpt, ModelOpt, MuOpt,
     OutputColumn, PlotOpt, RadiusOpt, SceneFileOpt, StretchOpt, ThicknessOpt, VolumeOpt, build_scene, check_plot_path,
     cli_errors, describe_scene, emit, model_names, model_table, output_format, parse_refinement, scene_meta,
@@ -73,6 +74,8 @@ def theta_command(
     radius: RadiusOpt = None,
     volume: VolumeOpt = None,
     contact_angle: ContactAngleOpt = None,
+    gamma_sl: GammaSlOpt = None,
+    shuttleworth: ShuttleworthOpt = None,
 ):
     """Opening angle theta(stretch) of the ridge by every model, side by side.
 
@@ -82,7 +85,8 @@ def theta_command(
     fmt = output_format(json, csv)
     check_plot_path(plot)
     scene = build_scene(scene_file, gamma_l=gamma_l, gamma_s=gamma_s, mu=mu, thickness=thickness,
-                        radius=radius, volume=volume, contact_angle=contact_angle)
+                        radius=radius, volume=volume, contact_angle=contact_angle,
+                        gamma_sl=gamma_sl, shuttleworth=shuttleworth)
     lams = stretches_or_default(stretch, scene_file, scene, DEFAULT_STRETCHES)
     columns = theta_columns()
     names, explicit = model_names(model, columns)
