@@ -10,6 +10,7 @@ tip angle, the FEM angle at 1 um and the closed forms (root find in gamma0 with 
 
     PYTHONPATH=$PWD python benchmarks/shuttleworth_study.py [--refinement 1] [--lams 1,1.1,1.2,1.3,1.4,1.5]
         [--png benchmarks/shuttleworth_study.png] [--json benchmarks/shuttleworth_study.json] [--no-infer]
+        [--replot]
 
 Prints a table (degrees) and writes a PNG of theta(lam) (tip: solid, 1 um: dashed) per k1.
 """
@@ -87,7 +88,7 @@ def plot(rows, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(7, 4.8))
+    fig, ax = plt.subplots(figsize=(9.5, 4.8))
     colors = dict(zip(K1S, ("k", "tab:blue", "tab:orange", "tab:red")))
     for k1 in K1S:
         rs = [r for r in rows if r["k1"] == k1]
@@ -101,7 +102,7 @@ def plot(rows, path):
     ax.set_xlabel("prestretch lambda")
     ax.set_ylabel("opening angle theta (deg)")
     ax.set_title("paper's scene, gamma_l/2gamma0 = 0.8; dotted: Neumann with Upsilon(lam^2)", fontsize=9)
-    ax.legend(fontsize=7, ncol=2)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=130)
@@ -114,7 +115,12 @@ def main():
     ap.add_argument("--png", default="benchmarks/shuttleworth_study.png")
     ap.add_argument("--json", default="benchmarks/shuttleworth_study.json")
     ap.add_argument("--no-infer", action="store_true")
+    ap.add_argument("--replot", action="store_true", help="only redraw the PNG from the JSON")
     a = ap.parse_args()
+    if a.replot:
+        with open(a.json) as fh:
+            plot(json.load(fh)["rows"], a.png)
+        return
     lams = [float(v) for v in a.lams.split(",")]
     print(f"FEM refinement {a.refinement}; angles in degrees; tip = P2 tangents at the tip (scale h_min), "
           f"1um = chords at 1 um")

@@ -46,24 +46,29 @@ stress Upsilon (isotropic) pushes on the bulk with the traction
 
 (The base-state Upsilon0 has no first-order tangential part because the base surface is flat.)  Write
 the bulk compliance of the prestretched layer (surface displacements per unit surface traction) as the
-symmetric 2 x 2 matrix of the incremental elastic problem (``softridge._hankel.coupling``):
+2 x 2 matrix of the incremental elastic problem (``softridge._hankel.surface``; tau = i T, u_x = i v
+for the symmetric mode):
 
-    (u_x_hat, zeta_hat) = [[C_tt, i C_tn], [-i C_tn, C_nn]] (tau_hat, q_hat),
-    C_nn = 1 / (2 mu k g(hk, lam)),   C_tn = chi(hk, lam) C_nn.
+    mu k zeta = phi_n q + phi_t T,      mu k v = d_n q + d_t T,
+    phi_n = 1/(2 g(hk, lam)),  phi_t = chi(hk, lam) phi_n  (``softridge._hankel.coupling``),
+    d_n = phi_t (reciprocity: the incremental problem derives from an energy; checked numerically).
 
-Then with the drop's normal load q only,
+With q_total = q - Upsilon0 k^2 zeta and T_total = -E_s k^2 v, eliminating v gives
 
-    zeta_hat = q_hat / (k (2 mu g + k Upsilon0) - D_t),
-    D_t = E_s k^2 (k (2 mu g) chi)^2 C_nn^2 ... (coupling through C_tn; zero when chi = 0).
+    zeta = q / (k (2 mu g_eff + k Upsilon0)),   1/(2 g_eff) = phi_n - phi_t d_n e / (1 + d_t e),  e = E_s k/mu,
 
-Precisely, eliminating u_x with tau = -E_s k^2 u_x:  u_x = i C_tn q_t / (1 + E_s k^2 C_tt) and
-zeta = q_t (C_nn - E_s k^2 C_tn^2 / (1 + E_s k^2 C_tt)), q_t = q - Upsilon0 k^2 zeta.  So the surface
-elasticity enters only through the tangential coupling C_tn of the layer; it vanishes identically for the
-incompressible half-space at lam = 1 (chi = 0, Cerruti) and is weak where chi is small.  The normal
-balance alone gives eq. (solution) with gamma_s replaced by Upsilon0, which is what
-:func:`incremental_scene` does: it is today's kernel 1/(2 mu g + s gamma_s) exactly in the limit
-k1 -> 0 (Upsilon0 -> gamma0, E_s -> 0), and for k1 > 0 it neglects the E_s term (``NEGLECTED_INCREMENTAL``).
-The size of the neglected term is measured against the FEM at small load in tests/test_surface_law.py.
+i.e. eq. (solution) with gamma_s -> Upsilon0 and g -> g_eff (the same for the Hankel transform of the
+axisymmetric problem: zeta ~ J0(kr), u_r ~ J1(kr), div u_r ~ k J0).  Limits that reduce it to today's kernel
+1/(2 mu g + s gamma_s): k1 -> 0 (Upsilon0 -> gamma0 and E_s -> 0, so g_eff -> g); and, for any k1, a
+vanishing coupling chi = 0 (the incompressible half-space at lam = 1, Cerruti), where only gamma_s ->
+Upsilon0 remains.  Elsewhere the surface elasticity stiffens the layer (g_eff > g): on the paper's scene
+with k1 = 0.5 leaving it out overestimates the small-load ridge by 1.2 % of the peak at lam = 1 and 9 % at
+lam = 1.5 (finite thickness and prestretch couple), while with it the FEM at small load agrees within
+0.011 % and 0.055 % (refinement 2; tests/test_surface_law.py).
+
+Implementation: :func:`incremental_scene` (gamma_s -> Upsilon0) for the package's quadrature of
+eq. (solution), plus :func:`softridge._hankel.surface.surface_elastic_correction` for the part due to
+g_eff - g, which ``softridge.incremental.profile`` and ``ridge_height`` add when E_s != 0.
 
 gamma_SL != gamma_SV (alpha != pi/2): the base state then has a step of surface stress at r' = rho, so
 the increment couples different Hankel modes (the kernel is not diagonal); it is not solved here: the

@@ -100,7 +100,9 @@ def test_units_and_volume_flags():
     sc = doc["scene"]
     assert sc["shear_modulus"] == 2000.0 and sc["thickness"] == "inf" and sc["gamma_l"] == 0.041
     assert sc["drop_radius"] == pytest.approx(1.33e-3) and sc["contact_angle"] == pytest.approx(math.pi / 3)
-    assert doc["rows"][0]["linear"] == pytest.approx(180 - math.degrees(0.041 * math.sin(math.pi / 3) / 0.03))
+    # alpha = 60 deg: Young's gamma_SL = gamma_s - gamma_l cos(alpha) under the drop (nonlinear_approx.linear_angle)
+    assert doc["rows"][0]["linear"] == pytest.approx(
+        180 - math.degrees(2 * 0.041 * math.sin(math.pi / 3) / (2 * 0.03 - 0.041 * math.cos(math.pi / 3))))
     doc = json.loads(ok("theta", "--stretch", "1", "--json", "--volume", "5uL"))
     assert doc["scene"]["drop_radius"] == pytest.approx(PAPER_SCENE.drop_radius, rel=1e-12)
 

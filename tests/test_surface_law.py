@@ -323,3 +323,14 @@ def test_cli_flags_gamma_sl_and_shuttleworth():
     assert res.exit_code == 2 and "--gamma-sl: gamma_sl = 20 mN/m is inconsistent" in res.output
     res = run("theta", "--stretch", "1", "--shuttleworth", "-1")
     assert res.exit_code == 2 and "--shuttleworth" in res.output
+
+
+def test_tip_balances_use_the_tip_surface_stresses():
+    """softridge.fem.balance with a surface law: the BCTL1 surface term is Ups- sin(theta-) + Ups+ sin(theta+)."""
+    from softridge.fem import solve
+
+    res = solve(PAPER_SCENE.replace(shuttleworth=0.5, gamma_l=2 * 0.03 * 0.3), refinement=1)
+    b = res.tip_balances()
+    ts = res.tip_surface
+    assert b["bctl1"]["surface"] == pytest.approx(
+        ts["stress_minus"] * math.sin(res.theta_minus) + ts["stress_plus"] * math.sin(res.theta_plus), rel=1e-14)

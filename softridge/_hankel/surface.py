@@ -21,7 +21,9 @@ u = s rho, k(u) = 1/(u + G(u)), G = (2 mu rho / Upsilon0) g, the difference
 dk = 1/(u + G_eff) - 1/(u + G) decays like u^-2 (g_eff and g tend to different half-space constants), so
 the correction -(gamma_l sin(alpha) rho / Upsilon0) Int_0^inf J0(u x) J2(u) dk(u) du converges absolutely
 (integrand ~ u^-3).  It is summed with 8-point Gauss-Legendre panels of a quarter period pi/(2 (1 + x_max)) up to
-U_MAX = 1500 (tail bound ~ |dG|/(pi U_MAX^2) relative to C; < 1e-6 of the peak on the paper's scene); the
+U_MAX = 3000, and the leading tail beyond it (dk ~ -dG/u^2 times the beat part of Hankel's expansions of
+J0(ux) J2(u)) is added in closed form with the cosine integral (measured: U_MAX 3000 against 12000 changes
+the profile by < 1e-6 of the peak on the paper's scene, lam = 1.5, k1 = 0.5: 7e-7 on the axis); the
 layer terms come from the 4x4 solve for 1e-3 <= hk <= 40/min(1, lam^3) and take their half-space values
 beyond (exponentially close); below hk = 1e-3 dk is neglected (both kernels ~ (hk)^3 there).  Accuracy
 ~1e-6 of the peak: a validation tool, not the fast quadrature of the package.
@@ -35,7 +37,7 @@ import numpy as np
 
 __all__ = ["layer_compliance", "g_effective", "surface_elastic_correction"]
 
-U_MAX = 1500.0
+U_MAX = 3000.0
 _X_THIN = 1e-3
 
 
@@ -89,7 +91,7 @@ def g_effective(x, lam, e):
 def surface_elastic_correction(scene, r):
     """zeta_Es(r') - zeta_0(r') (m): the part of the incremental profile due to the surface elasticity E_s of
     the scene's surface law (module docstring), at prestretched radii ``r`` (m).  Zero for k1 = 0."""
-    from scipy.special import jv
+    from scipy.special import jv, sici
 
     from ..surface_law import base_surface_stress, surface_modulus
 
@@ -120,5 +122,12 @@ def surface_elastic_correction(scene, r):
     for i0 in range(0, x.size, 64):
         xs = x[i0:i0 + 64]
         out[i0:i0 + 64] = jv(0, np.outer(xs, u)) @ f
+    # tail beyond U_MAX: dk ~ -D/u^2 (D = G_eff - G of the half-space) times the beat part
+    # -cos((x - 1) u)/(pi u sqrt(x)) of J0(ux) J2(u) (Hankel's expansions), in closed form with Ci
+    dD = fac * float(np.subtract(*g_effective(1e9, lam, es * U_MAX / (mu * rho))))
+    a = np.abs(x - 1.0) * U_MAX
+    ci = np.where(a > 0, sici(np.maximum(a, 1e-300))[1], 0.0)
+    tail_int = (0.5 * np.cos(a) - 0.5 * a * np.sin(a) + 0.5 * a * a * ci) / U_MAX**2
+    out += np.where(x > 0, dD * tail_int / (math.pi * np.sqrt(np.maximum(x, 1e-300))), 0.0)
     pref = scene.gamma_l * math.sin(scene.contact_angle) * rho / ups0
     return -pref * out

@@ -20,6 +20,9 @@ Note on the default ``tip="sliding"`` model: the kink force gamma_s (cos theta+ 
 from the material, so the material is loaded at the tip only by the ring force; R2 then equals the kink
 force minus f^E_r, i.e. BCTL2 holds only if the field's Eshelby force equals the kink force.
 
+With two solid surfaces or a surface law (``softridge.surface_law``), gamma_s cos/sin theta-+ are the
+tip surface stresses Upsilon-+ of ``FemResult.tip_surface`` instead.
+
 The global vertical balance is the core's ``FemResult.force_balance`` (base reaction + applied loads).
 """
 
@@ -76,9 +79,16 @@ def tip_balances(result, eshelby: EshelbyForce | None = None) -> dict:
     tm, tp = result.theta_minus, result.theta_plus
     m_tip = kinematics("plane" if plane else "axi").contact_line_length(result.mesh)
     fb = tip_bulk_force(result.mesh, result.u, result.p, s.shear_modulus, s.stretch, plane=plane) / m_tip
-    ring_r, surf_r = -gl * math.cos(al), gs * (math.cos(tm) - math.cos(tp))
-    r2 = ring_r - surf_r - fr
-    ring_z, surf_z = gl * math.sin(al), gs * (math.sin(tm) + math.sin(tp))
+    ts = getattr(result, "tip_surface", None) or {}
+    gm, gp = ts.get("stress_minus", gs), ts.get("stress_plus", gs)  # surface stresses at the tip (surface law)
+    if gm == gs and gp == gs:
+        ring_r, surf_r = -gl * math.cos(al), gs * (math.cos(tm) - math.cos(tp))
+        r2 = ring_r - surf_r - fr
+        ring_z, surf_z = gl * math.sin(al), gs * (math.sin(tm) + math.sin(tp))
+    else:
+        ring_r, surf_r = -gl * math.cos(al), gm * math.cos(tm) - gp * math.cos(tp)
+        r2 = ring_r - surf_r - fr
+        ring_z, surf_z = gl * math.sin(al), gm * math.sin(tm) + gp * math.sin(tp)
     r1_no = ring_z - surf_z - float(fb[1])
     fb_scale = result.force_balance.get("scale") or 1.0
     return {
