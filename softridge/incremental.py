@@ -184,6 +184,9 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
     slope_in = slope_fac * sol["slope_in"]
     slope_out = slope_fac * sol["slope_out"]
     neglected = NEGLECTED + (NEGLECTED_INCREMENTAL if kscene is not scene else ())
+    if scene.gamma_sl != scene.gamma_s:
+        neglected = neglected + (f"gamma_SL = {1e3 * scene.gamma_sl:.4g} mN/m under the drop: the profile keeps "
+                                 f"gamma_SV on both sides (not diagonal in Hankel space; the FEM resolves it)",)
     neglected = neglected + (("finite thickness: the half-space kernel g_inf was used",) if sol["half"]
                              and not scene.half_space else ())
     meta = MappingProxyType({
@@ -199,8 +202,8 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
     if kscene is not scene:  # the surface elasticity of the law (softridge._hankel.surface)
         from ._hankel.surface import surface_elastic_correction
 
-        zeta = zeta + surface_elastic_correction(scene, ra.reshape(-1)).reshape(ra.shape)
-        height = height + float(surface_elastic_correction(scene, [scene.drop_radius])[0])
+        zeta = zeta + surface_elastic_correction(scene, ra.reshape(-1), half_space).reshape(ra.shape)
+        height = height + float(surface_elastic_correction(scene, [scene.drop_radius], half_space)[0])
     return ProfileResult(
         r=_readonly(ra.copy()), zeta=_readonly(zeta),
         error=_readonly((pref * sol["err"]).reshape(ra.shape)),
@@ -224,5 +227,5 @@ def ridge_height(scene: Scene, rtol: float = 1e-9, half_space: bool = False) -> 
     if kscene is not scene:
         from ._hankel.surface import surface_elastic_correction
 
-        height += float(surface_elastic_correction(scene, [scene.drop_radius])[0])
+        height += float(surface_elastic_correction(scene, [scene.drop_radius], half_space)[0])
     return height

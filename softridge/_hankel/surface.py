@@ -88,9 +88,10 @@ def g_effective(x, lam, e):
     return (0.5 / phi).reshape(xa.shape), (0.5 / pn).reshape(xa.shape)
 
 
-def surface_elastic_correction(scene, r):
+def surface_elastic_correction(scene, r, half_space=False):
     """zeta_Es(r') - zeta_0(r') (m): the part of the incremental profile due to the surface elasticity E_s of
-    the scene's surface law (module docstring), at prestretched radii ``r`` (m).  Zero for k1 = 0."""
+    the scene's surface law (module docstring), at prestretched radii ``r`` (m).  Zero for k1 = 0.
+    ``half_space``: the half-space kernel whatever the thickness (as ``softridge.incremental.profile``)."""
     from scipy.special import jv, sici
 
     from ..surface_law import base_surface_stress, surface_modulus
@@ -112,7 +113,7 @@ def surface_elastic_correction(scene, r):
     u = (0.5 * (b - a)[:, None] * gx[None, :] + 0.5 * (a + b)[:, None]).ravel()
     w = (0.5 * (b - a)[:, None] * gw[None, :]).ravel()
     s = u / rho
-    xh = h * s if not scene.half_space else np.full_like(s, 1e9)
+    xh = h * s if not (half_space or scene.half_space) else np.full_like(s, 1e9)
     g_eff, g0 = g_effective(xh, lam, es * s / mu)
     fac = 2.0 * mu * rho / ups0
     dk = 1.0 / (u + fac * g_eff) - 1.0 / (u + fac * g0)

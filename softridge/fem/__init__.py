@@ -2,7 +2,7 @@
 
 Modules: ``element`` (P2/P1 shapes, quadrature, affine map), ``forms`` (bulk energy density),
 ``geometry`` (axisymmetric and plane-strain kinematics: measure, hoop strain, surface form, drop loads),
-``mesh`` (graded mesh), ``assembly`` (the one assembler, the tip model), ``solver`` (Newton,
+``surface`` (surface energy with a surface law and per-surface gamma0), ``mesh`` (graded mesh), ``assembly`` (the one assembler, the tip model), ``solver`` (Newton,
 continuation), ``solution`` (:func:`solve`, :class:`FemOptions`, :class:`FemResult`), ``post`` (surface,
 angles, height, forces), ``eshelby`` (Eshelby force by the domain integral), ``balance`` (tip balances),
 ``model`` (the tip angle as a model of ``softridge.inverse``).

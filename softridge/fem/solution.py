@@ -4,7 +4,10 @@ Axisymmetric, in the prestretched coordinates (r', z') in [0, L] x [0, h] (PHYSI
 nonlinear problem"): stationary points of eq. (1) with Taylor-Hood P2/P1 triangles, the solid surface
 energy gamma_s per current area on the whole free surface, the ring force and the Laplace pressure
 2 gamma_l sin(alpha)/rho as dead loads, base bonded, u_r = 0 on the axis and at r' = L; or the
-plane-strain local model of the contact line (``softridge.fem.geometry``).
+plane-strain local model of the contact line (``softridge.fem.geometry``).  The two solid surfaces take
+their own gamma0 (``Scene.gamma_sl`` under the drop, ``Scene.gamma_s`` outside) and the scene's surface law
+(``Scene.shuttleworth``, ``softridge.fem.surface``); with k1 = 0 and gamma_sl = gamma_s the constant-gamma
+forms are used unchanged.
 
 The tip (contact line).  Default ``tip="sliding"``: the net horizontal surface-tension force on the tip
 node (the kink force, the gamma_s terms of eq. BCTL2) is NOT applied to the material; the contact line is
