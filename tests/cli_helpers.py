@@ -16,7 +16,7 @@ from softridge.cli import app
 runner = CliRunner()
 
 SCENE_FIELDS = {"shear_modulus": "Pa", "thickness": "m", "gamma_s": "N/m", "gamma_l": "N/m", "drop_radius": "m",
-                "stretch": "1", "contact_angle": "rad"}
+                "stretch": "1", "contact_angle": "rad", "gamma_sl": "N/m", "shuttleworth": "1"}
 
 
 def run(*args):

@@ -219,7 +219,8 @@ def _paper(value: float, scale: float, unit: str) -> str:
 _P = PAPER_SCENE
 SceneFileOpt = Annotated[Optional[Path], typer.Option(
     "--scene", metavar="FILE.toml", help="TOML file with scene fields (shear_modulus, thickness, gamma_s, gamma_l, "
-                                         "drop_radius or volume, stretch, contact_angle; values with units).  "
+                                         "drop_radius or volume, stretch, contact_angle, gamma_sl, shuttleworth; "
+                                         "values with units).  "
                                          "Flags override it.  [default: the paper's scene]")]
 GammaLOpt = Annotated[Optional[str], typer.Option(
     "--gamma-l", metavar="TENSION",
@@ -241,6 +242,12 @@ VolumeOpt = Annotated[Optional[str], typer.Option(
 ContactAngleOpt = Annotated[Optional[str], typer.Option(
     "--contact-angle", metavar="ANGLE", help="Macroscopic contact angle alpha of the drop, e.g. 90deg.  "
                                              f"[default: {_paper(_P.contact_angle, 180 / math.pi, 'deg')}]")]
+GammaSlOpt = Annotated[Optional[str], typer.Option(
+    "--gamma-sl", metavar="TENSION", help="Solid-liquid surface energy under the drop, checked against Young's law.  "
+                                          "[default: Young's gamma_s - gamma_l cos alpha]")]
+ShuttleworthOpt = Annotated[Optional[str], typer.Option(
+    "--shuttleworth", metavar="K1", help="Shuttleworth coefficient k1 >= 0 of gamma(J) = gamma0 (1 + k1 (J - 1)).  "
+                                         "[default: 0]")]
 StretchOpt = Annotated[Optional[List[str]], typer.Option(
     "--stretch", metavar="LAM... | START:STOP:N",
     help="Equibiaxial prestretch(es): a list '1 1.1 1.2' and/or ranges start:stop:n (n points, both ends).")]
@@ -273,6 +280,8 @@ _SCENE_FLAGS = {
     "thickness": ("thickness", "length", "--thickness"),
     "radius": ("drop_radius", "length", "--radius"),
     "contact_angle": ("contact_angle", "angle", "--contact-angle"),
+    "gamma_sl": ("gamma_sl", "tension", "--gamma-sl"),
+    "shuttleworth": ("shuttleworth", "dimensionless", "--shuttleworth"),
 }
 
 
@@ -325,7 +334,7 @@ def scene_file_fields(path: Path) -> set[str]:
 def build_scene(scene_file: Path | str | None = None, *, gamma_l: str | None = None, gamma_s: str | None = None,
                 mu: str | None = None, thickness: str | None = None, radius: str | None = None,
                 volume: str | None = None, contact_angle: str | None = None,
-                stretch: float | None = None) -> Scene:
+                stretch: float | None = None, gamma_sl: str | None = None, shuttleworth: str | None = None) -> Scene:
     """The Scene from the common flags: PAPER_SCENE, then the TOML ``scene_file``, then the flags.
 
     Flag values are strings with units (bare numbers are SI); errors name the flag.  ``--volume``
@@ -337,7 +346,7 @@ def build_scene(scene_file: Path | str | None = None, *, gamma_l: str | None = N
         base = Scene.from_toml(scene_file, base=PAPER_SCENE)
     values: dict[str, float] = {}
     flags = dict(gamma_l=gamma_l, gamma_s=gamma_s, mu=mu, thickness=thickness, radius=radius,
-                 contact_angle=contact_angle)
+                 contact_angle=contact_angle, gamma_sl=gamma_sl, shuttleworth=shuttleworth)
     for key, text in flags.items():
         if text is not None:
             field, kind, flag = _SCENE_FLAGS[key]
@@ -498,7 +507,7 @@ def check_plot_path(plot: Path | None) -> None:
 # ---- output ----------------------------------------------------------------------------------------------
 # units of the Scene fields in JSON/CSV (SI; "1" = dimensionless)
 SCENE_UNITS = {"shear_modulus": "Pa", "thickness": "m", "gamma_s": "N/m", "gamma_l": "N/m", "drop_radius": "m",
-               "stretch": "1", "contact_angle": "rad"}
+               "stretch": "1", "contact_angle": "rad", "gamma_sl": "N/m", "shuttleworth": "1"}
 
 
 @dataclass(frozen=True)
@@ -563,6 +572,8 @@ def scene_document(scene: Scene, *, stretch_per_row: bool = False, unknown: dict
             entry = {"value": None, "unit": entry["unit"], "reason": unknown[f.name]}
         elif f.name == "stretch" and stretch_per_row:
             entry = {"value": None, "unit": "1", "reason": "varies per row: see results[].stretch"}
+        elif not isinstance(value, (int, float)):  # a surface-law object (softridge.surface_law)
+            entry = {"value": None, "unit": entry["unit"], "reason": f"surface law {value!r}"}
         elif isinstance(value, float) and math.isinf(value):
             entry = {"value": None, "unit": entry["unit"], "reason": "infinite (a half-space)" if f.name == "thickness"
                      else "infinite"}

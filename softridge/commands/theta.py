@@ -15,6 +15,7 @@ import typer
 
 from ..inverse import ANGLE_MODELS, HEIGHT_MODELS, AngleModel
 from ._support import (
+    GammaSlOpt, ShuttleworthOpt,
     DEFAULT_STRETCHES, ContactAngleOpt, CsvOpt, FemRefinementOpt, GammaLOpt, GammaSOpt, JsonOpt, MuOpt,
     OutputColumn, PlotOpt, QuietOpt, RadiusOpt, SceneFileOpt, ThicknessOpt, VolumeOpt, build_scene, check_plot_path,
     check_thickness,
@@ -81,6 +82,8 @@ def theta_command(
     radius: RadiusOpt = None,
     volume: VolumeOpt = None,
     contact_angle: ContactAngleOpt = None,
+    gamma_sl: GammaSlOpt = None,
+    shuttleworth: ShuttleworthOpt = None,
 ):
     """Opening angle theta(stretch) of the ridge by every model, side by side.
 
@@ -90,7 +93,8 @@ def theta_command(
     fmt = output_format(json, csv)
     check_plot_path(plot)
     scene = build_scene(scene_file, gamma_l=gamma_l, gamma_s=gamma_s, mu=mu, thickness=thickness,
-                        radius=radius, volume=volume, contact_angle=contact_angle)
+                        radius=radius, volume=volume, contact_angle=contact_angle,
+                        gamma_sl=gamma_sl, shuttleworth=shuttleworth)
     lams = stretches_or_default(stretch, scene_file, scene, DEFAULT_STRETCHES)
     columns = theta_columns()
     names, explicit = model_names(model, columns)
