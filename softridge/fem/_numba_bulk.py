@@ -17,7 +17,8 @@ def bulk_element_loop(Ue, Pe, dNdx, N, Np, rq, wt, mu, lam, axi, tangent, Re, Ke
     ``wt`` are the quadrature weights with the measure included; ``axi``: hoop strain w = u_r / r' (r' =
     ``rq``), else w = 0 (plane strain).
 
-    Returns the minimum of det F over all quadrature points.
+    Returns the admissibility margin: the minimum over all quadrature points of min(det A, 1 + w) (both
+    must be > 0 for det F = det A (1 + w) > 0 with an orientation-preserving in-plane map).
     """
     ne, nq = rq.shape
     c2r = lam * lam
@@ -29,7 +30,7 @@ def bulk_element_loop(Ue, Pe, dNdx, N, Np, rq, wt, mu, lam, axi, tangent, Re, Ke
     dW = np.zeros(5)
     hP = np.zeros(5)
     cof = np.zeros(4)
-    Jmin = np.inf
+    margin = np.inf
     for e in range(ne):
         for i in range(15):
             Re[e, i] = 0.0
@@ -68,8 +69,10 @@ def bulk_element_loop(Ue, Pe, dNdx, N, Np, rq, wt, mu, lam, axi, tangent, Re, Ke
             detA = A00 * A11 - A01 * A10
             opw = 1.0 + w
             J = detA * opw
-            if J < Jmin:
-                Jmin = J
+            if detA < margin:
+                margin = detA
+            if opw < margin:
+                margin = opw
             cof[0] = A11
             cof[1] = -A10
             cof[2] = -A01
@@ -126,4 +129,13 @@ def bulk_element_loop(Ue, Pe, dNdx, N, Np, rq, wt, mu, lam, axi, tangent, Re, Ke
                         v = wq * s * Np[q, a]
                         Ke[e, m, 12 + a] += v
                         Ke[e, 12 + a, m] += v
-    return Jmin
+    return margin
+
+
+@njit(cache=True)
+def scatter_add(data, slots, vals):
+    """data[slots[i]] += vals[i] for every slot >= 0, in order (element tangents into a fixed CSR pattern)."""
+    for i in range(len(slots)):
+        k = slots[i]
+        if k >= 0:
+            data[k] += vals[i]

@@ -155,17 +155,16 @@ class Assembler:
         cols = np.concatenate([np.broadcast_to(self.edofs[:, None, :], (ne, 15, 15)).ravel(),
                                np.broadcast_to(self.sdofs[:, None, :], (len(te), 6, 6)).ravel(),
                                np.tile(td, len(td))])
-        self._n_bulk_entries = ne * 225
         keep = (gidx[rows] >= 0) & (gidx[cols] >= 0)
-        # surface entries in the tip's horizontal row are dropped for the sliding tip
-        self._surf_row_weight = np.ones(len(te) * 36)
-        if tip == "sliding":
-            self._surf_row_weight[rows[self._n_bulk_entries: self._n_bulk_entries + len(te) * 36]
-                                  == self.tip_rdof] = 0.0
-        self._keep = np.nonzero(keep)[0]
-        keys = gidx[rows[self._keep]] * self.nfree + gidx[cols[self._keep]]
-        ukeys, self._scatter = np.unique(keys, return_inverse=True)
-        self._scatter = self._scatter.ravel()
+        if tip == "sliding":  # surface entries in the tip's horizontal row are dropped for the sliding tip
+            keep[ne * 225: ne * 225 + len(te) * 36] &= rows[ne * 225: ne * 225 + len(te) * 36] != self.tip_rdof
+        kept = np.nonzero(keep)[0]
+        keys = gidx[rows[kept]] * self.nfree + gidx[cols[kept]]
+        ukeys, inverse = np.unique(keys, return_inverse=True)
+        # slot in the CSR data array of every element entry (bulk 15 x 15, surface 6 x 6, tie), -1 if dropped
+        self._slots = np.full(len(rows), -1, dtype=np.int64)
+        self._slots[kept] = inverse.ravel()
+        self._n_bulk_entries = ne * 225
         r_ = ukeys // self.nfree
         self._indices = (ukeys % self.nfree).astype(np.int32)
         self._indptr = np.concatenate([[0], np.cumsum(np.bincount(r_, minlength=self.nfree))]).astype(np.int32)
@@ -209,10 +208,14 @@ class Assembler:
         return u, A, w, P
 
     def admissible(self, x) -> bool:
-        """det F > 0 (and det A > 0, 1 + u_r/r' > 0) at every quadrature point."""
+        """det A > 0 and 1 + w > 0 (hence det F > 0) at every quadrature point."""
+        return self.margin(x) > 0.0
+
+    def margin(self, x) -> float:
+        """Admissibility margin min(det A, 1 + w) over all quadrature points (> 0: every det F > 0)."""
         _, A, w, _ = self._fields(x)
         detA = A[..., 0, 0] * A[..., 1, 1] - A[..., 0, 1] * A[..., 1, 0]
-        return bool(np.all(detA > 0) and np.all(1.0 + w > 0))
+        return float(min(detA.min(), (1.0 + w).min()))
 
     def energy(self, x, load) -> float:
         """Value of the functional of eq. (1) at x, with the drop loads scaled by ``load`` = gamma_l."""
@@ -226,17 +229,20 @@ class Assembler:
         """Residual (full length ``ndof``) and, if ``tangent``, the free-dof tangent (CSR).
 
         Returns ``R, K, parts`` with ``parts`` = dict of ``f_int`` (full internal-force vector, bulk +
-        surface, before the sliding-tip correction) and ``f_surf_tip`` (surface force on the tip node,
-        (r, z), N).
+        surface, before the sliding-tip correction), ``f_surf_tip`` (surface force on the tip node,
+        (r, z), N) and ``margin`` (:meth:`margin`: the state is admissible iff > 0; R and K are then
+        those of the formulas, physically meaningless).
         """
         t0 = time.perf_counter()
         if self.backend == "numba":
             u = x[: self.n_u].reshape(-1, 2)
-            Re, Ke = self._bulk_numba(x, tangent)
+            Re, Ke, margin = self._bulk_numba(x, tangent)
             R = np.bincount(self.edofs.ravel(), weights=Re.ravel(), minlength=self.ndof)
             d = None
         else:
             u, A, w, P = self._fields(x)
+            detA = A[..., 0, 0] * A[..., 1, 1] - A[..., 0, 1] * A[..., 1, 0]
+            margin = float(min(detA.min(), (1.0 + w).min()))
             d = bulk_density(A, w, P, self.mu, self.lam, hessian=tangent)
             wt = self.wt
             Ru = np.matmul((d["dW"] * wt[..., None])[:, :, None, :], self.B)[:, :, 0, :].sum(axis=1)
@@ -267,13 +273,26 @@ class Assembler:
                 Ke[:, :12, :12] = Kuu
                 Ke[:, :12, 12:] = Kup
                 Ke[:, 12:, :12] = Kup.transpose(0, 2, 1)
-            vals = np.concatenate([Ke.ravel(), Ks.ravel() * self._surf_row_weight,
-                                   self._tie_k * np.outer(self._tie_c, self._tie_c).ravel()])
-            data = np.bincount(self._scatter, weights=vals[self._keep], minlength=self._nnz)
+            data = self._scatter(Ke, Ks)
             K = sp.csr_matrix((data, self._indices, self._indptr), shape=(self.nfree, self.nfree))
         self.timings["assembly"] += time.perf_counter() - t0
         self.timings["n_assembly"] += 1
-        return R, K, {"f_int": f_int, "f_surf_tip": f_surf_tip}
+        return R, K, {"f_int": f_int, "f_surf_tip": f_surf_tip, "margin": margin}
+
+    def _scatter(self, Ke, Ks):
+        """CSR data of the free-dof tangent from the element tangents (fixed pattern, slots from __init__)."""
+        nb = self._n_bulk_entries
+        rest = np.concatenate([Ks.ravel(), self._tie_k * np.outer(self._tie_c, self._tie_c).ravel()])
+        if self.backend == "numba":
+            from ._numba_bulk import scatter_add
+
+            data = np.zeros(self._nnz)
+            scatter_add(data, self._slots[:nb], Ke.reshape(-1))
+            scatter_add(data, self._slots[nb:], rest)
+            return data
+        vals = np.concatenate([Ke.ravel(), rest])
+        keep = self._slots >= 0
+        return np.bincount(self._slots[keep], weights=vals[keep], minlength=self._nnz)
 
     def _bulk_numba(self, x, tangent):
         from ._numba_bulk import bulk_element_loop
@@ -285,6 +304,6 @@ class Assembler:
         if self._Re is None:
             self._Re = np.empty((ne, 15))
             self._Ke = np.empty((ne, 15, 15))
-        bulk_element_loop(Ue, Pe, self.dNdx, self.N, self.Np, self.rq, self.wt, self.mu, self.lam,
-                          self.kinematics.axisymmetric, tangent, self._Re, self._Ke)
-        return self._Re, self._Ke
+        margin = bulk_element_loop(Ue, Pe, self.dNdx, self.N, self.Np, self.rq, self.wt, self.mu, self.lam,
+                                   self.kinematics.axisymmetric, tangent, self._Re, self._Ke)
+        return self._Re, self._Ke, float(margin)

@@ -33,7 +33,7 @@ from .post import height as _height
 from .post import kink_force as _kink_force
 from .post import surface as _surface
 from .post import tip_face_angles, vertical_force_balance
-from .solver import FemConvergenceError, NewtonOptions, continuation
+from .solver import FemConvergenceError, NewtonOptions, _Stats, continuation
 
 __all__ = ["solve", "FemResult", "FemOptions", "DEFAULT_REFINEMENT"]
 
@@ -78,6 +78,10 @@ class FemOptions:
         Continuation steps in the load fraction gamma_l / gamma_l(scene).
     max_iter : int
         Newton iterations per load step.
+    max_time : float or None
+        Time budget of the solve (s); beyond it :class:`FemConvergenceError` (reason "time") is raised.
+        Default (None): 30 s at refinement 1, times 4 per refinement level (reported in
+        ``FemResult.timings["max_time"]``).
     """
 
     refinement: int = DEFAULT_REFINEMENT
@@ -92,6 +96,7 @@ class FemOptions:
     min_step: float = 1e-4
     max_step: float = 0.5
     max_iter: int = 25
+    max_time: float | None = None
 
 
 @dataclass(eq=False)
@@ -228,7 +233,7 @@ def _options(kwargs) -> FemOptions:
         raise ValueError(f"geometry must be 'axi' or 'plane', got {o.geometry!r}")
     if not (o.rtol > 0 and o.rtol < 1e-3):
         raise ValueError(f"rtol must be in (0, 1e-3), got {o.rtol!r}")
-    for name in ("h_min", "far_gap"):
+    for name in ("h_min", "far_gap", "max_time"):
         v = getattr(o, name)
         if v is not None and not (math.isfinite(v) and v > 0):
             raise ValueError(f"{name} must be finite and > 0, got {v!r}")
@@ -237,8 +242,63 @@ def _options(kwargs) -> FemOptions:
     return o
 
 
-def _tie_text(tie) -> str:
-    return ", tip tied" if tie else ""
+def _max_time(o) -> float:
+    """The time budget (s): ``max_time`` or, by default, 30 s at refinement 1, times 4 per level."""
+    return o.max_time if o.max_time is not None else 30.0 * 4.0 ** (o.refinement - 1)
+
+
+def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, notes, *, last):
+    """Continuation to the full load on ``mesh`` with the tip treatment of ``o.tip_tie``.
+
+    Default (tip_tie None, sliding tip): start untied; on a stall, switch the tie (on, and off again on a
+    later stall) and continue from the last converged state at <= 0.8 times the stall load (same mesh, same
+    unknowns).
+    Both treatments give the same solution (angles within 1e-6 deg, FemOptions.tip_tie).  A stall that the
+    switch does not move past is diagnosed as a tip mode.  Returns (x, assembler, stats, steps).
+    """
+    def assembler(tie):
+        return Assembler(mesh, scene.shear_modulus, scene.stretch, scene.gamma_s, scene.contact_angle,
+                         geometry=o.geometry, drop_radius=scene.drop_radius, tip=o.tip, tip_tie=tie,
+                         laplace_pressure=o.laplace_pressure)
+
+    switch = o.tip_tie is None and o.tip == "sliding"
+    tie = bool(o.tip_tie)
+    asm = assembler(tie)
+    stats = _Stats()
+    if not switch:
+        x, stats, steps = continuation(asm, scene.gamma_l, nopts, f_ref=f_ref, progress=progress, stats=stats)
+        return x, asm, stats, steps
+    x0, t0, steps_done, stalls = None, 0.0, [], []
+    final = False
+    while True:
+        try:
+            # a switchable attempt gives up after 3 consecutive cuts; the final one only below min_step
+            x, stats, steps = continuation(asm, scene.gamma_l, nopts, f_ref=f_ref, progress=progress, x0=x0,
+                                           t0=t0, stats=stats, max_cuts=None if final else 3)
+            return x, asm, stats, steps_done + steps
+        except FemConvergenceError as exc:
+            if exc.reason == "time":
+                raise
+            if final:
+                exc.reason = (f"tip mode: untied and tied tip both stall at gamma_l fraction "
+                              f"{exc.load_fraction:.4g} (last failure: {exc.reason})")
+                raise
+            final = bool(stalls) and exc.load_fraction <= stalls[-1] + 1e-9
+            stalls.append(exc.load_fraction)
+            steps_done += [{"load_fraction": h["load_fraction"], "iterations": len(h["residuals"]) - 1,
+                            "residuals": h["residuals"], "predictor": "", "tip_tie": tie}
+                           for h in exc.history[exc.history_start:] if h.get("kind") == "converged"]
+            notes.append(f"{'tied' if tie else 'untied'} tip stalled at gamma_l fraction {exc.load_fraction:.4g} "
+                         f"({exc.reason}); continued {'untied' if tie else 'tied'} from there")
+            # restart from a converged state well before the stall (the state at the stall may already
+            # carry the tip mode the other treatment cannot undo), never from zero unless nothing converged
+            back = [(t, xs) for t, xs in stats.checkpoints if t <= 0.8 * exc.load_fraction]
+            t0, x0 = back[-1] if back else (0.0, None)
+            steps_done = [s_ for s_ in steps_done if s_["load_fraction"] <= t0]
+            tie = not tie
+            timings = asm.timings
+            asm = assembler(tie)
+            asm.timings = timings
 
 
 def solve(scene, *, progress=None, **options) -> FemResult:
@@ -273,40 +333,33 @@ def solve(scene, *, progress=None, **options) -> FemResult:
     rho = scene.drop_radius
     ls = scene.elastocapillary_length
     sizes = [o.h_min] if o.h_min is not None else [f * ls for f in _H_MIN_FALLBACK]
-    ties = [o.tip_tie] if o.tip_tie is not None else ([False, True] if o.tip == "sliding" else [False])
-    candidates = [(h_min, tie) for h_min in sizes for tie in ties]
     far_gap = o.far_gap if o.far_gap is not None else 40.0 * h
     plane = o.geometry == "plane"
     m_tip = 1.0 if plane else 2.0 * math.pi * rho  # contact-line length (plane: per unit length)
+    max_time = _max_time(o)
     nopts = NewtonOptions(rtol=o.rtol, max_iter=o.max_iter, initial_step=o.initial_step, min_step=o.min_step,
-                          max_step=o.max_step)
+                          max_step=o.max_step, deadline=t_start + max_time)
     f_ref = m_tip * scene.gamma_s
     notes = []
-    for i, (h_min, tie) in enumerate(candidates):
+    t_mesh = t_setup = 0.0
+    for i, h_min in enumerate(sizes):
         t_try = time.perf_counter()
         mesh = build_mesh(far_gap if plane else rho, h, (far_gap if plane else rho) + far_gap,
                           refinement=o.refinement, h_min=h_min)
-        t_mesh = time.perf_counter()
-        asm = Assembler(mesh, mu, lam, scene.gamma_s, scene.contact_angle, geometry=o.geometry, drop_radius=rho,
-                        tip=o.tip, tip_tie=tie, laplace_pressure=o.laplace_pressure)
-        t_setup = time.perf_counter()
+        t_mesh += time.perf_counter() - t_try
         try:
-            # the first of several attempts gives up early (larger min_step) so that the fallback is cheap
-            opts_i = nopts if (i > 0 or len(candidates) == 1) else dataclasses.replace(
-                nopts, min_step=max(nopts.min_step, 3e-2), max_iter=min(nopts.max_iter, 10))
-            x, stats, steps = continuation(asm, scene.gamma_l, opts_i, f_ref=f_ref, progress=progress)
+            x, asm, stats, steps = _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, notes,
+                                                                    last=i == len(sizes) - 1)
             break
         except FemConvergenceError as exc:
-            if i == len(candidates) - 1:
-                if notes:
-                    exc.args = (exc.args[0] + " [" + "; ".join(notes) + "]",)
+            if i == len(sizes) - 1 or exc.reason == "time":
+                exc.args = (exc.args[0] + (f" [{exc.reason}; " if exc.reason else " [")
+                            + f"{time.perf_counter() - t_start:.1f} s of max_time {max_time:g} s"
+                            + ("; " + "; ".join(notes) if notes else "") + "]",)
                 raise
-            nxt = candidates[i + 1]
-            notes.append(f"h_min = {h_min / ls:.0e} l_s{_tie_text(tie)}: continuation stalled at gamma_l fraction "
-                         f"{getattr(exc, 'load_fraction', float('nan')):.4g} after "
-                         f"{time.perf_counter() - t_try:.1f} s; retried with h_min = {nxt[0] / ls:.0e} l_s"
-                         f"{_tie_text(nxt[1])}")
-    t_start_try = t_try
+            notes.append(f"h_min = {h_min / ls:.0e} l_s: continuation stalled at gamma_l fraction "
+                         f"{exc.load_fraction:.4g} ({exc.reason}) after {time.perf_counter() - t_try:.1f} s; "
+                         f"retried with h_min = {sizes[i + 1] / ls:.0e} l_s")
     load = scene.gamma_l
     R, _, parts = asm.evaluate(x, load, tangent=False)
     u = x[: asm.n_u].reshape(-1, 2).copy()
@@ -320,9 +373,10 @@ def solve(scene, *, progress=None, **options) -> FemResult:
     if plane:  # the plane model's mesh has its tip at x' = far_gap; report r' = rho + x' as the axi model does
         r, rc = r + (rho - far_gap), rc + (rho - far_gap)
     t_end = time.perf_counter()
-    timings = {"mesh": t_mesh - t_start_try, "failed_attempts": t_start_try - t_start, "setup": t_setup - t_mesh, "assembly": asm.timings["assembly"],
-               "solve": stats.solve, "total": t_end - t_start, "n_assembly": asm.timings["n_assembly"],
-               "n_factor": stats.factor_count}
+    timings = {"mesh": t_mesh, "assembly": asm.timings["assembly"], "solve": stats.solve,
+               "total": t_end - t_start, "n_assembly": asm.timings["n_assembly"], "n_factor": stats.factor_count,
+               "newton_iterations": stats.newton_iterations, "chord_iterations": stats.chord_iterations,
+               "max_time": max_time}
     return FemResult(
         scene=scene, options=o, mesh=mesh, u=u, p=p, r=r, zeta=zeta, r_current=rc, z_current=zc,
         theta=math.pi - tm - tp, theta_minus=tm, theta_plus=tp, height=_height(mesh, u), kink_force=kf,

@@ -1,16 +1,31 @@
-"""Newton's method with symmetric diagonal scaling and back-tracking, and load continuation in gamma_l.
+"""Newton's method with a residual-only line search and chord steps, and load continuation in gamma_l.
 
-Line search: back-tracking on the merit ||D R|| (D the symmetric diagonal scaling of the solve); a load step
-whose Newton iterations fail with it is retried once with the plain normalised residual 2-norm before the
-step is cut.  Convergence is measured on two normalised residuals: the displacement residual divided by the total
-capillary force scale F_ref = 2 pi rho gamma_s (N), and the incompressibility residual of each pressure
-node divided by its lumped volume (a volumetric strain).  A state is accepted only when both are below
-``rtol``; anything else raises :class:`FemConvergenceError` with the residual history.
+Newton at fixed load.  The tangent K is assembled only at accepted iterates.  The linear system is solved
+with the symmetric diagonal scaling D K D (D from |diag K| on the displacement block and from the
+Schur-complement diagonal sum_j K_pj^2 / K_jj on the pressure block) by SuperLU (COLAMD ordering,
+symmetric mode: the pattern is symmetric, the values nearly so).  The line search backtracks on the
+merit ||D R|| with residual-only evaluations; a trial state with det F <= 0 anywhere (checked inside the
+compiled element loop) is rejected.  When a full step contracts the merit by at least ``chord_contraction``
+the next step reuses the same factorisation (a chord step: no assembly of K, no factorisation); a chord step
+that does not contract as well is undone by assembling and factorising the tangent at the current iterate.
+
+Convergence is measured on two normalised residuals: the displacement residual divided by the capillary
+force scale F_ref = (contact-line length) gamma_s (N), and the incompressibility residual of each
+pressure node divided by its lumped volume (a volumetric strain).  A state is accepted only when both
+are below ``rtol``.
+
+Continuation in the load fraction t = gamma_l / gamma_l(scene): the predictor for the next step is the
+best admissible of the secant extrapolation of the last two converged states, the tangent (Euler) step
+with the last factorisation and the last converged state itself (by the residual at the new load); the
+next step length follows the Newton work of the last one (x2 after <= 3 iterations, x1.5 after <= 5, x0.7
+after > 10; the first contraction is a poor guide here, as it is set by the det F > 0 limit of the line
+search near the tip); a failed step is halved and retried from the last converged state.  Failures
+raise :class:`FemConvergenceError` with the residual history, a diagnosed ``reason`` and the last
+converged ``state`` (so a caller may continue from it, e.g. with another tip treatment).
 """
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import time
 from dataclasses import dataclass, field
@@ -19,198 +34,319 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-__all__ = ["FemConvergenceError", "NewtonOptions", "newton", "continuation"]
+__all__ = ["FemConvergenceError", "NewtonOptions", "newton", "continuation", "REASONS"]
+
+REASONS = {
+    "inversion": "element inversion (det F <= 0 at every line-search trial)",
+    "line search": "line search (residual not reduced along the Newton direction)",
+    "iterations": "no convergence within the Newton iteration limit",
+    "linear solve": "singular or non-finite linear system",
+    "time": "time budget max_time exhausted",
+}
+"""Diagnosed failure categories (``FemConvergenceError.reason`` and each history entry's ``kind``)."""
 
 
 class FemConvergenceError(RuntimeError):
-    """Newton / continuation failure.  ``history`` holds the residual norms of every attempt:
-    a list of dicts ``{"load_fraction", "residuals", "reason"}``."""
+    """Newton / continuation failure.
 
-    def __init__(self, message, history):
+    Attributes
+    ----------
+    history : list of dict
+        Every Newton attempt: ``load_fraction``, ``residuals``, ``reason`` (text), ``kind`` (a key of
+        :data:`REASONS`, or "converged").
+    reason : str
+        Diagnosed cause of the final failure (a key of :data:`REASONS`, possibly with details).
+    load_fraction : float
+        Last converged load fraction.
+    state : ndarray or None
+        Last converged state vector (at ``load_fraction``).
+    """
+
+    def __init__(self, message, history, *, reason="", load_fraction=0.0, state=None, history_start=0):
         super().__init__(message)
         self.history = history
+        self.history_start = history_start
+        self.reason = reason
+        self.load_fraction = load_fraction
+        self.state = state
 
 
 @dataclass
 class NewtonOptions:
     rtol: float = 1e-9
     max_iter: int = 25
-    max_backtracks: int = 12
+    max_backtracks: int = 10
     initial_step: float = 0.125
     min_step: float = 1e-4
     max_step: float = 0.5
-    merit: str = "scaled"  # line-search merit ||D R|| ("scaled"), or the normalised 2-norm ("normalised")
+    deadline: float = math.inf  # time.perf_counter() value after which the solve gives up
+    chord_contraction: float = 0.25  # reuse the factorisation after a full step with merit ratio below this
 
 
 @dataclass
 class _Stats:
     solve: float = 0.0
     factor_count: int = 0
+    newton_iterations: int = 0
+    chord_iterations: int = 0
     history: list = field(default_factory=list)
-    last_solve: object = None
-    last_scaling: object = None
+    lin: object = None  # last factorisation (_Linear)
+    checkpoints: list = field(default_factory=list)  # (load fraction, state) of converged steps
+
+
+
+
+class _Failure(Exception):
+    def __init__(self, kind, detail, hist):
+        super().__init__(detail)
+        self.kind, self.detail, self.hist = kind, detail, hist
 
 
 def _norms(asm, R, f_ref):
     Ru = R[: asm.n_u][~asm.fixed[: asm.n_u]]
     Rp = R[asm.n_u:] / asm.p_volume
-    return float(np.max(np.abs(Ru)) / f_ref) if Ru.size else 0.0, float(np.max(np.abs(Rp)))
+    return max(float(np.max(np.abs(Ru)) / f_ref) if Ru.size else 0.0, float(np.max(np.abs(Rp))))
 
 
-def _merit(asm, R, f_ref, D=None):
-    """Line-search merit: ||D R_free|| with the solve's diagonal scaling D (an energy-like norm) if given,
-    else the 2-norm of the normalised residuals."""
-    if D is not None:
-        return float(np.linalg.norm(D * R[asm.free]))
+class _Linear:
+    """Scaled LU factorisation of the free-dof tangent: solve(b) = K^-1 b."""
+
+    def __init__(self, K, n_u_free, stats):
+        t0 = time.perf_counter()
+        d = np.abs(K.diagonal())
+        du = d[:n_u_free]
+        if np.any(du <= 0):
+            raise np.linalg.LinAlgError("zero diagonal in the displacement block")
+        Kp = K[n_u_free:, :n_u_free]
+        sp_ = np.asarray((Kp.multiply(Kp)) @ (1.0 / du)).ravel()
+        sp_ = np.where(sp_ > 0, sp_, 1.0)
+        D = 1.0 / np.sqrt(np.concatenate([du, sp_]))
+        Ds = sp.diags(D)
+        Ks = (Ds @ K @ Ds).tocsc()
+        self.lu = spla.splu(Ks, permc_spec="COLAMD")
+        self.D = D
+        stats.factor_count += 1
+        stats.solve += time.perf_counter() - t0
+        self._stats = stats
+
+    def solve(self, b):
+        t0 = time.perf_counter()
+        y = self.D * self.lu.solve(self.D * b)
+        self._stats.solve += time.perf_counter() - t0
+        if not np.all(np.isfinite(y)):
+            raise np.linalg.LinAlgError("non-finite solution of the linear system")
+        return y
+
+    def merit(self, R, free):
+        """||D R_free||: the line-search merit (an energy-like norm of the residual)."""
+        return float(np.linalg.norm(self.D * R[free]))
+
+
+def _factor(asm, K, stats):
+    try:
+        return _Linear(K, int(np.count_nonzero(asm.free < asm.n_u)), stats)
+    except (np.linalg.LinAlgError, RuntimeError) as exc:
+        raise _Failure("linear solve", f"factorisation failed: {exc}", []) from None
+
+
+def _residual(asm, x, load):
+    """(R, admissible) from a residual-only evaluation; R is None where the surface degenerates."""
+    try:
+        R, _, parts = asm.evaluate(x, load, tangent=False)
+    except FloatingPointError:
+        return None, False
+    return R, parts["margin"] > 0.0 and bool(np.all(np.isfinite(R)))
+
+
+def _normalised_merit(asm, R, f_ref):
+    """2-norm of the normalised residuals (displacement / F_ref, constraint / lumped volume)."""
     Ru = R[: asm.n_u][~asm.fixed[: asm.n_u]] / f_ref
     Rp = R[asm.n_u:] / asm.p_volume
     return math.sqrt(float(Ru @ Ru + Rp @ Rp))
 
 
-def _scaled_solve(K, rhs, n_u_free, stats):
-    """Solve K dx = rhs with the symmetric diagonal scaling D K D (D from |diag K| on the displacement
-    block and from the Schur-complement diagonal sum_j K_pj^2 / K_jj on the pressure block)."""
-    t0 = time.perf_counter()
-    d = np.abs(K.diagonal())
-    du = d[:n_u_free]
-    if np.any(du <= 0):
-        raise np.linalg.LinAlgError("zero diagonal in the displacement block")
-    Kp = K[n_u_free:, :n_u_free]
-    sp_ = np.asarray((Kp.multiply(Kp)) @ (1.0 / du)).ravel()
-    sp_ = np.where(sp_ > 0, sp_, 1.0)
-    D = 1.0 / np.sqrt(np.concatenate([du, sp_]))
-    Ds = sp.diags(D)
-    Ks = (Ds @ K @ Ds).tocsc()
-    lu = spla.splu(Ks, permc_spec="COLAMD")
-    y = lu.solve(D * rhs)
-    stats.solve += time.perf_counter() - t0
-    stats.factor_count += 1
-    if not np.all(np.isfinite(y)):
-        raise np.linalg.LinAlgError("non-finite solution of the linear system")
-    stats.last_solve = lambda b: D * lu.solve(D * b)  # reused by the continuation predictor
-    stats.last_scaling = D
-    return D * y
+def newton(asm, x0, load, opts: NewtonOptions, stats: _Stats, f_ref, *, merit="scaled"):
+    """Newton iterations at fixed load from ``x0``.  Returns (x, residual history, iterations, theta0):
+    theta0 = merit ratio of the first iteration (1 if already converged).  Raises _Failure.
 
-
-def newton(asm, x0, load, opts: NewtonOptions, stats: _Stats, f_ref):
-    """Newton iterations at fixed load.  Returns (x, residual history, n_iter) or raises _NewtonFailure."""
+    ``merit``: "scaled" (||D R||, D the solve's scaling) or "normalised" (:func:`_normalised_merit`)."""
+    if merit == "scaled":
+        def meritf(lin, R):
+            return lin.merit(R, asm.free)
+    else:
+        def meritf(lin, R):
+            return _normalised_merit(asm, R, f_ref)
     x = x0.copy()
     R, K, _ = asm.evaluate(x, load)
-    nu, np_ = _norms(asm, R, f_ref)
-    hist = [max(nu, np_)]
-    n_u_free = int(np.count_nonzero(asm.free < asm.n_u))
-    for it in range(opts.max_iter):
-        if max(nu, np_) <= opts.rtol and it > 0:
-            return x, hist, it
-        if max(nu, np_) <= 0.01 * opts.rtol:  # already converged (e.g. exact base state)
-            return x, hist, it
+    res = _norms(asm, R, f_ref)
+    hist = [res]
+    lin = None
+    theta0 = 1.0
+    it = 0
+    while True:
+        if res <= opts.rtol and (it > 0 or res <= 0.01 * opts.rtol):
+            stats.lin = lin if lin is not None else stats.lin
+            return x, hist, it, theta0
+        if it >= opts.max_iter:
+            raise _Failure("iterations", f"no convergence in {opts.max_iter} iterations", hist)
+        if time.perf_counter() > opts.deadline:
+            raise _Failure("time", "time budget exhausted", hist)
+        chord = lin is not None and K is None
+        if lin is None or not chord:
+            if K is None:
+                _, K, _ = asm.evaluate(x, load)
+            try:
+                lin = _factor(asm, K, stats)
+            except _Failure as f:
+                raise _Failure(f.kind, f.detail, hist) from None
         try:
-            dx = _scaled_solve(K, -R[asm.free], n_u_free, stats)
-        except (np.linalg.LinAlgError, RuntimeError) as exc:
-            raise _NewtonFailure(f"linear solve failed: {exc}", hist) from None
-        D = stats.last_scaling if opts.merit == "scaled" else None
-        m0 = _merit(asm, R, f_ref, D)
-        step = 1.0
-        for _ in range(opts.max_backtracks):
+            dx = lin.solve(-R[asm.free])
+        except np.linalg.LinAlgError as exc:
+            raise _Failure("linear solve", str(exc), hist) from None
+        m0 = meritf(lin, R)
+        step, accepted, n_inverted, n_trials = 1.0, False, 0, 0
+        for _ in range(1 if chord else opts.max_backtracks):
             xt = x.copy()
             xt[asm.free] += step * dx
-            if asm.admissible(xt):
-                try:
-                    Rt, Kt, _ = asm.evaluate(xt, load)
-                except FloatingPointError:
-                    Rt = None
-                if Rt is not None and np.all(np.isfinite(Rt)):
-                    mt = _merit(asm, Rt, f_ref, D)
-                    if mt < (1.0 - 1e-4 * step) * m0 or mt < 1e-3 * opts.rtol:
-                        break
+            Rt, ok = _residual(asm, xt, load)
+            n_trials += 1
+            if not ok:
+                n_inverted += 1
+            else:
+                mt = meritf(lin, Rt)
+                if mt < (1.0 - 1e-4 * step) * m0 or _norms(asm, Rt, f_ref) <= 1e-3 * opts.rtol:
+                    accepted = True
+                    break
             step *= 0.5
+        if chord and (not accepted or mt > opts.chord_contraction * m0):
+            # the frozen tangent no longer contracts well enough: assemble and factorise at x, redo the step
+            if accepted:
+                x, R = xt, Rt
+                res = _norms(asm, R, f_ref)
+                hist.append(res)
+                stats.chord_iterations += 1
+                it += 1
+            K, lin = None, None
+            R, K, _ = asm.evaluate(x, load)
+            continue
+        if not accepted:
+            if n_inverted == n_trials:
+                raise _Failure("inversion", REASONS["inversion"], hist)
+            raise _Failure("line search", REASONS["line search"] + f" ({n_inverted} of {n_trials} trials "
+                           f"inverted elements)", hist)
+        if it == 0:
+            theta0 = mt / m0 if m0 > 0 else 0.0
+        x, R = xt, Rt
+        res = _norms(asm, R, f_ref)
+        hist.append(res)
+        it += 1
+        if chord:
+            stats.chord_iterations += 1
         else:
-            raise _NewtonFailure("back-tracking failed (residual not reduced or det F <= 0)", hist)
-        x, R, K = xt, Rt, Kt
-        nu, np_ = _norms(asm, R, f_ref)
-        hist.append(max(nu, np_))
-    if max(nu, np_) <= opts.rtol:
-        return x, hist, opts.max_iter
-    raise _NewtonFailure(f"no convergence in {opts.max_iter} iterations", hist)
+            stats.newton_iterations += 1
+        if step == 1.0 and mt <= opts.chord_contraction * m0:
+            K = None  # next iteration: chord step with this factorisation
+        else:
+            K, lin = None, None
+            R, K, _ = asm.evaluate(x, load)
 
 
-class _NewtonFailure(Exception):
-    def __init__(self, reason, hist):
-        super().__init__(reason)
-        self.reason, self.hist = reason, hist
+def _predictors(asm, x, x_prev, t, t_prev, t_new, gamma_l, stats):
+    """Candidate starting points for the step t -> t_new: secant, tangent (Euler), the last state."""
+    out = []
+    if x_prev is not None and t > t_prev:
+        out.append(("secant", x + (t_new - t) / (t - t_prev) * (x - x_prev)))
+    if stats.lin is not None:
+        try:
+            xe = x.copy()
+            xe[asm.free] += (t_new - t) * stats.lin.solve(gamma_l * asm.f_unit[asm.free])
+            out.append(("tangent", xe))
+        except np.linalg.LinAlgError:
+            pass
+    out.append(("previous", x))
+    return out
 
 
-def continuation(asm, gamma_l, opts: NewtonOptions, *, f_ref, progress=None):
-    """Load continuation in gamma_l from the base state (u = 0, P = mu/lam^4) to ``gamma_l``.
+def continuation(asm, gamma_l, opts: NewtonOptions, *, f_ref, progress=None, x0=None, t0=0.0,
+                 stats: _Stats | None = None, max_cuts=None):
+    """Load continuation in gamma_l from ``x0`` at load fraction ``t0`` (default: the base state u = 0,
+    P = mu/lam^4 at t = 0) to the full load ``gamma_l`` (module docstring).
 
-    Adaptive steps in the load fraction t: grow by 1.5 after an easy step (<= 5 iterations), halve on a
-    failure (restarting from the last converged state) down to ``opts.min_step``.  A secant predictor
-    (Euler step with the last factorised tangent) is used when admissible and better than none.
+    ``max_cuts``: give up after that many consecutive failed attempts (default: only below ``min_step``).
 
-    Returns (x, stats, steps) where ``steps`` is a list of dicts (load_fraction, iterations, residuals).
+    Returns (x, stats, steps) where ``steps`` is a list of dicts (load_fraction, iterations, residuals,
+    predictor).  Raises :class:`FemConvergenceError` (with ``state`` = last converged state).
     """
-    stats = _Stats()
-    x = asm.base_state()
-    t, dt = 0.0, opts.initial_step
-    x_prev = None  # last converged state (the predictor needs one)
+    stats = _Stats() if stats is None else stats
+    history_start = len(stats.history)
+    x = asm.base_state() if x0 is None else x0.copy()
+    t, dt = float(t0), opts.initial_step
+    x_prev, t_prev = None, t
     steps = []
-    use_predictor = True
-    alt_opts = dataclasses.replace(opts, merit="normalised")
-    if gamma_l == 0.0:
-        x, hist, it = _run(asm, x, 0.0, opts, stats, f_ref, 0.0)
-        steps.append({"load_fraction": 1.0, "iterations": it, "residuals": hist})
+    if gamma_l == 0.0 or t >= 1.0:
+        try:
+            x, hist, it, _ = newton(asm, x, gamma_l * min(t, 1.0), opts, stats, f_ref)
+        except _Failure as fail:
+            stats.history.append({"load_fraction": t, "residuals": fail.hist, "reason": fail.detail,
+                                  "kind": fail.kind})
+            raise FemConvergenceError(f"Newton failed at load fraction {min(t, 1.0):.6g}: {fail.detail}",
+                                      stats.history, reason=fail.kind, load_fraction=t, state=x) from None
+        steps.append({"load_fraction": 1.0, "iterations": it, "residuals": hist, "predictor": "previous"})
         return x, stats, steps
+    last_kind = ""
+    cuts = 0
     while t < 1.0:
         dt = min(dt, 1.0 - t)
         t_new = t + dt
         if 1.0 - t_new < 1e-12:
             t_new = 1.0
-        x0 = x
-        if x_prev is not None and use_predictor and stats.last_solve is not None:
-            # Euler predictor dx/dt = K^-1 gamma_l f (K from the last Newton iteration of the previous step)
-            xp = x.copy()
-            xp[asm.free] += (t_new - t) * stats.last_solve(gamma_l * asm.f_unit[asm.free])
-            if asm.admissible(xp):
-                m_p = _merit(asm, asm.evaluate(xp, t_new * gamma_l, tangent=False)[0], f_ref)
-                m_0 = _merit(asm, asm.evaluate(x, t_new * gamma_l, tangent=False)[0], f_ref)
-                if m_p < m_0:
-                    x0 = xp
+        load = t_new * gamma_l
+        best = None
+        for name, xp in _predictors(asm, x, x_prev, t, t_prev, t_new, gamma_l, stats):
+            Rp, ok = _residual(asm, xp, load)
+            if not ok:
+                continue
+            m = _norms(asm, Rp, f_ref)
+            if best is None or m < best[0]:
+                best = (m, name, xp, Rp)
         try:
+            if best is None:
+                raise _Failure("inversion", "no admissible predictor", [])
             try:
-                xn, hist, it = newton(asm, x0, t_new * gamma_l, opts, stats, f_ref)
-            except _NewtonFailure as fail:
-                if opts.merit != "scaled":
+                xn, hist, it, theta0 = newton(asm, best[2], load, opts, stats, f_ref)
+            except _Failure as fail:
+                if fail.kind not in ("line search", "iterations"):
                     raise
-                # same step again with the other line-search merit before cutting the step
-                stats.history.append({"load_fraction": t_new, "residuals": fail.hist,
-                                      "reason": fail.reason + " (scaled merit; retrying with normalised)"})
-                xn, hist, it = newton(asm, x0, t_new * gamma_l, alt_opts, stats, f_ref)
-        except _NewtonFailure as fail:
-            stats.history.append({"load_fraction": t_new, "residuals": fail.hist, "reason": fail.reason})
-            use_predictor = False  # retry the smaller step from the last converged state
+                # the same step again with the other line-search merit before cutting the step
+                stats.history.append({"load_fraction": t_new, "residuals": fail.hist, "kind": fail.kind,
+                                      "reason": fail.detail + " (scaled merit; retried with the normalised one)"})
+                xn, hist, it, theta0 = newton(asm, best[2], load, opts, stats, f_ref, merit="normalised")
+        except _Failure as fail:
+            last_kind = fail.kind
+            stats.history.append({"load_fraction": t_new, "residuals": fail.hist, "reason": fail.detail,
+                                  "kind": fail.kind})
+            if fail.kind == "time":
+                raise FemConvergenceError(
+                    f"time budget exhausted at gamma_l fraction {t:.6g} (trying {t_new:.6g})", stats.history,
+                    reason="time", load_fraction=t, state=x,
+                    history_start=history_start) from None
             dt *= 0.5
-            if dt < opts.min_step:
-                err = FemConvergenceError(
+            cuts += 1
+            if dt < opts.min_step or (max_cuts is not None and cuts >= max_cuts):
+                raise FemConvergenceError(
                     f"load continuation failed at gamma_l fraction {t_new:.6g} (step {dt:.3g} < min_step "
-                    f"{opts.min_step}): {fail.reason}", stats.history)
-                err.load_fraction = t
-                raise err from None
+                    f"{opts.min_step}): {fail.detail}", stats.history, reason=last_kind, load_fraction=t,
+                    state=x, history_start=history_start) from None
             continue
-        stats.history.append({"load_fraction": t_new, "residuals": hist, "reason": "converged"})
-        steps.append({"load_fraction": t_new, "iterations": it, "residuals": hist})
-        x_prev, x, t = x, xn, t_new
-        use_predictor = True
-        if it <= 5:
-            dt = min(dt * 1.5, opts.max_step)
+        cuts = 0
+        stats.history.append({"load_fraction": t_new, "residuals": hist, "reason": "converged",
+                              "kind": "converged"})
+        steps.append({"load_fraction": t_new, "iterations": it, "residuals": hist, "predictor": best[1]})
+        x_prev, t_prev, x, t = x, t, xn, t_new
+        stats.checkpoints.append((t, x))
+        dt = dt * (2.0 if it <= 3 else 1.5 if it <= 5 else 1.0 if it <= 10 else 0.7)
+        dt = min(max(dt, opts.min_step), opts.max_step)
         if progress is not None:
             remaining = math.ceil(max(0.0, 1.0 - t) / dt) if t < 1.0 else 0
             progress(len(steps), len(steps) + remaining, t)
     return x, stats, steps
-
-
-def _run(asm, x, load, opts, stats, f_ref, t):
-    try:
-        return newton(asm, x, load, opts, stats, f_ref)
-    except _NewtonFailure as fail:
-        stats.history.append({"load_fraction": t, "residuals": fail.hist, "reason": fail.reason})
-        raise FemConvergenceError(f"Newton failed at zero load: {fail.reason}", stats.history) from None
