@@ -20,6 +20,13 @@ Usage::
    (Xu et al.; the paper says 24 mN/m, Neumann 29 mN/m), for the tip angle and for the angle at 1 um:
    FEM solves on a gamma_s grid, interpolated (monotone), then one check solve at each root.
 
+4. ``--compare REV``: the default solve (``softridge.fem.solve(scene)``, default refinement) of this tree
+   and of git revision REV (checked out in a temporary git worktree, run in a child process with its
+   PYTHONPATH) side by side, interleaved, at each ``--lam`` (default 0.75 1 1.5 2) on the paper's scene:
+   wall time, Newton iterations per load step, factorisations, theta at the tip, theta(1 um), height and
+   their errors against this tree's refinement ``--reference`` (default 3) solve of the same run; plus this
+   tree's own error estimate (FemResult.error) and its effectivity.
+
 Timings are wall-clock on a shared machine: compare rows of one run, not runs.
 """
 
@@ -271,6 +278,89 @@ def make_figure(path, studies):
     fig.savefig(path, dpi=130)
 
 
+_CHILD = r"""
+import json, math, sys, time
+from softridge import fem
+from softridge.scene import PAPER_SCENE
+lam, ratio, ref = float(sys.argv[1]), float(sys.argv[2]), sys.argv[3]
+fem.solve(PAPER_SCENE.replace(gamma_l=1e-3), refinement=1)  # compile / load the Numba cache
+s = PAPER_SCENE.replace(stretch=lam, gamma_l=2 * ratio * PAPER_SCENE.gamma_s)
+opts = {} if ref == "default" else {"refinement": int(ref), "error_estimate": False}
+t0 = time.perf_counter()
+try:
+    r = fem.solve(s, **opts)
+except Exception as exc:
+    print(json.dumps({"failed": " ".join(str(exc).split())[:160], "time": time.perf_counter() - t0}))
+    sys.exit(0)
+wall = time.perf_counter() - t0
+tm = r.timings
+its = [st["iterations"] for st in r.steps]
+out = {"time": wall, "theta": r.theta, "theta_1um": r.angle_at(1e-6), "height": r.height, "ndofs": r.ndofs,
+       "refinement": r.options.refinement, "steps": len(its), "newton": sum(its), "n_factor": tm.get("n_factor"),
+       "error": getattr(r, "error", None), "notes": r.notes}
+print(json.dumps(out, default=float))
+"""
+
+
+def _child(pythonpath, lam, ratio, ref):
+    import os
+    import subprocess
+
+    env = dict(os.environ, PYTHONPATH=pythonpath)
+    out = subprocess.run([sys.executable, "-c", _CHILD, str(lam), str(ratio), str(ref)], env=env,
+                         capture_output=True, text=True)
+    lines = [ln for ln in out.stdout.splitlines() if ln.startswith("{")]
+    return json.loads(lines[-1]) if lines else {"failed": out.stderr.strip().splitlines()[-1:], "time": float("nan")}
+
+
+def compare(rev, lams, ratio, reference, log):
+    """--compare REV (module docstring, item 4)."""
+    import os
+    import subprocess
+    import tempfile
+
+    here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    tmp = tempfile.mkdtemp(prefix="fem_compare_")
+    old = os.path.join(tmp, "rev")
+    subprocess.run(["git", "-C", here, "worktree", "add", "--detach", "-f", old, rev], check=True,
+                   capture_output=True)
+    rows = []
+    try:
+        for lam in lams:
+            log(f"lam = {lam}: reference (refinement {reference}) ...")
+            ref = _child(here, lam, ratio, reference)
+            new = _child(here, lam, ratio, "default")
+            prev = _child(old, lam, ratio, "default")
+            rows.append((lam, ref, new, prev))
+            log(f"lam = {lam}: new {new.get('time', float('nan')):.1f} s, {rev} {prev.get('time', float('nan')):.1f} s")
+    finally:
+        subprocess.run(["git", "-C", here, "worktree", "remove", "--force", old], capture_output=True)
+    deg = math.degrees
+    print(f"# default solve, paper scene, gamma_l/2gamma_s = {ratio}; errors against this tree's refinement "
+          f"{reference}; 'new' = this tree, 'old' = {rev}; est = this tree's FemResult.error (effectivity)")
+    print("| lam | code | ref | dofs | time [s] | load steps | Newton it. per step | factorisations | theta tip "
+          "[deg] | err | theta(1um) [deg] | err | height [um] | err [%] |")
+    print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    for lam, ref, new, prev in rows:
+        for name, r in (("new", new), ("old", prev)):
+            if "failed" in r or "failed" in ref:
+                print(f"| {lam} | {name} | | | {r.get('time', float('nan')):.1f} | failed: {r.get('failed', ref.get('failed'))} |")
+                continue
+            print(f"| {lam} | {name} | {r['refinement']} | {r['ndofs']} | {r['time']:.2f} | {r['steps']} | "
+                  f"{r['newton'] / max(r['steps'], 1):.1f} | {r['n_factor']} | {deg(r['theta']):.4f} | "
+                  f"{deg(r['theta'] - ref['theta']):+.4f} | {deg(r['theta_1um']):.4f} | "
+                  f"{deg(r['theta_1um'] - ref['theta_1um']):+.4f} | {r['height'] * 1e6:.5f} | "
+                  f"{100 * (r['height'] / ref['height'] - 1):+.4f} |")
+        e = new.get("error") or {}
+        if e and "failed" not in new and "failed" not in ref:
+            def eff(est, act):
+                return f"{est:.2e} ({est / act:.1f}x)" if act else f"{est:.2e}"
+            print(f"| {lam} | new est. | | | | | | | | {eff(deg(e['theta']), abs(deg(new['theta'] - ref['theta'])))} | "
+                  f"| {eff(deg(e['theta_1um']), abs(deg(new['theta_1um'] - ref['theta_1um'])))} | | "
+                  f"{eff(100 * e['height'] / ref['height'], abs(100 * (new['height'] / ref['height'] - 1)))} |")
+    return rows
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--lam", type=float, nargs="+", default=[1.0, 1.5])
@@ -282,6 +372,8 @@ def main(argv=None):
     ap.add_argument("--invert", action="store_true")
     ap.add_argument("--skip-study", action="store_true", help="only --table / --invert")
     ap.add_argument("--json", default=None, help="write all numbers to this JSON file")
+    ap.add_argument("--compare", default=None, metavar="REV", help="default solve side by side with git REV")
+    ap.add_argument("--reference", type=int, default=3, help="--compare: refinement of the reference solve")
     args = ap.parse_args(argv)
 
     def log(msg):
@@ -289,6 +381,10 @@ def main(argv=None):
 
     doc = {}
     studies = []
+    if args.compare:
+        lams = args.lam if any(a.startswith("--lam") for a in (argv or sys.argv[1:])) else [0.75, 1.0, 1.5, 2.0]
+        doc["compare"] = compare(args.compare, lams, args.ratio, args.reference, log)
+        args.skip_study = True
     if not args.skip_study:
         for lam in args.lam:
             st = convergence_study(lam, args.ratio, args.refinements, log)

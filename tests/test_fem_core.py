@@ -211,3 +211,31 @@ def test_quadrature_fields_base_state_stress():
     assert np.allclose(q["J"], 1.0, rtol=1e-14)
     m = res.mesh
     assert q["dV"].sum() == pytest.approx(math.pi * m.length**2 * m.thickness, rel=1e-12)
+
+
+def test_time_budget_and_diagnosed_failures():
+    """max_time stops a solve with reason "time" (never a hang), and every history entry carries a diagnosed
+    kind (softridge.fem.solver.REASONS, or "converged")."""
+    from softridge.fem.solver import REASONS
+
+    with pytest.raises(FemConvergenceError) as info:
+        solve(PAPER_SCENE.replace(stretch=1.5), refinement=1, max_time=0.05)
+    assert info.value.reason == "time"
+    assert "max_time 0.05 s" in str(info.value)
+    with pytest.raises(FemConvergenceError) as info:
+        solve(PAPER_SCENE, refinement=1, max_iter=1, initial_step=0.5, min_step=0.5, h_min=1e-9)
+    kinds = {h["kind"] for h in info.value.history}
+    assert kinds and kinds <= set(REASONS) | {"converged"}
+
+
+def test_progress_callback_and_cost():
+    """progress(step, n_steps, load_fraction) after every converged step, ending at the full load; the
+    result reports its cost."""
+    calls = []
+    res = solve(PAPER_SCENE.replace(gamma_l=2 * PAPER_SCENE.gamma_s * 0.2), refinement=1,
+                progress=lambda *a: calls.append(a), error_estimate=False)
+    assert calls and calls[-1][2] == 1.0 and calls[-1][0] == calls[-1][1]
+    assert [c[0] for c in calls] == list(range(1, len(calls) + 1))
+    cost = res.cost
+    assert cost["load_steps"] == len(res.steps) and cost["factorisations"] == res.timings["n_factor"] >= 1
+    assert cost["wall_time"] > 0 and cost["ndofs"] == res.ndofs

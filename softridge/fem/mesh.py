@@ -117,9 +117,10 @@ def triangle_angles(v: np.ndarray) -> np.ndarray:
 
 
 def divisions_for(refinement: int) -> int:
-    """Divisions per half-ring for a refinement level (>= 1): n = 4 * 2**refinement."""
-    if isinstance(refinement, bool) or not isinstance(refinement, (int, np.integer)) or refinement < 1:
-        raise ValueError(f"refinement must be an integer >= 1, got {refinement!r}")
+    """Divisions per half-ring for a refinement level (>= 0): n = 4 * 2**refinement.  Level 0 (n = 4, one row
+    over the thickness) is the parent mesh of the error estimate of level 1."""
+    if isinstance(refinement, bool) or not isinstance(refinement, (int, np.integer)) or refinement < 0:
+        raise ValueError(f"refinement must be an integer >= 0, got {refinement!r}")
     if refinement > 6:
         raise ValueError(f"refinement must be <= 6, got {refinement!r}")
     return 4 * 2 ** int(refinement)

@@ -57,12 +57,12 @@ class FemOptions:
         benchmarks/fem_convergence.py).
     tip_tie : bool or None
         Sliding tip only: tie the tip node's horizontal displacement to its two surface neighbours
-        (``softridge.fem.assembly``).  Default (None): solve untied and, if the continuation stalls, again
-        tied at the same h_min (recorded in ``notes`` and ``FemResult.tip_tie``).  With prestretch the
-        untied tip region can shear sideways on nm elements (measured at lam = 1.5, h_min = 1e-4 l_s: a
-        stall near gamma_l/2gamma_s = 0.6); the tied solve converges there.  Where both converge (lam = 1.5,
-        gamma_l/2gamma_s = 0.3, tests/test_fem_core.py) they differ by < 1e-6 deg in every angle and 1.4e-8
-        in the height.  Neither converges at h_min = 3e-5 l_s on the paper's scene.
+        (``softridge.fem.assembly``).  Default (None): start untied and, on a stall, switch the tie and
+        continue from a converged state before the stall (``notes`` say so; ``FemResult.tip_tie`` is the
+        treatment at the full load).  With prestretch the untied tip region can shear sideways on nm elements
+        (a stall near gamma_l/2gamma_s = 0.6 at lam = 1.5), the tied one can stall elsewhere (near 0.8 at
+        lam = 0.75); where both converge (lam = 1.5, gamma_l/2gamma_s = 0.3, tests/test_fem_core.py) they
+        differ by < 1e-6 deg in every angle and 1.4e-8 in the height.
     far_gap : float or None
         L - rho (m); default 40 h (h the prestretched thickness).
     tip : {"sliding", "material"}
@@ -78,6 +78,9 @@ class FemOptions:
         Continuation steps in the load fraction gamma_l / gamma_l(scene).
     max_iter : int
         Newton iterations per load step.
+    error_estimate : bool
+        Estimate the discretisation error (``FemResult.error``, ``angle_error``) from the parent mesh
+        (``softridge.fem.estimate``); costs ~10-30 % of the solve.
     max_time : float or None
         Time budget of the solve (s); beyond it :class:`FemConvergenceError` (reason "time") is raised.
         Default (None): 30 s at refinement 1, times 4 per refinement level (reported in
@@ -97,6 +100,7 @@ class FemOptions:
     max_step: float = 0.5
     max_iter: int = 25
     max_time: float | None = None
+    error_estimate: bool = True
 
 
 @dataclass(eq=False)
@@ -151,9 +155,14 @@ class FemResult:
         Every Newton attempt including failed (cut) steps, with its ``reason``.
     notes : list of str
         Events worth knowing (e.g. the default h_min fallback, see FemOptions.h_min).
+    error : dict
+        Estimated discretisation errors ``theta`` (rad, tip angle), ``height`` (m), ``theta_1um`` (rad,
+        :meth:`angle_at` at 1 um) from the parent mesh (``softridge.fem.estimate``); NaN when
+        ``error_estimate`` is off or the parent solve failed.
     timings : dict
-        Seconds: ``mesh``, ``setup``, ``assembly``, ``solve`` (factorisation + triangular solves), ``total``;
-        and counts ``n_assembly``, ``n_factor``.
+        Seconds: ``mesh``, ``assembly``, ``solve`` (factorisation + triangular solves), ``estimate`` (the
+        parent solve), ``total``, ``max_time`` (the budget); counts ``n_assembly``, ``n_factor``,
+        ``newton_iterations`` (with a fresh tangent), ``chord_iterations`` (reused factorisation).
     """
 
     scene: object
@@ -183,6 +192,35 @@ class FemResult:
     attempts: list
     timings: dict = field(default_factory=dict)
     notes: list = field(default_factory=list)
+    error: dict = field(default_factory=dict)
+    _parent: object = field(default=None, repr=False)
+
+    def _errors(self) -> dict:
+        if self._parent is None:
+            return {"theta": math.nan, "height": math.nan, "theta_1um": math.nan}
+        from .estimate import C_THETA_TIP
+
+        pm, pu = self._parent
+        tm, tp = tip_face_angles(pm, pu)
+        return {"theta": C_THETA_TIP * abs(math.pi - tm - tp - self.theta),
+                "height": abs(_height(pm, pu) - self.height), "theta_1um": self.angle_error(1e-6)}
+
+    def angle_error(self, delta: float) -> float:
+        """Estimated discretisation error (rad) of :meth:`angle_at` ``(delta)``: the difference to the same
+        angle on the parent mesh (``softridge.fem.estimate``); NaN without an estimate."""
+        if self._parent is None:
+            return math.nan
+        pm, pu = self._parent
+        return abs(_angle_at(pm, pu, delta) - self.angle_at(delta))
+
+    @property
+    def cost(self) -> dict:
+        """Wall time (s, error estimate included), unknowns, Newton and chord iterations, factorisations."""
+        t = self.timings
+        return {"wall_time": t.get("total", math.nan), "ndofs": self.ndofs,
+                "newton_iterations": t.get("newton_iterations", 0), "chord_iterations": t.get("chord_iterations", 0),
+                "factorisations": t.get("n_factor", 0), "load_steps": len(self.steps),
+                "estimate_time": t.get("estimate", 0.0)}
 
     def angle_at(self, delta: float) -> float:
         """Opening angle (rad) seen at Euclidean distance ``delta`` (m) from the deformed tip (chords to the
@@ -216,7 +254,7 @@ class FemResult:
                 "n_steps": len(self.steps), "newton_iterations": sum(s["iterations"] for s in self.steps),
                 "force_balance_residual": self.force_balance["residual_z"] / self.force_balance["scale"]
                 if self.force_balance["scale"] else self.force_balance["residual_z"],
-                "timings": dict(self.timings)}
+                "timings": dict(self.timings), "error": dict(self.error), "cost": self.cost}
 
 
 def _options(kwargs) -> FemOptions:
@@ -225,6 +263,8 @@ def _options(kwargs) -> FemOptions:
     if unknown:
         raise ValueError(f"unknown FEM option(s): {', '.join(sorted(unknown))} (known: {', '.join(sorted(known))})")
     o = FemOptions(**kwargs)
+    if isinstance(o.refinement, bool) or not isinstance(o.refinement, int) or not 1 <= o.refinement <= 6:
+        raise ValueError(f"refinement must be an integer in [1, 6], got {o.refinement!r}")
     if o.tip not in TIP_MODELS:
         raise ValueError(f"tip must be one of {TIP_MODELS}, got {o.tip!r}")
     if o.tip_tie and o.tip != "sliding":
@@ -372,12 +412,17 @@ def solve(scene, *, progress=None, **options) -> FemResult:
     r, zeta, rc, zc = _surface(mesh, u)
     if plane:  # the plane model's mesh has its tip at x' = far_gap; report r' = rho + x' as the axi model does
         r, rc = r + (rho - far_gap), rc + (rho - far_gap)
+    t_fine = time.perf_counter()
+    parent = None
+    if o.error_estimate:
+        parent = _parent_solve(scene, o, mesh, u, p, asm.tip_tie, rho if not plane else far_gap, h, far_gap,
+                               nopts, f_ref, notes)
     t_end = time.perf_counter()
     timings = {"mesh": t_mesh, "assembly": asm.timings["assembly"], "solve": stats.solve,
                "total": t_end - t_start, "n_assembly": asm.timings["n_assembly"], "n_factor": stats.factor_count,
                "newton_iterations": stats.newton_iterations, "chord_iterations": stats.chord_iterations,
-               "max_time": max_time}
-    return FemResult(
+               "max_time": max_time, "estimate": t_end - t_fine}
+    res = FemResult(
         scene=scene, options=o, mesh=mesh, u=u, p=p, r=r, zeta=zeta, r_current=rc, z_current=zc,
         theta=math.pi - tm - tp, theta_minus=tm, theta_plus=tp, height=_height(mesh, u), kink_force=kf,
         kink_force_total=kf_total, tip_surface_force=parts["f_surf_tip"],
@@ -388,3 +433,25 @@ def solve(scene, *, progress=None, **options) -> FemResult:
         min_angle_deg=mesh.min_angle_deg, h_min=mesh.h_min, tip_tie=asm.tip_tie, ndofs=asm.ndof,
         newton_history=[s["residuals"] for s in steps], steps=steps, attempts=stats.history, timings=timings,
         notes=notes)
+    res._parent = parent
+    res.error = res._errors()
+    return res
+
+
+def _parent_solve(scene, o, mesh, u, p, tie, tip_r, h, far_gap, nopts, f_ref, notes):
+    """The solution on the parent mesh (level - 1, same h_min) by Newton at full load from the transferred
+    fine state (``softridge.fem.estimate``); (mesh, u) or None with a note if Newton fails there."""
+    from .estimate import transfer
+
+    pmesh = build_mesh(tip_r, h, tip_r + far_gap, refinement=o.refinement - 1, h_min=mesh.h_min)
+    pasm = Assembler(pmesh, scene.shear_modulus, scene.stretch, scene.gamma_s, scene.contact_angle,
+                     geometry=o.geometry, drop_radius=scene.drop_radius, tip=o.tip, tip_tie=tie,
+                     laplace_pressure=o.laplace_pressure)
+    x0 = transfer(mesh, u, p, pmesh)
+    x0[pasm.fixed] = 0.0
+    try:
+        x, _, _ = continuation(pasm, scene.gamma_l, nopts, f_ref=f_ref, x0=x0, t0=1.0)
+    except FemConvergenceError as exc:
+        notes.append(f"error estimate unavailable: Newton on the parent mesh failed ({exc.reason})")
+        return None
+    return pmesh, x[: pasm.n_u].reshape(-1, 2).copy()

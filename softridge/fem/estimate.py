@@ -1,0 +1,64 @@
+"""Discretisation-error estimate of a FEM solution: the same problem on the parent (coarser) mesh.
+
+Two-level estimate.  The solution on mesh level r is transferred (P2 displacement and P1 pressure
+interpolated at the nodes) to the mesh of level r - 1 with the same smallest edge, and Newton is run
+there at the full load from that state (no continuation: the two solutions differ only by the
+discretisation error, so a few Newton iterations suffice, ~10-30 % of the fine solve).  For a quantity Q
+the estimate of the error of the level-r value is
+
+    e_Q = C_Q |Q_r - Q_(r-1)|.
+
+Why this estimate: it needs no second continuation and no dual problem (a dual-weighted residual for the
+tip angle would need the adjoint of the sliding-tip tangent, which is not symmetric), it estimates every
+quantity, the angle at any observation distance included, from the same parent state, and its effectivity
+can be measured against finer solutions.  C_Q: the measured per-level error ratios on the paper's scene
+(benchmarks/fem_accuracy_vs_time.py, levels 1-4) are 8-20 for the height and theta(1 um) (order p ~ 3-4
+in the level), so the plain difference (C = 1) over-estimates the level-r error by about the ratio minus
+one; the tip angle (P2 tangents at the tip node) converges slowly, per-level ratio 1.1-1.7, because the
+innermost fan of elements is the same at every level, so its difference is scaled by C_theta = 10.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .element import affine_map, p1_shape, p2_shape
+
+__all__ = ["transfer", "C_THETA_TIP"]
+
+C_THETA_TIP = 10.0
+"""Scale of the two-level difference of the tip angle (module docstring)."""
+
+
+def _locate(mesh, points, k=24):
+    """Element index and reference coordinates (n, 2) of ``points`` (n, 2) in ``mesh`` (nearest element by
+    barycentric distance among the ``k`` nearest centroids)."""
+    from scipy.spatial import cKDTree
+
+    tri = mesh.triangles
+    emap = affine_map(mesh.nodes[tri])
+    v0 = emap.nodes[:, 0]
+    cent = emap.nodes[:, :3].mean(axis=1)
+    k = min(k, len(tri))
+    _, cand = cKDTree(cent).query(points, k=k)
+    cand = cand.reshape(len(points), k)
+    d = points[:, None, :] - v0[cand]  # (n, k, 2)
+    xi = np.einsum("nkij,nkj->nki", emap.inv[cand], d)
+    lam3 = np.stack([1.0 - xi[..., 0] - xi[..., 1], xi[..., 0], xi[..., 1]], axis=-1)
+    outside = np.maximum(-lam3, 0.0).sum(-1)  # 0 inside
+    best = np.argmin(outside, axis=1)
+    rows = np.arange(len(points))
+    return cand[rows, best], xi[rows, best], outside[rows, best]
+
+
+def transfer(fine_mesh, u, p, coarse_mesh) -> np.ndarray:
+    """State vector on ``coarse_mesh`` interpolating the fine P2 displacement ``u`` (n_nodes, 2) and P1
+    pressure ``p`` (n_vertices,) at its nodes; the coordinates of both meshes are prestretched (m)."""
+    pts = coarse_mesh.nodes
+    el, xi, _ = _locate(fine_mesh, pts)
+    tri = fine_mesh.triangles[el]
+    N, _ = p2_shape(xi)
+    uc = np.einsum("na,nai->ni", N, u[tri])
+    nv = coarse_mesh.n_vertices
+    pc = np.einsum("na,na->n", p1_shape(xi[:nv]), p[tri[:nv, :3]])
+    return np.concatenate([uc.ravel(), pc])

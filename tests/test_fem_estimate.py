@@ -1,0 +1,50 @@
+"""The FEM's own discretisation-error estimate (softridge.fem.estimate: the parent-mesh difference).
+
+Reference: finer solutions of the same scene (refinement 3, the level-1 estimate's target) on coarse test
+scenes; the estimate must bound the actual error of the level-1 value and not exceed it by more than 20x
+where the actual error is above the Newton tolerance's floor (1e-7 relative).
+"""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from softridge.fem import solve
+from softridge.scene import PAPER_SCENE
+
+SCENES = {"lam1": PAPER_SCENE.replace(gamma_l=2 * 0.4 * PAPER_SCENE.gamma_s),
+          "lam1.5": PAPER_SCENE.replace(stretch=1.5, gamma_l=2 * 0.4 * PAPER_SCENE.gamma_s)}
+FAR = 20.0  # far gap in prestretched thicknesses (smaller domain: faster; the same for both levels)
+
+
+@pytest.fixture(scope="module", params=sorted(SCENES))
+def pair(request):
+    s = SCENES[request.param]
+    fg = FAR * s.prestretched_thickness
+    coarse = solve(s, refinement=1, far_gap=fg)
+    fine = solve(s, refinement=3, far_gap=fg, error_estimate=False)
+    return request.param, coarse, fine
+
+
+def test_estimate_bounds_the_error_of_height_and_angle_at_1um(pair):
+    name, c, f = pair
+    actual = {"height": abs(c.height - f.height), "theta_1um": abs(c.angle_at(1e-6) - f.angle_at(1e-6))}
+    for q, a in actual.items():
+        est = c.error[q]
+        print(f"{name} {q}: estimate {est:.3e}, actual {a:.3e}, effectivity {est / a:.2f}")
+        assert est >= a
+        assert est <= 20 * a
+    assert c.angle_error(1e-6) == c.error["theta_1um"]
+
+
+def test_estimate_of_the_tip_angle_and_the_cost_fields(pair):
+    name, c, f = pair
+    a = abs(c.theta - f.theta)
+    print(f"{name} theta_tip: estimate {c.error['theta']:.3e}, actual {a:.3e}")
+    assert c.error["theta"] >= a
+    cost = c.cost
+    assert cost["ndofs"] == c.ndofs and cost["factorisations"] >= 1 and cost["newton_iterations"] >= 1
+    assert 0 < cost["estimate_time"] < cost["wall_time"]
+    assert all(math.isnan(v) for v in f.error.values())
