@@ -57,8 +57,8 @@ class FemOptions:
         benchmarks/fem_convergence.py).
     tip_tie : bool or None
         Sliding tip only: tie the tip node's horizontal displacement to its two surface neighbours
-        (``softridge.fem.assembly``).  Default (None): start untied and, on a stall, switch the tie and
-        continue from a converged state before the stall (``notes`` say so; ``FemResult.tip_tie`` is the
+        (``softridge.fem.assembly``).  Default (None): start tied for lam > 1, untied otherwise, and, on a
+        stall, switch the tie and continue from a converged state before the stall (``notes`` say so; ``FemResult.tip_tie`` is the
         treatment at the full load).  With prestretch the untied tip region can shear sideways on nm elements
         (a stall near gamma_l/2gamma_s = 0.6 at lam = 1.5), the tied one can stall elsewhere (near 0.8 at
         lam = 0.75); where both converge (lam = 1.5, gamma_l/2gamma_s = 0.3, tests/test_fem_core.py) they
@@ -290,8 +290,7 @@ def _max_time(o) -> float:
 def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, notes, *, last):
     """Continuation to the full load on ``mesh`` with the tip treatment of ``o.tip_tie``.
 
-    Default (tip_tie None, sliding tip): start untied; on a stall, switch the tie (on, and off again on a
-    later stall) and continue from the last converged state at <= 0.8 times the stall load (same mesh, same
+    Default (tip_tie None, sliding tip): start tied for lam > 1, untied otherwise; on a stall, switch the tie and continue from the last converged state at <= 0.8 times the stall load (same mesh, same
     unknowns).
     Both treatments give the same solution (angles within 1e-6 deg, FemOptions.tip_tie).  A stall that the
     switch does not move past is diagnosed as a tip mode.  Returns (x, assembler, stats, steps).
@@ -302,7 +301,9 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
                          laplace_pressure=o.laplace_pressure)
 
     switch = o.tip_tie is None and o.tip == "sliding"
-    tie = bool(o.tip_tie)
+    # up front: tied under tension (lam > 1, where the untied tip region shears sideways and stalls near
+    # gamma_l/2gamma_s = 0.6-0.7), untied otherwise; the other treatment only after a stall
+    tie = bool(o.tip_tie) if not switch else scene.stretch > 1.0
     asm = assembler(tie)
     stats = _Stats()
     if not switch:
