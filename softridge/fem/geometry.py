@@ -31,19 +31,26 @@ from .element import LINE_QUAD, line_p2_shape
 __all__ = ["Kinematics", "AXISYMMETRIC", "PLANE_STRAIN", "KINEMATICS", "kinematics"]
 
 
-def _edge_tangents(Xe, Ue):
-    """dx/dt (n_edges, nq, 2) of P2 edges at the line quadrature points, and its length.
+_LINE_N, _LINE_DN = line_p2_shape(LINE_QUAD[0])
+
+
+def _surface(Xe, Ue, gamma_s, axi, hessian):
+    """Surface energy terms by the compiled kernel ``softridge.fem._numba_surface`` (formulas there).
 
     The prestretched positions ``Xe`` and displacements ``Ue`` (n_edges, 3, 2) are kept apart so that the
     tangent dN.X + dN.U of nm-sized edges near the tip is not computed from differences of the mm-sized
     current coordinates (round-off floor ~1e-10 otherwise).
     """
-    _, dN = line_p2_shape(LINE_QUAD[0])
-    a = np.einsum("qa,eai->eqi", dN, Xe) + np.einsum("qa,eai->eqi", dN, Ue)
-    s = np.sqrt((a**2).sum(-1))
-    if np.any(s <= 0.0):
+    from ._numba_surface import surface_terms
+
+    Xe = np.ascontiguousarray(Xe, dtype=float)
+    Ue = np.ascontiguousarray(Ue, dtype=float)
+    ne = len(Xe)
+    E, g = np.empty(ne), np.empty((ne, 3, 2))
+    K = np.empty((ne, 6, 6)) if hessian else np.empty((0, 6, 6))
+    if not surface_terms(Xe, Ue, _LINE_N, _LINE_DN, LINE_QUAD[1], float(gamma_s), axi, hessian, E, g, K):
         raise FloatingPointError("degenerate surface edge")
-    return a, s
+    return E, g, (K if hessian else None)
 
 
 class Kinematics:
@@ -124,28 +131,7 @@ class Axisymmetric(Kinematics):
 
     def surface_energy_terms(self, Xe, Ue, gamma_s, *, hessian=True):
         """2 pi gamma_s Int r |dx| (current area); see :meth:`Kinematics.surface_energy_terms`."""
-        t, wq = LINE_QUAD
-        N, dN = line_p2_shape(t)
-        a, s = _edge_tangents(Xe, Ue)
-        xe = Xe + Ue
-        r = np.einsum("qa,ea->eq", N, xe[..., 0])
-        k = 2.0 * math.pi * gamma_s
-        E = k * (wq * r * s).sum(-1)
-        ahat = a / s[..., None]
-        g = k * (np.einsum("q,eq,qa,i->eai", wq, s, N, np.array([1.0, 0.0]))
-                 + np.einsum("q,eq,qa,eqi->eai", wq, r, dN, ahat))
-        if not hessian:
-            return E, g, None
-        ne = len(xe)
-        K = np.zeros((ne, 3, 2, 3, 2))
-        # d/dx_b of [s N_a e_r + r N'_a ahat]
-        # s term: N_a e_r (x) N'_b ahat ; r term: N'_a ahat (x) N_b e_r + r N'_a N'_b (I - ahat ahat)/s
-        er_ahat = np.einsum("q,qa,qb,eqj->eabj", wq, N, dN, ahat)  # (ne, 3, 3, 2): i = r component
-        K[:, :, 0, :, :] += er_ahat
-        K[:, :, :, :, 0] += np.einsum("q,qa,qb,eqi->eaib", wq, dN, N, ahat)
-        proj = np.eye(2) - np.einsum("eqi,eqj->eqij", ahat, ahat)
-        K += np.einsum("q,eq,qa,qb,eqij->eaibj", wq, r / s, dN, dN, proj)
-        return E, g, k * K.reshape(ne, 6, 6)
+        return _surface(Xe, Ue, gamma_s, True, hessian)
 
     def dead_loads(self, mesh, contact_angle, drop_radius, *, laplace_pressure=True) -> np.ndarray:
         """Ring force 2 pi rho (sin(alpha) e_z - cos(alpha) e_r) on the tip node (rho its r') and the Laplace
@@ -187,17 +173,7 @@ class PlaneStrain(Kinematics):
 
     def surface_energy_terms(self, Xe, Ue, gamma_s, *, hessian=True):
         """gamma_s Int |dx| (current length); see :meth:`Kinematics.surface_energy_terms`."""
-        t, wq = LINE_QUAD
-        _, dN = line_p2_shape(t)
-        a, s = _edge_tangents(Xe, Ue)
-        E = gamma_s * (wq * s).sum(-1)
-        ahat = a / s[..., None]
-        g = gamma_s * np.einsum("q,qa,eqi->eai", wq, dN, ahat)
-        if not hessian:
-            return E, g, None
-        proj = np.eye(2) - np.einsum("eqi,eqj->eqij", ahat, ahat)
-        K = gamma_s * np.einsum("q,eq,qa,qb,eqij->eaibj", wq, 1.0 / s, dN, dN, proj)
-        return E, g, K.reshape(len(Xe), 6, 6)
+        return _surface(Xe, Ue, gamma_s, False, hessian)
 
     def dead_loads(self, mesh, contact_angle, drop_radius, *, laplace_pressure=True) -> np.ndarray:
         """Line force (sin(alpha) e_z - cos(alpha) e_x) on the tip node and the Laplace pressure

@@ -450,9 +450,17 @@ def _parent_solve(scene, o, mesh, u, p, tie, tip_r, h, far_gap, nopts, f_ref, no
                      laplace_pressure=o.laplace_pressure)
     x0 = transfer(mesh, u, p, pmesh)
     x0[pasm.fixed] = 0.0
+    t0 = time.perf_counter()
     try:
         x, _, _ = continuation(pasm, scene.gamma_l, nopts, f_ref=f_ref, x0=x0, t0=1.0)
     except FemConvergenceError as exc:
-        notes.append(f"error estimate unavailable: Newton on the parent mesh failed ({exc.reason})")
-        return None
+        # the transferred state can invert coarse elements at the tip: then a continuation from zero on
+        # the parent mesh (the parent has ~1/3 of the unknowns), within the remaining time budget
+        try:
+            x, _, _ = continuation(pasm, scene.gamma_l, nopts, f_ref=f_ref)
+            notes.append(f"error estimate: Newton from the transferred state failed on the parent mesh "
+                         f"({exc.reason}); parent solved by continuation in {time.perf_counter() - t0:.1f} s")
+        except FemConvergenceError as exc2:
+            notes.append(f"error estimate unavailable: the parent mesh did not converge ({exc2.reason})")
+            return None
     return pmesh, x[: pasm.n_u].reshape(-1, 2).copy()

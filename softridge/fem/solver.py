@@ -123,7 +123,7 @@ class _Linear:
         D = 1.0 / np.sqrt(np.concatenate([du, sp_]))
         Ds = sp.diags(D)
         Ks = (Ds @ K @ Ds).tocsc()
-        self.lu = spla.splu(Ks, permc_spec="COLAMD")
+        self.lu = spla.splu(Ks, permc_spec="COLAMD", diag_pivot_thresh=0.1, options={"SymmetricMode": True})
         self.D = D
         stats.factor_count += 1
         stats.solve += time.perf_counter() - t0
