@@ -57,8 +57,8 @@ class FemOptions:
         benchmarks/fem_convergence.py).
     tip_tie : bool or None
         Sliding tip only: tie the tip node's horizontal displacement to its two surface neighbours
-        (``softridge.fem.assembly``).  Default (None): start tied for lam > 1, untied otherwise, and, on a
-        stall, switch the tie and continue from a converged state before the stall (``notes`` say so; ``FemResult.tip_tie`` is the
+        (``softridge.fem.assembly``).  Default (None): start tied for |lam - 1| > 0.1, untied otherwise,
+        and, on a stall, switch the tie and continue from a converged state before the stall (``notes`` say so; ``FemResult.tip_tie`` is the
         treatment at the full load).  With prestretch the untied tip region can shear sideways on nm elements
         (a stall near gamma_l/2gamma_s = 0.6 at lam = 1.5), the tied one can stall elsewhere (near 0.8 at
         lam = 0.75); where both converge (lam = 1.5, gamma_l/2gamma_s = 0.3, tests/test_fem_core.py) they
@@ -83,7 +83,7 @@ class FemOptions:
         (``softridge.fem.estimate``); costs ~10-30 % of the solve.
     max_time : float or None
         Time budget of the solve (s); beyond it :class:`FemConvergenceError` (reason "time") is raised.
-        Default (None): 30 s at refinement 1, times 4 per refinement level (reported in
+        Default (None): 60 s at refinement 1, times 4 per refinement level (reported in
         ``FemResult.timings["max_time"]``).
     """
 
@@ -283,14 +283,15 @@ def _options(kwargs) -> FemOptions:
 
 
 def _max_time(o) -> float:
-    """The time budget (s): ``max_time`` or, by default, 30 s at refinement 1, times 4 per level."""
-    return o.max_time if o.max_time is not None else 30.0 * 4.0 ** (o.refinement - 1)
+    """The time budget (s): ``max_time`` or, by default, 60 s at refinement 1, times 4 per level."""
+    return o.max_time if o.max_time is not None else 60.0 * 4.0 ** (o.refinement - 1)
 
 
 def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, notes, *, last):
     """Continuation to the full load on ``mesh`` with the tip treatment of ``o.tip_tie``.
 
-    Default (tip_tie None, sliding tip): start tied for lam > 1, untied otherwise; on a stall, switch the tie and continue from the last converged state at <= 0.8 times the stall load (same mesh, same
+    Default (tip_tie None, sliding tip): start tied for |lam - 1| > 0.1, untied otherwise; on a stall, switch
+    the tie and continue from the last converged state at <= 0.8 times the stall load (same mesh, same
     unknowns).
     Both treatments give the same solution (angles within 1e-6 deg, FemOptions.tip_tie).  A stall that the
     switch does not move past is diagnosed as a tip mode.  Returns (x, assembler, stats, steps).
@@ -301,9 +302,10 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
                          laplace_pressure=o.laplace_pressure)
 
     switch = o.tip_tie is None and o.tip == "sliding"
-    # up front: tied under tension (lam > 1, where the untied tip region shears sideways and stalls near
-    # gamma_l/2gamma_s = 0.6-0.7), untied otherwise; the other treatment only after a stall
-    tie = bool(o.tip_tie) if not switch else scene.stretch > 1.0
+    # up front: tied in a prestressed layer (|lam - 1| > 0.1: there the untied tip region shears sideways
+    # and stalls, near gamma_l/2gamma_s = 0.5 at lam = 0.75, 0.6 at 1.5, 0.7 at 2), untied otherwise (the
+    # tied tip stalls near 0.9 at lam = 1); the other treatment only after a stall
+    tie = bool(o.tip_tie) if not switch else abs(scene.stretch - 1.0) > 0.1
     asm = assembler(tie)
     stats = _Stats()
     if not switch:
