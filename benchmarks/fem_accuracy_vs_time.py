@@ -313,6 +313,27 @@ def _child(pythonpath, lam, ratio, ref):
     return json.loads(lines[-1]) if lines else {"failed": out.stderr.strip().splitlines()[-1:], "time": float("nan")}
 
 
+def _print_rows(lam, ref, new, prev, deg):
+    for name, r in (("new", new), ("old", prev)):
+        if "failed" in r or "failed" in ref:
+            print(f"| {lam} | {name} | | | {r.get('time', float('nan')):.1f} | failed: "
+                  f"{r.get('failed', ref.get('failed'))} |", flush=True)
+            continue
+        print(f"| {lam} | {name} | {r['refinement']} | {r['ndofs']} | {r['time']:.2f} | {r['steps']} | "
+              f"{r['newton'] / max(r['steps'], 1):.1f} | {r['n_factor']} | {deg(r['theta']):.4f} | "
+              f"{deg(r['theta'] - ref['theta']):+.4f} | {deg(r['theta_1um']):.4f} | "
+              f"{deg(r['theta_1um'] - ref['theta_1um']):+.4f} | {r['height'] * 1e6:.5f} | "
+              f"{100 * (r['height'] / ref['height'] - 1):+.4f} |", flush=True)
+    e = new.get("error") or {}
+    if e and "failed" not in new and "failed" not in ref:
+        def eff(est, act):
+            return f"{est:.2e} ({est / act:.1f}x)" if act else f"{est:.2e}"
+        print(f"| {lam} | new est. | | | | | | | | {eff(deg(e['theta']), abs(deg(new['theta'] - ref['theta'])))} | "
+              f"| {eff(deg(e['theta_1um']), abs(deg(new['theta_1um'] - ref['theta_1um'])))} | | "
+              f"{eff(100 * e['height'] / ref['height'], abs(100 * (new['height'] / ref['height'] - 1)))} |",
+              flush=True)
+
+
 def compare(rev, lams, ratio, reference, log):
     """--compare REV (module docstring, item 4)."""
     import os
@@ -324,6 +345,12 @@ def compare(rev, lams, ratio, reference, log):
     old = os.path.join(tmp, "rev")
     subprocess.run(["git", "-C", here, "worktree", "add", "--detach", "-f", old, rev], check=True,
                    capture_output=True)
+    deg = math.degrees
+    print(f"# default solve, paper scene, gamma_l/2gamma_s = {ratio}; errors against this tree's refinement "
+          f"{reference}; 'new' = this tree, 'old' = {rev}; est = this tree's FemResult.error (effectivity)")
+    print("| lam | code | ref | dofs | time [s] | load steps | Newton it. per step | factorisations | theta tip "
+          "[deg] | err | theta(1um) [deg] | err | height [um] | err [%] |")
+    print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|", flush=True)
     rows = []
     try:
         for lam in lams:
@@ -333,31 +360,9 @@ def compare(rev, lams, ratio, reference, log):
             prev = _child(old, lam, ratio, "default")
             rows.append((lam, ref, new, prev))
             log(f"lam = {lam}: new {new.get('time', float('nan')):.1f} s, {rev} {prev.get('time', float('nan')):.1f} s")
+            _print_rows(lam, ref, new, prev, deg)
     finally:
         subprocess.run(["git", "-C", here, "worktree", "remove", "--force", old], capture_output=True)
-    deg = math.degrees
-    print(f"# default solve, paper scene, gamma_l/2gamma_s = {ratio}; errors against this tree's refinement "
-          f"{reference}; 'new' = this tree, 'old' = {rev}; est = this tree's FemResult.error (effectivity)")
-    print("| lam | code | ref | dofs | time [s] | load steps | Newton it. per step | factorisations | theta tip "
-          "[deg] | err | theta(1um) [deg] | err | height [um] | err [%] |")
-    print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
-    for lam, ref, new, prev in rows:
-        for name, r in (("new", new), ("old", prev)):
-            if "failed" in r or "failed" in ref:
-                print(f"| {lam} | {name} | | | {r.get('time', float('nan')):.1f} | failed: {r.get('failed', ref.get('failed'))} |")
-                continue
-            print(f"| {lam} | {name} | {r['refinement']} | {r['ndofs']} | {r['time']:.2f} | {r['steps']} | "
-                  f"{r['newton'] / max(r['steps'], 1):.1f} | {r['n_factor']} | {deg(r['theta']):.4f} | "
-                  f"{deg(r['theta'] - ref['theta']):+.4f} | {deg(r['theta_1um']):.4f} | "
-                  f"{deg(r['theta_1um'] - ref['theta_1um']):+.4f} | {r['height'] * 1e6:.5f} | "
-                  f"{100 * (r['height'] / ref['height'] - 1):+.4f} |")
-        e = new.get("error") or {}
-        if e and "failed" not in new and "failed" not in ref:
-            def eff(est, act):
-                return f"{est:.2e} ({est / act:.1f}x)" if act else f"{est:.2e}"
-            print(f"| {lam} | new est. | | | | | | | | {eff(deg(e['theta']), abs(deg(new['theta'] - ref['theta'])))} | "
-                  f"| {eff(deg(e['theta_1um']), abs(deg(new['theta_1um'] - ref['theta_1um'])))} | | "
-                  f"{eff(100 * e['height'] / ref['height'], abs(100 * (new['height'] / ref['height'] - 1)))} |")
     return rows
 
 
