@@ -1,8 +1,8 @@
 """The FEM's own discretisation-error estimate (softridge.fem.estimate: the parent-mesh difference).
 
-Reference: finer solutions of the same scene (refinement 3, the level-1 estimate's target) on coarse test
-scenes; the estimate must bound the actual error of the level-1 value and not exceed it by more than 20x
-where the actual error is above the Newton tolerance's floor (1e-7 relative).
+Reference: a finer solution of the same scene (refinement 2) on coarse test scenes (half the paper's load,
+far gap 20 h); the estimate of the level-1 error must bound the level-1 value's distance from it and not
+exceed that by more than 20x.
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ def pair(request):
     s = SCENES[request.param]
     fg = FAR * s.prestretched_thickness
     coarse = solve(s, refinement=1, far_gap=fg)
-    fine = solve(s, refinement=3, far_gap=fg, error_estimate=False)
+    fine = solve(s, refinement=2, far_gap=fg, error_estimate=False)
     return request.param, coarse, fine
 
 

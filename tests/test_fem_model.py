@@ -21,7 +21,7 @@ def test_opening_angle_is_the_solve_tip_angle_and_is_cached():
     """opening_angle == solve(...).theta on the same mesh, and a second call does not solve again."""
     fem_model._cached_theta.cache_clear()
     th = fem.opening_angle(SCENE, refinement=1)
-    assert th == fem.solve(SCENE, refinement=1).theta
+    assert th == fem.solve(SCENE, refinement=1, error_estimate=False).theta
     assert fem.opening_angle(SCENE, refinement=1) == th
     info = fem_model._cached_theta.cache_info()
     assert (info.hits, info.misses) == (1, 1)

@@ -30,7 +30,7 @@ def convergence_summary(exc) -> str:
 
 @functools.lru_cache(maxsize=256)
 def _cached_theta(scene, refinement):
-    opts = {} if refinement is None else {"refinement": refinement}
+    opts = {"error_estimate": False} if refinement is None else {"refinement": refinement, "error_estimate": False}
     try:
         return solve(scene, **opts).theta
     except FemConvergenceError as exc:
