@@ -295,7 +295,8 @@ except Exception as exc:
 wall = time.perf_counter() - t0
 tm = r.timings
 its = [st["iterations"] for st in r.steps]
-out = {"time": wall, "theta": r.theta, "theta_1um": r.angle_at(1e-6), "height": r.height, "ndofs": r.ndofs,
+import softridge
+out = {"file": softridge.__file__, "time": wall, "theta": r.theta, "theta_1um": r.angle_at(1e-6), "height": r.height, "ndofs": r.ndofs,
        "refinement": r.options.refinement, "steps": len(its), "newton": sum(its), "n_factor": tm.get("n_factor"),
        "error": getattr(r, "error", None), "notes": r.notes}
 print(json.dumps(out, default=float))
@@ -307,9 +308,14 @@ def _child(pythonpath, lam, ratio, ref):
     import subprocess
 
     env = dict(os.environ, PYTHONPATH=pythonpath)
+    # cwd = the tree itself: "python -c" puts the working directory first on sys.path
     out = subprocess.run([sys.executable, "-c", _CHILD, str(lam), str(ratio), str(ref)], env=env,
-                         capture_output=True, text=True)
+                         capture_output=True, text=True, cwd=pythonpath)
     lines = [ln for ln in out.stdout.splitlines() if ln.startswith("{")]
+    if lines:
+        doc = json.loads(lines[-1])
+        doc["code"] = pythonpath
+        return doc
     return json.loads(lines[-1]) if lines else {"failed": out.stderr.strip().splitlines()[-1:], "time": float("nan")}
 
 

@@ -19,7 +19,8 @@ best admissible of the secant extrapolation of the last two converged states, th
 with the last factorisation and the last converged state itself (by the residual at the new load); the
 next step length follows the Newton work of the last one (x2 after <= 3 iterations, x1.5 after <= 5, x0.7
 after > 10; the first contraction is a poor guide here, as it is set by the det F > 0 limit of the line
-search near the tip); a failed step is halved and retried from the last converged state.  Failures
+search near the tip); a step whose Newton fails with the merit ||D R|| is retried once with the 2-norm of
+the normalised residuals as the merit, then halved and retried from the last converged state.  Failures
 raise :class:`FemConvergenceError` with the residual history, a diagnosed ``reason`` and the last
 converged ``state`` (so a caller may continue from it, e.g. with another tip treatment).
 """
