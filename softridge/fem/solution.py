@@ -33,7 +33,7 @@ from .post import height as _height
 from .post import kink_force as _kink_force
 from .post import surface as _surface
 from .post import tip_face_angles, vertical_force_balance
-from .solver import FemConvergenceError, NewtonOptions, _Stats, continuation
+from .solver import CAUTIOUS, FemConvergenceError, NewtonOptions, _Stats, continuation
 
 __all__ = ["solve", "FemResult", "FemOptions", "DEFAULT_REFINEMENT"]
 
@@ -57,8 +57,8 @@ class FemOptions:
         benchmarks/fem_convergence.py).
     tip_tie : bool or None
         Sliding tip only: tie the tip node's horizontal displacement to its two surface neighbours
-        (``softridge.fem.assembly``).  Default (None): start tied for |lam - 1| > 0.1, untied otherwise,
-        and, on a stall, switch the tie and continue from a converged state before the stall (``notes`` say so; ``FemResult.tip_tie`` is the
+        (``softridge.fem.assembly``).  Default (None): start tied for lam > 1.1, untied otherwise, and,
+        on a stall, switch the tie and continue from a converged state before the stall (``notes`` say so; ``FemResult.tip_tie`` is the
         treatment at the full load).  With prestretch the untied tip region can shear sideways on nm elements
         (a stall near gamma_l/2gamma_s = 0.6 at lam = 1.5), the tied one can stall elsewhere (near 0.8 at
         lam = 0.75); where both converge (lam = 1.5, gamma_l/2gamma_s = 0.3, tests/test_fem_core.py) they
@@ -290,34 +290,37 @@ def _max_time(o) -> float:
 def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, notes, *, last):
     """Continuation to the full load on ``mesh`` with the tip treatment of ``o.tip_tie``.
 
-    Default (tip_tie None, sliding tip): start tied for |lam - 1| > 0.1, untied otherwise; on a stall, switch
-    the tie and continue from the last converged state at <= 0.8 times the stall load (same mesh, same
+    Default (tip_tie None, sliding tip): start tied for lam > 1.1, untied otherwise; on a stall, switch the tie and continue from the last converged state at <= 0.8 times the stall load (same mesh, same
     unknowns).
     Both treatments give the same solution (angles within 1e-6 deg, FemOptions.tip_tie).  A stall that the
     switch does not move past is diagnosed as a tip mode.  Returns (x, assembler, stats, steps).
     """
+    def run(asm, **kw):
+        opts = nopts if asm.tip_tie else dataclasses.replace(nopts, **CAUTIOUS)
+        return continuation(asm, scene.gamma_l, opts, f_ref=f_ref, progress=progress, stats=stats, **kw)
+
     def assembler(tie):
         return Assembler(mesh, scene.shear_modulus, scene.stretch, scene.gamma_s, scene.contact_angle,
                          geometry=o.geometry, drop_radius=scene.drop_radius, tip=o.tip, tip_tie=tie,
                          laplace_pressure=o.laplace_pressure)
 
     switch = o.tip_tie is None and o.tip == "sliding"
-    # up front: tied in a prestressed layer (|lam - 1| > 0.1: there the untied tip region shears sideways
-    # and stalls, near gamma_l/2gamma_s = 0.5 at lam = 0.75, 0.6 at 1.5, 0.7 at 2), untied otherwise (the
-    # tied tip stalls near 0.9 at lam = 1); the other treatment only after a stall
-    tie = bool(o.tip_tie) if not switch else abs(scene.stretch - 1.0) > 0.1
+    # up front: tied under tension (lam > 1.1: there the untied tip region shears sideways and stalls, near
+    # gamma_l/2gamma_s = 0.6 at lam = 1.5, 0.7 at 2), untied otherwise (the tied tip stalls near 0.8 at
+    # lam = 0.75 and 0.9 at lam = 1); the other treatment only after a stall.  The untied tip runs with the
+    # cautious continuation settings (solver.CAUTIOUS).
+    tie = bool(o.tip_tie) if not switch else scene.stretch > 1.1
     asm = assembler(tie)
     stats = _Stats()
     if not switch:
-        x, stats, steps = continuation(asm, scene.gamma_l, nopts, f_ref=f_ref, progress=progress, stats=stats)
+        x, stats, steps = run(asm)
         return x, asm, stats, steps
     x0, t0, steps_done, stalls = None, 0.0, [], []
     final = False
     while True:
         try:
             # a switchable attempt gives up after 3 consecutive cuts; the final one only below min_step
-            x, stats, steps = continuation(asm, scene.gamma_l, nopts, f_ref=f_ref, progress=progress, x0=x0,
-                                           t0=t0, stats=stats, max_cuts=None if final else 3)
+            x, stats, steps = run(asm, x0=x0, t0=t0, max_cuts=None if final else 3)
             return x, asm, stats, steps_done + steps
         except FemConvergenceError as exc:
             if exc.reason == "time":
@@ -452,6 +455,8 @@ def _parent_solve(scene, o, mesh, u, p, tie, tip_r, h, far_gap, nopts, f_ref, no
                      laplace_pressure=o.laplace_pressure)
     x0 = transfer(mesh, u, p, pmesh)
     x0[pasm.fixed] = 0.0
+    if not tie:
+        nopts = dataclasses.replace(nopts, **CAUTIOUS)
     t0 = time.perf_counter()
     try:
         x, _, _ = continuation(pasm, scene.gamma_l, nopts, f_ref=f_ref, x0=x0, t0=1.0)

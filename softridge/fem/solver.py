@@ -19,7 +19,7 @@ best admissible of the secant extrapolation of the last two converged states, th
 with the last factorisation and the last converged state itself (by the residual at the new load); the
 next step length follows the Newton work of the last one (x2 after <= 3 iterations, x1.5 after <= 5, x0.7
 after > 10; the first contraction is a poor guide here, as it is set by the det F > 0 limit of the line
-search near the tip); a step whose Newton fails with the merit ||D R|| is retried once with the 2-norm of
+search near the tip), or, with ``cautious`` (:data:`CAUTIOUS`), only x1.5 after <= 5; a step whose Newton fails with the merit ||D R|| is retried once with the 2-norm of
 the normalised residuals as the merit, then halved and retried from the last converged state.  Failures
 raise :class:`FemConvergenceError` with the residual history, a diagnosed ``reason`` and the last
 converged ``state`` (so a caller may continue from it, e.g. with another tip treatment).
@@ -35,7 +35,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-__all__ = ["FemConvergenceError", "NewtonOptions", "newton", "continuation", "REASONS"]
+__all__ = ["FemConvergenceError", "NewtonOptions", "newton", "continuation", "REASONS", "CAUTIOUS"]
 
 REASONS = {
     "inversion": "element inversion (det F <= 0 at every line-search trial)",
@@ -82,6 +82,16 @@ class NewtonOptions:
     max_step: float = 0.5
     deadline: float = math.inf  # time.perf_counter() value after which the solve gives up
     chord_contraction: float = 0.25  # reuse the factorisation after a full step with merit ratio below this
+    secant: bool = True  # offer the secant predictor
+    cautious: bool = False  # step growth x1.5 after <= 5 iterations only
+
+
+CAUTIOUS = {"secant": False, "cautious": True, "chord_contraction": 0.0, "max_backtracks": 12}
+"""NewtonOptions overrides for the untied sliding tip (``softridge.fem.solution``): no secant predictor,
+cautious step growth, no chord steps, 12 backtracks.  Measured on the paper's scene at refinement 2: with
+them the untied tip reaches the full load at lam = 0.75 and 1 without a stall (138 and 152 factorisations),
+without them it stalls near gamma_l/2gamma_s = 0.52; for the tied tip they cost 1.7-3x more factorisations
+(lam = 1.5, 2), so the tied tip runs without them."""
 
 
 @dataclass
@@ -252,10 +262,10 @@ def newton(asm, x0, load, opts: NewtonOptions, stats: _Stats, f_ref, *, merit="s
             R, K, _ = asm.evaluate(x, load)
 
 
-def _predictors(asm, x, x_prev, t, t_prev, t_new, gamma_l, stats):
+def _predictors(asm, x, x_prev, t, t_prev, t_new, gamma_l, stats, secant=True):
     """Candidate starting points for the step t -> t_new: secant, tangent (Euler), the last state."""
     out = []
-    if x_prev is not None and t > t_prev:
+    if x_prev is not None and t > t_prev and secant:
         out.append(("secant", x + (t_new - t) / (t - t_prev) * (x - x_prev)))
     if stats.lin is not None:
         try:
@@ -303,7 +313,7 @@ def continuation(asm, gamma_l, opts: NewtonOptions, *, f_ref, progress=None, x0=
             t_new = 1.0
         load = t_new * gamma_l
         best = None
-        for name, xp in _predictors(asm, x, x_prev, t, t_prev, t_new, gamma_l, stats):
+        for name, xp in _predictors(asm, x, x_prev, t, t_prev, t_new, gamma_l, stats, secant=opts.secant):
             Rp, ok = _residual(asm, xp, load)
             if not ok:
                 continue
@@ -345,7 +355,10 @@ def continuation(asm, gamma_l, opts: NewtonOptions, *, f_ref, progress=None, x0=
         steps.append({"load_fraction": t_new, "iterations": it, "residuals": hist, "predictor": best[1]})
         x_prev, t_prev, x, t = x, t, xn, t_new
         stats.checkpoints.append((t, x))
-        dt = dt * (2.0 if it <= 3 else 1.5 if it <= 5 else 1.0 if it <= 10 else 0.7)
+        if opts.cautious:
+            dt = dt * (1.5 if it <= 5 else 1.0)
+        else:
+            dt = dt * (2.0 if it <= 3 else 1.5 if it <= 5 else 1.0 if it <= 10 else 0.7)
         dt = min(max(dt, opts.min_step), opts.max_step)
         if progress is not None:
             remaining = math.ceil(max(0.0, 1.0 - t) / dt) if t < 1.0 else 0
