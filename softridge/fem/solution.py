@@ -36,7 +36,7 @@ from .post import height as _height
 from .post import kink_force as _kink_force
 from .post import surface as _surface
 from .post import tip_face_angles, vertical_force_balance
-from .solver import FemConvergenceError, NewtonOptions, continuation
+from .solver import CAUTIOUS, FemConvergenceError, NewtonOptions, _Stats, continuation
 from .surface import tip_surface_state
 from ..surface_law import law_of
 
@@ -62,12 +62,12 @@ class FemOptions:
         benchmarks/fem_convergence.py).
     tip_tie : bool or None
         Sliding tip only: tie the tip node's horizontal displacement to its two surface neighbours
-        (``softridge.fem.assembly``).  Default (None): solve untied and, if the continuation stalls, again
-        tied at the same h_min (recorded in ``notes`` and ``FemResult.tip_tie``).  With prestretch the
-        untied tip region can shear sideways on nm elements (measured at lam = 1.5, h_min = 1e-4 l_s: a
-        stall near gamma_l/2gamma_s = 0.6); the tied solve converges there.  Where both converge (lam = 1.5,
-        gamma_l/2gamma_s = 0.3, tests/test_fem_core.py) they differ by < 1e-6 deg in every angle and 1.4e-8
-        in the height.  Neither converges at h_min = 3e-5 l_s on the paper's scene.
+        (``softridge.fem.assembly``).  Default (None): start tied for lam > 1.1, untied otherwise, and,
+        on a stall, switch the tie and continue from a converged state before the stall (``notes`` say so; ``FemResult.tip_tie`` is the
+        treatment at the full load).  With prestretch the untied tip region can shear sideways on nm elements
+        (a stall near gamma_l/2gamma_s = 0.6 at lam = 1.5), the tied one can stall elsewhere (near 0.8 at
+        lam = 0.75); where both converge (lam = 1.5, gamma_l/2gamma_s = 0.3, tests/test_fem_core.py) they
+        differ by < 1e-6 deg in every angle and 1.4e-8 in the height.
     far_gap : float or None
         L - rho (m); default 40 h (h the prestretched thickness).
     tip : {"sliding", "material"}
@@ -83,6 +83,13 @@ class FemOptions:
         Continuation steps in the load fraction gamma_l / gamma_l(scene).
     max_iter : int
         Newton iterations per load step.
+    error_estimate : bool
+        Estimate the discretisation error (``FemResult.error``, ``angle_error``) from the parent mesh
+        (``softridge.fem.estimate``); costs ~10-30 % of the solve.
+    max_time : float or None
+        Time budget of the solve (s); beyond it :class:`FemConvergenceError` (reason "time") is raised.
+        Default (None): 60 s at refinement 1, times 4 per refinement level (reported in
+        ``FemResult.timings["max_time"]``).
     """
 
     refinement: int = DEFAULT_REFINEMENT
@@ -97,6 +104,8 @@ class FemOptions:
     min_step: float = 1e-4
     max_step: float = 0.5
     max_iter: int = 25
+    max_time: float | None = None
+    error_estimate: bool = True
 
 
 @dataclass(eq=False)
@@ -152,9 +161,14 @@ class FemResult:
         Every Newton attempt including failed (cut) steps, with its ``reason``.
     notes : list of str
         Events worth knowing (e.g. the default h_min fallback, see FemOptions.h_min).
+    error : dict
+        Estimated discretisation errors ``theta`` (rad, tip angle), ``height`` (m), ``theta_1um`` (rad,
+        :meth:`angle_at` at 1 um) from the parent mesh (``softridge.fem.estimate``); NaN when
+        ``error_estimate`` is off or the parent solve failed.
     timings : dict
-        Seconds: ``mesh``, ``setup``, ``assembly``, ``solve`` (factorisation + triangular solves), ``total``;
-        and counts ``n_assembly``, ``n_factor``.
+        Seconds: ``mesh``, ``assembly``, ``solve`` (factorisation + triangular solves), ``estimate`` (the
+        parent solve), ``total``, ``max_time`` (the budget); counts ``n_assembly``, ``n_factor``,
+        ``newton_iterations`` (with a fresh tangent), ``chord_iterations`` (reused factorisation).
     tip_surface : dict
         The two solid surfaces at the tip (minus: r' < rho, wet; plus: dry): ``J_minus``, ``J_plus`` (area
         stretches from the unstretched state, lam^2 in the flat prestretched state), ``stress_minus``,
@@ -193,7 +207,36 @@ class FemResult:
     attempts: list
     timings: dict = field(default_factory=dict)
     notes: list = field(default_factory=list)
+    error: dict = field(default_factory=dict)
     tip_surface: dict = field(default_factory=dict)
+    _parent: object = field(default=None, repr=False)
+
+    def _errors(self) -> dict:
+        if self._parent is None:
+            return {"theta": math.nan, "height": math.nan, "theta_1um": math.nan}
+        from .estimate import C_THETA_TIP
+
+        pm, pu = self._parent
+        tm, tp = tip_face_angles(pm, pu)
+        return {"theta": C_THETA_TIP * abs(math.pi - tm - tp - self.theta),
+                "height": abs(_height(pm, pu) - self.height), "theta_1um": self.angle_error(1e-6)}
+
+    def angle_error(self, delta: float) -> float:
+        """Estimated discretisation error (rad) of :meth:`angle_at` ``(delta)``: the difference to the same
+        angle on the parent mesh (``softridge.fem.estimate``); NaN without an estimate."""
+        if self._parent is None:
+            return math.nan
+        pm, pu = self._parent
+        return abs(_angle_at(pm, pu, delta) - self.angle_at(delta))
+
+    @property
+    def cost(self) -> dict:
+        """Wall time (s, error estimate included), unknowns, Newton and chord iterations, factorisations."""
+        t = self.timings
+        return {"wall_time": t.get("total", math.nan), "ndofs": self.ndofs,
+                "newton_iterations": t.get("newton_iterations", 0), "chord_iterations": t.get("chord_iterations", 0),
+                "factorisations": t.get("n_factor", 0), "load_steps": len(self.steps),
+                "estimate_time": t.get("estimate", 0.0)}
 
     def angle_at(self, delta: float) -> float:
         """Opening angle (rad) seen at Euclidean distance ``delta`` (m) from the deformed tip (chords to the
@@ -228,7 +271,7 @@ class FemResult:
                 "n_steps": len(self.steps), "newton_iterations": sum(s["iterations"] for s in self.steps),
                 "force_balance_residual": self.force_balance["residual_z"] / self.force_balance["scale"]
                 if self.force_balance["scale"] else self.force_balance["residual_z"],
-                "timings": dict(self.timings)}
+                "timings": dict(self.timings), "error": dict(self.error), "cost": self.cost}
 
 
 def _options(kwargs) -> FemOptions:
@@ -237,6 +280,8 @@ def _options(kwargs) -> FemOptions:
     if unknown:
         raise ValueError(f"unknown FEM option(s): {', '.join(sorted(unknown))} (known: {', '.join(sorted(known))})")
     o = FemOptions(**kwargs)
+    if isinstance(o.refinement, bool) or not isinstance(o.refinement, int) or not 1 <= o.refinement <= 6:
+        raise ValueError(f"refinement must be an integer in [1, 6], got {o.refinement!r}")
     if o.tip not in TIP_MODELS:
         raise ValueError(f"tip must be one of {TIP_MODELS}, got {o.tip!r}")
     if o.tip_tie and o.tip != "sliding":
@@ -245,7 +290,7 @@ def _options(kwargs) -> FemOptions:
         raise ValueError(f"geometry must be 'axi' or 'plane', got {o.geometry!r}")
     if not (o.rtol > 0 and o.rtol < 1e-3):
         raise ValueError(f"rtol must be in (0, 1e-3), got {o.rtol!r}")
-    for name in ("h_min", "far_gap"):
+    for name in ("h_min", "far_gap", "max_time"):
         v = getattr(o, name)
         if v is not None and not (math.isfinite(v) and v > 0):
             raise ValueError(f"{name} must be finite and > 0, got {v!r}")
@@ -254,8 +299,69 @@ def _options(kwargs) -> FemOptions:
     return o
 
 
-def _tie_text(tie) -> str:
-    return ", tip tied" if tie else ""
+def _max_time(o) -> float:
+    """The time budget (s): ``max_time`` or, by default, 60 s at refinement 1, times 4 per level."""
+    return o.max_time if o.max_time is not None else 60.0 * 4.0 ** (o.refinement - 1)
+
+
+def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, notes, *, last):
+    """Continuation to the full load on ``mesh`` with the tip treatment of ``o.tip_tie``.
+
+    Default (tip_tie None, sliding tip): start tied for lam > 1.1, untied otherwise; on a stall, switch the tie and continue from the last converged state at <= 0.8 times the stall load (same mesh, same
+    unknowns).
+    Both treatments give the same solution (angles within 1e-6 deg, FemOptions.tip_tie).  A stall that the
+    switch does not move past is diagnosed as a tip mode.  Returns (x, assembler, stats, steps).
+    """
+    def run(asm, **kw):
+        opts = nopts if asm.tip_tie else dataclasses.replace(nopts, **CAUTIOUS)
+        return continuation(asm, scene.gamma_l, opts, f_ref=f_ref, progress=progress, stats=stats, **kw)
+
+    def assembler(tie):
+        return Assembler(mesh, scene.shear_modulus, scene.stretch, scene.gamma_s, scene.contact_angle,
+                         geometry=o.geometry, drop_radius=scene.drop_radius, tip=o.tip, tip_tie=tie,
+                         laplace_pressure=o.laplace_pressure, gamma_sl=scene.gamma_sl, surface_law=law_of(scene))
+
+    switch = o.tip_tie is None and o.tip == "sliding"
+    # up front: tied under tension (lam > 1.1: there the untied tip region shears sideways and stalls, near
+    # gamma_l/2gamma_s = 0.6 at lam = 1.5, 0.7 at 2), untied otherwise (the tied tip stalls near 0.8 at
+    # lam = 0.75 and 0.9 at lam = 1); the other treatment only after a stall.  The untied tip runs with the
+    # cautious continuation settings (solver.CAUTIOUS).
+    tie = bool(o.tip_tie) if not switch else scene.stretch > 1.1
+    asm = assembler(tie)
+    stats = _Stats()
+    if not switch:
+        x, stats, steps = run(asm)
+        return x, asm, stats, steps
+    x0, t0, steps_done, stalls = None, 0.0, [], []
+    final = False
+    while True:
+        try:
+            # a switchable attempt gives up after 3 consecutive cuts; the final one only below min_step
+            x, stats, steps = run(asm, x0=x0, t0=t0, max_cuts=None if final else 3)
+            return x, asm, stats, steps_done + steps
+        except FemConvergenceError as exc:
+            if exc.reason == "time":
+                raise
+            if final:
+                exc.reason = (f"tip mode: untied and tied tip both stall at gamma_l fraction "
+                              f"{exc.load_fraction:.4g} (last failure: {exc.reason})")
+                raise
+            final = bool(stalls) and exc.load_fraction <= stalls[-1] + 1e-9
+            stalls.append(exc.load_fraction)
+            steps_done += [{"load_fraction": h["load_fraction"], "iterations": len(h["residuals"]) - 1,
+                            "residuals": h["residuals"], "predictor": "", "tip_tie": tie}
+                           for h in exc.history[exc.history_start:] if h.get("kind") == "converged"]
+            notes.append(f"{'tied' if tie else 'untied'} tip stalled at gamma_l fraction {exc.load_fraction:.4g} "
+                         f"({exc.reason}); continued {'untied' if tie else 'tied'} from there")
+            # restart from a converged state well before the stall (the state at the stall may already
+            # carry the tip mode the other treatment cannot undo), never from zero unless nothing converged
+            back = [(t, xs) for t, xs in stats.checkpoints if t <= 0.8 * exc.load_fraction]
+            t0, x0 = back[-1] if back else (0.0, None)
+            steps_done = [s_ for s_ in steps_done if s_["load_fraction"] <= t0]
+            tie = not tie
+            timings = asm.timings
+            asm = assembler(tie)
+            asm.timings = timings
 
 
 def solve(scene, *, progress=None, **options) -> FemResult:
@@ -290,52 +396,43 @@ def solve(scene, *, progress=None, **options) -> FemResult:
     rho = scene.drop_radius
     ls = scene.elastocapillary_length
     sizes = [o.h_min] if o.h_min is not None else [f * ls for f in _H_MIN_FALLBACK]
-    ties = [o.tip_tie] if o.tip_tie is not None else ([False, True] if o.tip == "sliding" else [False])
-    candidates = [(h_min, tie) for h_min in sizes for tie in ties]
     far_gap = o.far_gap if o.far_gap is not None else 40.0 * h
     plane = o.geometry == "plane"
     m_tip = 1.0 if plane else 2.0 * math.pi * rho  # contact-line length (plane: per unit length)
+    max_time = _max_time(o)
     nopts = NewtonOptions(rtol=o.rtol, max_iter=o.max_iter, initial_step=o.initial_step, min_step=o.min_step,
-                          max_step=o.max_step)
+                          max_step=o.max_step, deadline=t_start + max_time)
     f_ref = m_tip * scene.gamma_s
     notes = []
-    law = law_of(scene)
-    gamma_sl = getattr(scene, "gamma_sl", None)
-    if gamma_sl is not None and not gamma_sl > 0.0:
-        raise ValueError(f"gamma_sl must be > 0 for the FEM, got {1e3 * gamma_sl:.4g} mN/m (Young's gamma_sv - gamma_l "
-                         f"cos(alpha))")
-    for i, (h_min, tie) in enumerate(candidates):
+    if not scene.gamma_sl > 0.0:
+        raise ValueError(f"gamma_sl must be > 0 for the FEM, got {1e3 * scene.gamma_sl:.4g} mN/m (Young's gamma_sv - "
+                         f"gamma_l cos(alpha))")
+    t_mesh = t_setup = 0.0
+    for i, h_min in enumerate(sizes):
         t_try = time.perf_counter()
         mesh = build_mesh(far_gap if plane else rho, h, (far_gap if plane else rho) + far_gap,
                           refinement=o.refinement, h_min=h_min)
-        t_mesh = time.perf_counter()
-        asm = Assembler(mesh, mu, lam, scene.gamma_s, scene.contact_angle, geometry=o.geometry, drop_radius=rho,
-                        tip=o.tip, tip_tie=tie, laplace_pressure=o.laplace_pressure, gamma_sl=gamma_sl,
-                        surface_law=law)
-        t_setup = time.perf_counter()
+        t_mesh += time.perf_counter() - t_try
         try:
-            # the first of several attempts gives up early (larger min_step) so that the fallback is cheap
-            opts_i = nopts if (i > 0 or len(candidates) == 1) else dataclasses.replace(
-                nopts, min_step=max(nopts.min_step, 3e-2), max_iter=min(nopts.max_iter, 10))
-            x, stats, steps = continuation(asm, scene.gamma_l, opts_i, f_ref=f_ref, progress=progress)
+            x, asm, stats, steps = _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, notes,
+                                                                    last=i == len(sizes) - 1)
             break
         except FemConvergenceError as exc:
-            if i == len(candidates) - 1:
-                if notes:
-                    exc.args = (exc.args[0] + " [" + "; ".join(notes) + "]",)
+            if i == len(sizes) - 1 or exc.reason == "time":
+                exc.args = (exc.args[0] + (f" [{exc.reason}; " if exc.reason else " [")
+                            + f"{time.perf_counter() - t_start:.1f} s of max_time {max_time:g} s"
+                            + ("; " + "; ".join(notes) if notes else "") + "]",)
                 raise
-            nxt = candidates[i + 1]
-            notes.append(f"h_min = {h_min / ls:.0e} l_s{_tie_text(tie)}: continuation stalled at gamma_l fraction "
-                         f"{getattr(exc, 'load_fraction', float('nan')):.4g} after "
-                         f"{time.perf_counter() - t_try:.1f} s; retried with h_min = {nxt[0] / ls:.0e} l_s"
-                         f"{_tie_text(nxt[1])}")
-    t_start_try = t_try
+            notes.append(f"h_min = {h_min / ls:.0e} l_s: continuation stalled at gamma_l fraction "
+                         f"{exc.load_fraction:.4g} ({exc.reason}) after {time.perf_counter() - t_try:.1f} s; "
+                         f"retried with h_min = {sizes[i + 1] / ls:.0e} l_s")
     load = scene.gamma_l
     R, _, parts = asm.evaluate(x, load, tangent=False)
     u = x[: asm.n_u].reshape(-1, 2).copy()
     p = x[asm.n_u:].copy()
     tm, tp = tip_face_angles(mesh, u)
     kf, kf_total = _kink_force(mesh, u, scene.gamma_s, tm, tp)
+    law = law_of(scene)
     tip_surface = tip_surface_state(mesh, u, lam, not plane, law, asm.gamma_sl, asm.gamma_s)
     if not (law.constant and asm.gamma_sl == asm.gamma_s):  # the surface stresses of the two sides
         kf = tip_surface["stress_plus"] * math.cos(tp) - tip_surface["stress_minus"] * math.cos(tm)
@@ -351,11 +448,17 @@ def solve(scene, *, progress=None, **options) -> FemResult:
     r, zeta, rc, zc = _surface(mesh, u)
     if plane:  # the plane model's mesh has its tip at x' = far_gap; report r' = rho + x' as the axi model does
         r, rc = r + (rho - far_gap), rc + (rho - far_gap)
+    t_fine = time.perf_counter()
+    parent = None
+    if o.error_estimate:
+        parent = _parent_solve(scene, o, mesh, u, p, asm.tip_tie, rho if not plane else far_gap, h, far_gap,
+                               nopts, f_ref, notes)
     t_end = time.perf_counter()
-    timings = {"mesh": t_mesh - t_start_try, "failed_attempts": t_start_try - t_start, "setup": t_setup - t_mesh, "assembly": asm.timings["assembly"],
-               "solve": stats.solve, "total": t_end - t_start, "n_assembly": asm.timings["n_assembly"],
-               "n_factor": stats.factor_count}
-    return FemResult(
+    timings = {"mesh": t_mesh, "assembly": asm.timings["assembly"], "solve": stats.solve,
+               "total": t_end - t_start, "n_assembly": asm.timings["n_assembly"], "n_factor": stats.factor_count,
+               "newton_iterations": stats.newton_iterations, "chord_iterations": stats.chord_iterations,
+               "max_time": max_time, "estimate": t_end - t_fine}
+    res = FemResult(
         scene=scene, options=o, mesh=mesh, u=u, p=p, r=r, zeta=zeta, r_current=rc, z_current=zc,
         theta=math.pi - tm - tp, theta_minus=tm, theta_plus=tp, height=_height(mesh, u), kink_force=kf,
         kink_force_total=kf_total, tip_surface_force=parts["f_surf_tip"],
@@ -366,3 +469,35 @@ def solve(scene, *, progress=None, **options) -> FemResult:
         min_angle_deg=mesh.min_angle_deg, h_min=mesh.h_min, tip_tie=asm.tip_tie, ndofs=asm.ndof,
         newton_history=[s["residuals"] for s in steps], steps=steps, attempts=stats.history, timings=timings,
         notes=notes, tip_surface=tip_surface)
+    res._parent = parent
+    res.error = res._errors()
+    return res
+
+
+def _parent_solve(scene, o, mesh, u, p, tie, tip_r, h, far_gap, nopts, f_ref, notes):
+    """The solution on the parent mesh (level - 1, same h_min) by Newton at full load from the transferred
+    fine state (``softridge.fem.estimate``); (mesh, u) or None with a note if Newton fails there."""
+    from .estimate import transfer
+
+    pmesh = build_mesh(tip_r, h, tip_r + far_gap, refinement=o.refinement - 1, h_min=mesh.h_min)
+    pasm = Assembler(pmesh, scene.shear_modulus, scene.stretch, scene.gamma_s, scene.contact_angle,
+                     geometry=o.geometry, drop_radius=scene.drop_radius, tip=o.tip, tip_tie=tie,
+                     laplace_pressure=o.laplace_pressure, gamma_sl=scene.gamma_sl, surface_law=law_of(scene))
+    x0 = transfer(mesh, u, p, pmesh)
+    x0[pasm.fixed] = 0.0
+    if not tie:
+        nopts = dataclasses.replace(nopts, **CAUTIOUS)
+    t0 = time.perf_counter()
+    try:
+        x, _, _ = continuation(pasm, scene.gamma_l, nopts, f_ref=f_ref, x0=x0, t0=1.0)
+    except FemConvergenceError as exc:
+        # the transferred state can invert coarse elements at the tip: then a continuation from zero on
+        # the parent mesh (the parent has ~1/3 of the unknowns), within the remaining time budget
+        try:
+            x, _, _ = continuation(pasm, scene.gamma_l, nopts, f_ref=f_ref)
+            notes.append(f"error estimate: Newton from the transferred state failed on the parent mesh "
+                         f"({exc.reason}); parent solved by continuation in {time.perf_counter() - t0:.1f} s")
+        except FemConvergenceError as exc2:
+            notes.append(f"error estimate unavailable: the parent mesh did not converge ({exc2.reason})")
+            return None
+    return pmesh, x[: pasm.n_u].reshape(-1, 2).copy()
