@@ -1,0 +1,200 @@
+"""Running the tasks of a sweep: in this process, on a local process pool, on any concurrent.futures
+executor, or on a dask.distributed cluster.  Each runner yields rows as chunks of points finish.
+
+The pool this module starts itself uses the ``forkserver`` start method where there is one (``spawn``
+elsewhere): workers never inherit the parent's threads (a progress bar, a dask client, Numba's thread
+pool).  Its workers ignore SIGINT; on an interruption the parent terminates them.  When a worker dies
+(killed, out of memory) the pool is started again and the unfinished points run again, up to
+:data:`MAX_POOL_RESTARTS` times; then :class:`SweepError`.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+from concurrent.futures import Executor, as_completed
+from concurrent.futures.process import BrokenProcessPool, ProcessPoolExecutor
+
+from .task import evaluate_chunk, reason_of, worker_init
+
+__all__ = ["SweepError", "run_inline", "run_pool", "run_executor", "run_dask", "connect_dask", "is_dask_client",
+           "cpu_count", "chunk", "MAX_POOL_RESTARTS"]
+
+MAX_POOL_RESTARTS = 3
+DASK_TIMEOUT = 5.0
+
+
+class SweepError(RuntimeError):
+    """The executor failed (not a model: those give rows with a reason); the rows written so far are kept."""
+
+
+def cpu_count() -> int:
+    """The cores this process may use."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        return os.cpu_count() or 1
+
+
+def chunk(points, size: int) -> list[list]:
+    """``points`` cut into lists of ``size`` (the last may be shorter)."""
+    size = max(1, int(size))
+    return [list(points[i:i + size]) for i in range(0, len(points), size)]
+
+
+def run_inline(base, points, models):
+    """Evaluate the points one after another in this process."""
+    for index, fields in points:
+        yield from evaluate_chunk(base, [(index, fields)], models)
+
+
+def _collect(executor, base, chunks, models, on_broken):
+    """Submit every chunk, yield rows as chunks finish; ``on_broken(exc, executor)`` returns a new executor
+    (or raises) when the executor breaks, and the chunks not yet finished are submitted to it again.
+    Futures still queued when the caller stops are cancelled."""
+    pending = dict(enumerate(chunks))
+    futures = {}
+    try:
+        while pending:
+            futures = {executor.submit(evaluate_chunk, base, pts, models): cid for cid, pts in pending.items()}
+            try:
+                for future in as_completed(futures):
+                    try:
+                        rows = future.result()
+                    except BrokenProcessPool:
+                        raise
+                    except Exception as exc:  # noqa: BLE001 - e.g. a model function the workers cannot import
+                        raise SweepError(f"a task failed in the executor: {reason_of(exc)}; the finished points "
+                                         f"are saved, resume to run the rest") from None
+                    del pending[futures[future]]
+                    yield from rows
+            except BrokenProcessPool as exc:
+                executor = on_broken(exc, executor)
+    finally:
+        for f in futures:
+            f.cancel()
+
+
+def _context():
+    methods = multiprocessing.get_all_start_methods()
+    return multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
+
+
+def _new_pool(workers: int, models) -> ProcessPoolExecutor:
+    ctx = _context()
+    if ctx.get_start_method() == "forkserver":
+        ctx.set_forkserver_preload(["softridge._sweep.task", "softridge.inverse"])
+    threads = max(1, cpu_count() // workers)
+    return ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=worker_init,
+                               initargs=(models, threads))
+
+
+def _terminate(pool: ProcessPoolExecutor) -> None:
+    """Stop a pool now: cancel what is queued, end the workers (a FEM solve may take minutes)."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for p in processes:
+        if p.is_alive():
+            p.terminate()
+    for p in processes:
+        p.join(timeout=5)
+
+
+def run_pool(base, points, models, *, workers: int, chunksize: int):
+    """Evaluate on a local process pool of ``workers`` processes, ``chunksize`` points per task."""
+    pool = _new_pool(workers, models)
+    restarts = 0
+
+    def restart(exc, broken):
+        nonlocal pool, restarts
+        _terminate(broken)
+        restarts += 1
+        if restarts > MAX_POOL_RESTARTS:
+            raise SweepError(f"the worker processes died {restarts} times ({reason_of(exc)}); "
+                             f"the finished points are saved, resume to run the rest") from None
+        pool = _new_pool(workers, models)
+        return pool
+
+    finished = False
+    try:
+        yield from _collect(pool, base, chunk(points, chunksize), models, restart)
+        finished = True
+    finally:
+        if finished:
+            pool.shutdown(wait=True)
+        else:
+            _terminate(pool)
+
+
+def run_executor(executor: Executor, base, points, models, *, chunksize: int):
+    """Evaluate on a concurrent.futures executor the caller owns (it is not shut down here)."""
+
+    def broken(exc, _):
+        raise SweepError(f"the executor broke ({reason_of(exc)}); the finished points are saved, "
+                         f"resume to run the rest") from None
+
+    yield from _collect(executor, base, chunk(points, chunksize), models, broken)
+
+
+# ---- dask.distributed ----------------------------------------------------------------------------------
+def is_dask_client(obj) -> bool:
+    """True for a dask.distributed Client (checked without importing dask)."""
+    return type(obj).__module__.split(".")[0] == "distributed" and hasattr(obj, "submit") and hasattr(obj, "nthreads")
+
+
+def connect_dask(address: str, timeout: float | None = None):
+    """A dask.distributed Client of the scheduler at ``address``; ValueError within ``timeout`` s (default
+    :data:`DASK_TIMEOUT`) if it cannot be reached."""
+    timeout = DASK_TIMEOUT if timeout is None else float(timeout)
+    try:
+        import distributed
+    except ImportError:
+        raise ValueError("running on dask needs dask.distributed: pip install 'softridge[dask]'") from None
+    try:
+        return distributed.Client(address, timeout=timeout, set_as_default=False)
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise ValueError(f"cannot reach the dask scheduler at {address} within {timeout:g} s "
+                         f"({reason_of(exc)})") from None
+
+
+def dask_workers(client) -> int:
+    """Worker threads of the cluster (at least 1)."""
+    try:
+        return max(1, sum(client.nthreads().values()))
+    except Exception:  # noqa: BLE001 - only used to size chunks
+        return 1
+
+
+def run_dask(client, base, points, models, *, chunksize: int):
+    """Evaluate on a dask.distributed cluster; a point that keeps killing its worker (dask's KilledWorker)
+    becomes rows with that reason, any other failure of the cluster raises SweepError."""
+    import distributed
+
+    chunks = chunk(points, chunksize)
+    # scatter the shared inputs once instead of pickling them into every task
+    base_f, models_f = client.scatter([base, list(models)], broadcast=True, hash=False)
+    futures = {client.submit(evaluate_chunk, base_f, pts, models_f, pure=False): pts for pts in chunks}
+    try:
+        for future in distributed.as_completed(futures):
+            try:
+                rows = future.result()
+            except distributed.KilledWorker as exc:
+                rows = [_failed_row(index, fields, models, f"worker died on this point ({reason_of(exc)})")
+                        for index, fields in futures[future]]
+            except Exception as exc:  # noqa: BLE001
+                raise SweepError(f"dask task failed: {reason_of(exc)}; the finished points are saved, "
+                                 f"resume to run the rest") from None
+            yield from rows
+    finally:
+        left = [f for f in futures if not f.done()]
+        if left:
+            client.cancel(left)
+
+
+def _failed_row(index, fields, models, reason):
+    row = {"index": index, **fields}
+    for spec in models:
+        row[spec.column] = None
+        row[spec.error_column] = reason
+    row["seconds"] = None
+    return row
