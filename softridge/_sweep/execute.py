@@ -10,6 +10,7 @@ pool).  Its workers ignore SIGINT; on an interruption the parent terminates them
 
 from __future__ import annotations
 
+import functools
 import multiprocessing
 import os
 from concurrent.futures import Executor, as_completed
@@ -17,7 +18,7 @@ from concurrent.futures.process import BrokenProcessPool, ProcessPoolExecutor
 
 from .task import evaluate_chunk, reason_of, worker_init
 
-__all__ = ["SweepError", "run_inline", "run_pool", "run_executor", "run_dask", "connect_dask", "is_dask_client",
+__all__ = ["SweepError", "run_inline", "pool_map", "run_pool", "run_executor", "run_dask", "connect_dask", "is_dask_client",
            "cpu_count", "chunk", "MAX_POOL_RESTARTS"]
 
 MAX_POOL_RESTARTS = 3
@@ -48,15 +49,15 @@ def run_inline(base, points, models):
         yield from evaluate_chunk(base, [(index, fields)], models)
 
 
-def _collect(executor, base, chunks, models, on_broken):
-    """Submit every chunk, yield rows as chunks finish; ``on_broken(exc, executor)`` returns a new executor
+def _collect(executor, task, chunks, on_broken):
+    """Submit ``task(chunk)`` for every chunk, yield its results (a list per chunk) as chunks finish; ``on_broken(exc, executor)`` returns a new executor
     (or raises) when the executor breaks, and the chunks not yet finished are submitted to it again.
     Futures still queued when the caller stops are cancelled."""
     pending = dict(enumerate(chunks))
     futures = {}
     try:
         while pending:
-            futures = {executor.submit(evaluate_chunk, base, pts, models): cid for cid, pts in pending.items()}
+            futures = {executor.submit(task, pts): cid for cid, pts in pending.items()}
             try:
                 for future in as_completed(futures):
                     try:
@@ -100,8 +101,10 @@ def _terminate(pool: ProcessPoolExecutor) -> None:
         p.join(timeout=5)
 
 
-def run_pool(base, points, models, *, workers: int, chunksize: int):
-    """Evaluate on a local process pool of ``workers`` processes, ``chunksize`` points per task."""
+def pool_map(task, chunks, *, workers: int, models=()):
+    """``task(chunk)`` for every chunk on a local process pool of ``workers`` processes, started and ended here
+    (restarted when a worker dies, see the module docstring); yields the items of each result as it finishes.
+    ``models``: ModelSpecs whose code the workers import at start."""
     pool = _new_pool(workers, models)
     restarts = 0
 
@@ -117,13 +120,19 @@ def run_pool(base, points, models, *, workers: int, chunksize: int):
 
     finished = False
     try:
-        yield from _collect(pool, base, chunk(points, chunksize), models, restart)
+        yield from _collect(pool, task, chunks, restart)
         finished = True
     finally:
         if finished:
             pool.shutdown(wait=True)
         else:
             _terminate(pool)
+
+
+def run_pool(base, points, models, *, workers: int, chunksize: int):
+    """Evaluate on a local process pool of ``workers`` processes, ``chunksize`` points per task."""
+    task = functools.partial(evaluate_chunk, base, models=models)
+    yield from pool_map(task, chunk(points, chunksize), workers=workers, models=models)
 
 
 def run_executor(executor: Executor, base, points, models, *, chunksize: int):
@@ -133,7 +142,8 @@ def run_executor(executor: Executor, base, points, models, *, chunksize: int):
         raise SweepError(f"the executor broke ({reason_of(exc)}); the finished points are saved, "
                          f"resume to run the rest") from None
 
-    yield from _collect(executor, base, chunk(points, chunksize), models, broken)
+    task = functools.partial(evaluate_chunk, base, models=models)
+    yield from _collect(executor, task, chunk(points, chunksize), broken)
 
 
 # ---- dask.distributed ----------------------------------------------------------------------------------

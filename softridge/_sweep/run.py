@@ -137,12 +137,12 @@ def sweep(scene: Scene, vary: Mapping[str, Any], models: str | Sequence[str], *,
         Names in :data:`softridge.inverse.ANGLE_MODELS` (column ``theta_<name>``, rad) or height models
         (``"height"`` = the incremental ridge height, column ``height``, m; ``"height-<name>"`` for others).
         Looked up at call time: a model registered later is sweepable.
-    executor : None, "inline", concurrent.futures.Executor, dask.distributed.Client or str
+    executor : None, "inline", "pool", concurrent.futures.Executor, dask.distributed.Client or str
         None: a sweep of closed-form models (no ``uses_scene``) of at most :data:`INLINE_POINTS` points runs in
-        this process, any other on a local process pool of ``workers`` processes (default: the cores), which
-        this call starts and ends.  An Executor or Client is used as given and left open; a string other than
-        "inline" is the address of a dask.distributed scheduler (connected here, within 5 s, closed at the
-        end).  Every executor runs the same task, :func:`softridge._sweep.task.evaluate_chunk`.
+        this process ("inline"), any other on a local process pool ("pool") of ``workers`` processes (default:
+        the cores), which this call starts and ends.  An Executor or Client is used as given and left open;
+        any other string is the address of a dask.distributed scheduler (connected here, within 5 s, closed at
+        the end).  Every executor runs the same task, :func:`softridge._sweep.task.evaluate_chunk`.
     zip : bool
         Pair the fields' values side by side (same lengths) instead of a grid.
     out : str or Path, optional
@@ -187,13 +187,13 @@ def sweep(scene: Scene, vary: Mapping[str, Any], models: str | Sequence[str], *,
     if chunksize is not None and (isinstance(chunksize, bool) or not isinstance(chunksize, int) or chunksize < 1):
         raise ValueError(f"chunksize must be an integer >= 1, got {chunksize!r}")
     owned = None
-    if isinstance(executor, str) and executor != "inline":
+    if isinstance(executor, str) and executor not in ("inline", "pool"):
         owned = executor = connect_dask(executor)
-    elif not (executor is None or executor == "inline" or is_dask_client(executor)
+    elif not (executor is None or executor in ("inline", "pool") or is_dask_client(executor)
               or isinstance(executor, Executor)):
         if owned is not None:
             owned.close()
-        raise ValueError(f"executor must be None, 'inline', a concurrent.futures Executor, a dask.distributed "
+        raise ValueError(f"executor must be None, 'inline', 'pool', a concurrent.futures Executor, a dask.distributed "
                          f"Client or a scheduler address, got {type(executor).__name__}")
     try:
         store = None if out is None else open_store(out, plan, resume=resume, force=force)
@@ -215,7 +215,7 @@ def sweep(scene: Scene, vary: Mapping[str, Any], models: str | Sequence[str], *,
 
     if executor == "inline" or (executor is None and not expensive and len(todo) <= INLINE_POINTS) or not todo:
         kind, runner = "inline", lambda: run_inline(scene, todo, plan.models)
-    elif executor is None:
+    elif executor is None or executor == "pool":
         n = workers or cpu_count()
         n = max(1, min(n, len(todo)))
         kind, runner = "pool", lambda: run_pool(scene, todo, plan.models, workers=n, chunksize=size(n))
