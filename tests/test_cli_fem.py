@@ -71,29 +71,47 @@ def test_fem_bad_input_exit_2(args):
     assert res.exit_code == 2
 
 
-def test_theta_model_fem(monkeypatch, api_result):
-    """``theta --model fem`` gives the API's tip angle (refinement from $SOFTRIDGE_FEM_REFINEMENT)."""
-    monkeypatch.setenv("SOFTRIDGE_FEM_REFINEMENT", "1")
-    res = runner.invoke(app, ["theta", "--model", "fem", "--gamma-l", GL, "--stretch", "1.2", "--json"])
+def _stand_in(monkeypatch, law, seen=None):
+    """Replace the registered "fem" angle model by ``law(scene)`` (a cheap stand-in for the solve), recording
+    the keyword options each call receives in ``seen``."""
+    from softridge.inverse import ANGLE_MODELS
+
+    def function(scene, **options):
+        if seen is not None:
+            seen.append(options)
+        return law(scene)
+
+    cls = type(ANGLE_MODELS["fem"])
+    monkeypatch.setitem(ANGLE_MODELS, "fem", cls("fem", function, uses_scene=True, default=False))
+
+
+def test_theta_model_fem(api_result):
+    """``theta --model fem --fem-refinement 1`` gives the API's tip angle at refinement 1."""
+    res = runner.invoke(app, ["theta", "--model", "fem", "--fem-refinement", "1", "--gamma-l", GL,
+                              "--stretch", "1.2", "--json"])
     assert res.exit_code == 0, res.output
     row = json.loads(res.stdout)["rows"][0]
     assert row["fem"] == pytest.approx(math.degrees(api_result.theta), abs=1e-9)
+
+
+@pytest.mark.parametrize("command", [["theta"], ["invert", "--theta", "150deg"]])
+def test_fem_refinement_reaches_the_model(monkeypatch, command):
+    """``--fem-refinement N`` reaches the fem model as the option refinement=N; without it no option is passed."""
+    seen = []
+    _stand_in(monkeypatch, lambda s: math.pi - s.gamma_l / s.gamma_s, seen)
+    for args, expected in ((["--fem-refinement", "3"], {"refinement": 3}), ([], {})):
+        res = runner.invoke(app, [*command, "--model", "fem", "--gamma-l", "41mN/m", "--stretch", "1", *args])
+        assert res.exit_code == 0, res.output
+        assert seen and all(o == expected for o in seen), seen
+        seen.clear()
 
 
 def test_invert_model_fem_plumbing(monkeypatch):
     """``invert --model fem`` goes through the registered model and the scene's mu, H, rho.  The solve is
     replaced by a cheap stand-in with the linear law theta = pi - gamma_l/gamma_s (a real FEM root find
     costs ~20 solves), so the reference is the closed-form inverse gamma_l / (pi - theta)."""
-    import softridge.cli_fem as cf
-
-    class _R:
-        def __init__(self, scene):
-            self.theta = math.pi - scene.gamma_l / scene.gamma_s
-
-    monkeypatch.setattr(fem, "solve", lambda scene, **kw: _R(scene))
-    cf._cached_theta.cache_clear()
+    _stand_in(monkeypatch, lambda s: math.pi - s.gamma_l / s.gamma_s)
     res = runner.invoke(app, ["invert", "--model", "fem", "--theta", "150deg", "--gamma-l", "41mN/m", "--json"])
-    cf._cached_theta.cache_clear()
     assert res.exit_code == 0, res.output
     gs = json.loads(res.stdout)["rows"][0]["fem"]
     assert gs == pytest.approx(41.0 / math.radians(30.0), rel=1e-9)
