@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import typer
 
-from .commands import explain, fem, invert, profile, theta
+from .commands import explain, fem, invert, profile, sweep, theta
 from .commands._support import SoftridgeGroup, variadic_command
 
 __all__ = ["app", "main"]
@@ -30,6 +30,7 @@ for _name, _module, _command in (
     ("profile", profile, profile.profile_command),
     ("explain", explain, explain.explain_command),
     ("fem", fem, fem.fem_command),
+    ("sweep", sweep, sweep.sweep_command),
 ):
     app.command(_name, cls=variadic_command(*_module.VARIADIC))(_command)
 

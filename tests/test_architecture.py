@@ -160,6 +160,7 @@ _CALLS = {
     "zero_tension_stretch": (_SCENE,),
     "surface_energy_from_angle": (math.radians(91.2), 41e-3),
     "surface_energy_from_height": (12.3e-6, 48e-3),
+    "sweep": (_SCENE, {"stretch": [1.0, 1.2]}, "linear"),
 }
 
 
@@ -171,6 +172,8 @@ def test_every_public_function_called_twice_gives_the_same_answer():
     assert set(functions) <= set(_CALLS), "add the new public function to _CALLS"
     for name, fn in functions.items():
         first, second = fn(*_CALLS[name]), fn(*_CALLS[name])
+        if name == "sweep":  # an iterator of rows (their wall times differ)
+            first, second = ([r["theta_linear"] for r in run] for run in (first, second))
         a, b = (getattr(first, "zeta", first), getattr(second, "zeta", second))
         assert np.array_equal(np.asarray(a, dtype=float), np.asarray(b, dtype=float)), name
         assert getattr(softridge, name) is fn, name

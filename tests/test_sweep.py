@@ -21,7 +21,9 @@ from pathlib import Path
 import pytest
 
 from softridge import nonlinear_approx as na
-from softridge._sweep import SweepError, make_plan, parse_values, parse_vary, read_sweep, sweep
+import softridge
+from softridge._sweep import SweepError, read_sweep, sweep
+from softridge._sweep.grid import make_plan, parse_values, parse_vary
 from softridge._sweep import execute as sweep_execute
 from softridge.inverse import ANGLE_MODELS, register_angle_model
 from softridge.scene import PAPER_SCENE

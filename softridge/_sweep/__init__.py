@@ -2,13 +2,10 @@
 
 ``grid`` (the definition and its expansion), ``task`` (the function every executor runs), ``execute``
 (inline, process pool, concurrent.futures, dask), ``store`` (the CSV/Parquet file, resume), ``run``
-(:func:`sweep`).
+(:func:`sweep`), ``errors``.  Importing this package is light (the modules above load when a sweep runs).
 """
 
-from .execute import SweepError, connect_dask
-from .grid import Plan, make_plan, parse_values, parse_vary
-from .run import SweepRun, Terminated, sweep
-from .store import read_sweep
+from .errors import SweepError, Terminated
+from .run import SweepRun, read_sweep, sweep
 
-__all__ = ["sweep", "SweepRun", "SweepError", "Terminated", "read_sweep", "parse_vary", "parse_values",
-           "make_plan", "Plan", "connect_dask"]
+__all__ = ["sweep", "read_sweep", "SweepRun", "SweepError", "Terminated"]

@@ -16,6 +16,7 @@ import os
 from concurrent.futures import Executor, as_completed
 from concurrent.futures.process import BrokenProcessPool, ProcessPoolExecutor
 
+from .errors import SweepError
 from .task import evaluate_chunk, reason_of, worker_init
 
 __all__ = ["SweepError", "run_inline", "pool_map", "run_pool", "run_executor", "run_dask", "connect_dask", "is_dask_client",
@@ -23,10 +24,6 @@ __all__ = ["SweepError", "run_inline", "pool_map", "run_pool", "run_executor", "
 
 MAX_POOL_RESTARTS = 3
 DASK_TIMEOUT = 5.0
-
-
-class SweepError(RuntimeError):
-    """The executor failed (not a model: those give rows with a reason); the rows written so far are kept."""
 
 
 def cpu_count() -> int:
@@ -87,7 +84,7 @@ def _new_pool(workers: int, models) -> ProcessPoolExecutor:
         ctx.set_forkserver_preload(["softridge._sweep.task", "softridge.inverse"])
     threads = max(1, cpu_count() // workers)
     return ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=worker_init,
-                               initargs=(models, threads))
+                               initargs=(models, threads, dict(os.environ)))
 
 
 def _terminate(pool: ProcessPoolExecutor) -> None:
@@ -185,7 +182,7 @@ def run_dask(client, base, points, models, *, chunksize: int):
     base_f, models_f = client.scatter([base, list(models)], broadcast=True, hash=False)
     futures = {client.submit(evaluate_chunk, base_f, pts, models_f, pure=False): pts for pts in chunks}
     try:
-        for future in distributed.as_completed(futures):
+        for future in distributed.as_completed(futures, loop=client.loop):
             try:
                 rows = future.result()
             except distributed.KilledWorker as exc:

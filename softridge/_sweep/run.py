@@ -3,18 +3,12 @@
 from __future__ import annotations
 
 import math
-import signal
-import threading
-from concurrent.futures import Executor
 from typing import Any, Callable, Iterator, Mapping, Sequence
 
 from ..scene import Scene
-from .execute import (SweepError, connect_dask, cpu_count, dask_workers, is_dask_client, run_dask, run_executor,
-                      run_inline, run_pool)
-from .grid import Plan, make_plan
-from .store import open_store
+from .errors import Terminated
 
-__all__ = ["sweep", "SweepRun", "Terminated", "INLINE_POINTS", "MAX_CHUNK"]
+__all__ = ["sweep", "read_sweep", "SweepRun", "INLINE_POINTS", "MAX_CHUNK"]
 
 INLINE_POINTS = 20000
 """Without an executor, a sweep of closed-form models (none with ``uses_scene``) up to this many points runs
@@ -24,12 +18,7 @@ MAX_CHUNK = 5000
 """Most points in one task of a closed-form sweep (expensive models run one point per task)."""
 
 
-class Terminated(KeyboardInterrupt):
-    """SIGTERM during a sweep (raised in the main thread, like Ctrl-C, so the workers are ended and the
-    output file is closed with whole rows only)."""
-
-
-def _failed(row: dict, plan: Plan) -> bool:
+def _failed(row: dict, plan) -> bool:
     return any(row.get(m.error_column) is not None for m in plan.models)
 
 
@@ -106,6 +95,9 @@ def _raise_terminated(signum, frame):
 
 
 def _install_sigterm():
+    import signal
+    import threading
+
     if threading.current_thread() is not threading.main_thread():
         return None
     if signal.getsignal(signal.SIGTERM) is not signal.SIG_DFL:
@@ -115,6 +107,9 @@ def _install_sigterm():
 
 
 def _restore_sigterm(old):
+    import signal
+    import threading
+
     if old is not None and threading.current_thread() is threading.main_thread():
         signal.signal(signal.SIGTERM, old)
 
@@ -179,6 +174,13 @@ def sweep(scene: Scene, vary: Mapping[str, Any], models: str | Sequence[str], *,
     SweepError
         (While iterating) the executor itself failed repeatedly; the finished rows are in ``out``.
     """
+    from concurrent.futures import Executor
+
+    from .execute import (connect_dask, cpu_count, dask_workers, is_dask_client, run_dask, run_executor, run_inline,
+                          run_pool)
+    from .grid import make_plan
+    from .store import open_store
+
     plan = make_plan(scene, vary, models, zip=zip, options=options)
     if resume and out is None:
         raise ValueError("resume needs an output file (out)")
@@ -191,8 +193,6 @@ def sweep(scene: Scene, vary: Mapping[str, Any], models: str | Sequence[str], *,
         owned = executor = connect_dask(executor)
     elif not (executor is None or executor in ("inline", "pool") or is_dask_client(executor)
               or isinstance(executor, Executor)):
-        if owned is not None:
-            owned.close()
         raise ValueError(f"executor must be None, 'inline', 'pool', a concurrent.futures Executor, a dask.distributed "
                          f"Client or a scheduler address, got {type(executor).__name__}")
     try:
@@ -226,3 +226,12 @@ def sweep(scene: Scene, vary: Mapping[str, Any], models: str | Sequence[str], *,
         n = getattr(executor, "_max_workers", None) or cpu_count()
         kind, runner = "executor", lambda: run_executor(executor, scene, todo, plan.models, chunksize=size(n))
     return SweepRun(plan, store, todo, runner, kind, previous, progress, owned)
+
+
+def read_sweep(path) -> tuple[dict, list[dict]]:
+    """(meta, rows) of a sweep's output file (CSV or Parquet): ``meta["definition"]`` is the sweep definition,
+    ``meta["version"]`` the softridge version that wrote it; the rows as :func:`sweep` yielded them (SI, None
+    where a model gave no value), in the order they finished."""
+    from .store import read_sweep as read
+
+    return read(path)

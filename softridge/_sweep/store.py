@@ -27,7 +27,7 @@ import signal
 import time
 from pathlib import Path
 
-__all__ = ["open_store", "read_sweep", "FSYNC_INTERVAL", "PARQUET_INTERVAL"]
+__all__ = ["open_store", "read_sweep", "csv_header", "csv_line", "FSYNC_INTERVAL", "PARQUET_INTERVAL"]
 
 FSYNC_INTERVAL = 0.25
 PARQUET_INTERVAL = 1.0
@@ -35,9 +35,13 @@ MAGIC = "# softridge sweep"
 
 
 def _version() -> str:
-    from .. import __version__
+    """The installed softridge distribution's version (what wrote the file)."""
+    from importlib.metadata import PackageNotFoundError, version
 
-    return __version__
+    try:
+        return version("softridge")
+    except PackageNotFoundError:
+        return "unknown"
 
 
 @contextlib.contextmanager
@@ -94,7 +98,8 @@ def _format(value) -> str:
 
 
 # ---- CSV ---------------------------------------------------------------------------------------------
-def _csv_header(plan) -> str:
+def csv_header(plan) -> str:
+    """The commented header and the column line of a sweep CSV."""
     units = plan.units()
     described = "; ".join(f"{c} [{u}]" for c, u in units.items() if u)
     lines = [
@@ -106,6 +111,13 @@ def _csv_header(plan) -> str:
     buf = io.StringIO()
     csv.writer(buf, lineterminator="\n").writerow(plan.columns)
     return "\n".join(lines) + "\n" + buf.getvalue()
+
+
+def csv_line(columns, row: dict) -> str:
+    """One row of a sweep CSV (floats with repr: they read back exactly; None is an empty field)."""
+    buf = io.StringIO()
+    csv.writer(buf, lineterminator="\n").writerow([_format(row.get(c)) for c in columns])
+    return buf.getvalue()
 
 
 def _read_csv(path: Path, *, repair: bool = False):
@@ -156,7 +168,7 @@ class CsvStore:
 
     @classmethod
     def create(cls, path: Path, plan):
-        _atomic_write(path, _csv_header(plan).encode("utf-8"))
+        _atomic_write(path, csv_header(plan).encode("utf-8"))
         return cls(path, plan, [])
 
     @classmethod
@@ -167,9 +179,7 @@ class CsvStore:
         return cls(path, plan, rows)
 
     def append(self, row: dict) -> None:
-        buf = io.StringIO()
-        csv.writer(buf, lineterminator="\n").writerow([_format(row.get(c)) for c in self.columns])
-        data = buf.getvalue().encode("utf-8")
+        data = csv_line(self.columns, row).encode("utf-8")
         with _signals_held():
             _write_all(self._fd, data)
             now = time.monotonic()

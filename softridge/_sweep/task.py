@@ -60,9 +60,13 @@ def evaluate_chunk(base, points, models) -> list[dict]:
     return [evaluate_point(base, index, fields, models) for index, fields in points]
 
 
-def worker_init(models, numba_threads: int | None = None) -> None:
-    """Initializer of a pool worker: leave Ctrl-C to the parent (which ends the workers), give Numba's
-    parallel kernels a fair share of the cores (unless NUMBA_NUM_THREADS is set), import the models' code."""
+def worker_init(models, numba_threads: int | None = None, environ: dict | None = None) -> None:
+    """Initializer of a pool worker: take the parent's environment as it is now (a forkserver keeps the one it
+    started with), leave Ctrl-C to the parent (which ends the workers), give Numba's parallel kernels a fair
+    share of the cores (unless NUMBA_NUM_THREADS is set), import the models' code."""
+    if environ is not None:
+        os.environ.clear()
+        os.environ.update(environ)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     if numba_threads is not None:
         os.environ.setdefault("NUMBA_NUM_THREADS", str(int(numba_threads)))

@@ -7,11 +7,13 @@ eq. (solution) (:func:`softridge.inverse.surface_energy_from_height`).
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import Annotated, Optional
 
 import typer
 
+from .._sweep.parallel import precompute
 from ..inverse import ANGLE_MODELS, surface_energy_from_angle, surface_energy_from_height
 from ..units import parse_quantity
 from ._support import (
@@ -77,9 +79,14 @@ def invert_command(
     for lam in lams:
         scene.replace(stretch=lam)  # validate every stretch first (Biot)
 
+    solved = precompute({(n, lam): functools.partial(surface_energy_from_angle, theta_rad, scene.gamma_l, lam,
+                                                     scene.contact_angle, model=n, scene=scene, options=options.get(n))
+                         for n in names if ANGLE_MODELS[n].uses_scene for lam in lams},
+                        angle_models=[ANGLE_MODELS[n] for n in names])  # slow models in parallel
+
     def compute(name, lam):
-        gs = surface_energy_from_angle(theta_rad, scene.gamma_l, lam, scene.contact_angle, model=name,
-                                       scene=scene, options=options.get(name))
+        gs = solved[name, lam] if (name, lam) in solved else surface_energy_from_angle(
+            theta_rad, scene.gamma_l, lam, scene.contact_angle, model=name, scene=scene, options=options.get(name))
         return gs * 1e3
 
     values, notes = model_table(names, explicit, lams, compute)

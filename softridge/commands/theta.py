@@ -8,12 +8,14 @@ models are closed forms: ``softridge theta`` imports neither numba, scipy nor th
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import Annotated
 
 import typer
 
+from .._sweep.parallel import precompute
 from ..inverse import ANGLE_MODELS, HEIGHT_MODELS, AngleModel
 from ._support import (
     DEFAULT_STRETCHES, ContactAngleOpt, CsvOpt, FemRefinementOpt, GammaLOpt, GammaSOpt, JsonOpt, ModelOpt, MuOpt,
@@ -93,9 +95,12 @@ def theta_command(
     scenes = [scene.replace(stretch=lam) for lam in lams]  # Scene validates each stretch (Biot)
     angle_unit = "rad" if radians else "deg"
 
+    solved = precompute({(n, s): functools.partial(columns[n].model, s, **options.get(n, {}))
+                         for n in names if columns[n].model.uses_scene for s in scenes})  # slow solves in parallel
+
     def display(name, s):
         col = columns[name]
-        value = float(col.model(s, **options.get(name, {})))
+        value = solved[name, s] if (name, s) in solved else float(col.model(s, **options.get(name, {})))
         if col.quantity == "angle":
             return value if radians else math.degrees(value)
         return value * col.scale
