@@ -386,7 +386,7 @@ def test_killed_worker_does_not_lose_or_duplicate_points(tmp_path, slow_model):
     assert len({int(p) for p in pids.read_text().split()}) > 2  # a new worker took over
 
 
-def test_repeatedly_broken_pool_raises_sweep_error(monkeypatch):
+def test_repeatedly_broken_pool_raises_sweep_error(monkeypatch, tmp_path):
     monkeypatch.setattr(sweep_execute, "MAX_POOL_RESTARTS", 0)
 
     def fake_pool(workers, models):
@@ -409,8 +409,9 @@ def test_repeatedly_broken_pool_raises_sweep_error(monkeypatch):
     monkeypatch.setattr(sweep_execute, "_new_pool", fake_pool)
     register_angle_model("costly_test_model", na.linear_angle, uses_scene=True)
     try:
-        run = sweep(PAPER_SCENE, {"stretch": "1:1.5:3"}, "costly_test_model", workers=2)
-        with pytest.raises(SweepError, match="worker processes died 1 times"):
+        run = sweep(PAPER_SCENE, {"stretch": "1:1.5:3"}, "costly_test_model", workers=2, out=tmp_path / "r.csv")
+        with pytest.raises(SweepError, match=r"worker processes died 1 times \(BrokenProcessPool: a child process terminated abruptly\); "
+                                             r"0 of 3 points are saved in .*r.csv, resume to run the rest"):
             list(run)
     finally:
         ANGLE_MODELS.pop("costly_test_model")

@@ -62,8 +62,7 @@ def _collect(executor, task, chunks, on_broken):
                     except BrokenProcessPool:
                         raise
                     except Exception as exc:  # noqa: BLE001 - e.g. a model function the workers cannot import
-                        raise SweepError(f"a task failed in the executor: {reason_of(exc)}; the finished points "
-                                         f"are saved, resume to run the rest") from None
+                        raise SweepError(f"a task failed in the executor: {reason_of(exc)}") from None
                     del pending[futures[future]]
                     yield from rows
             except BrokenProcessPool as exc:
@@ -110,8 +109,7 @@ def pool_map(task, chunks, *, workers: int, models=()):
         _terminate(broken)
         restarts += 1
         if restarts > MAX_POOL_RESTARTS:
-            raise SweepError(f"the worker processes died {restarts} times ({reason_of(exc)}); "
-                             f"the finished points are saved, resume to run the rest") from None
+            raise SweepError(f"the worker processes died {restarts} times ({reason_of(exc)})") from None
         pool = _new_pool(workers, models)
         return pool
 
@@ -136,8 +134,7 @@ def run_executor(executor: Executor, base, points, models, *, chunksize: int):
     """Evaluate on a concurrent.futures executor the caller owns (it is not shut down here)."""
 
     def broken(exc, _):
-        raise SweepError(f"the executor broke ({reason_of(exc)}); the finished points are saved, "
-                         f"resume to run the rest") from None
+        raise SweepError(f"the executor broke ({reason_of(exc)})") from None
 
     task = functools.partial(evaluate_chunk, base, models=models)
     yield from _collect(executor, task, chunk(points, chunksize), broken)
@@ -189,8 +186,7 @@ def run_dask(client, base, points, models, *, chunksize: int):
                 rows = [_failed_row(index, fields, models, f"worker died on this point ({reason_of(exc)})")
                         for index, fields in futures[future]]
             except Exception as exc:  # noqa: BLE001
-                raise SweepError(f"dask task failed: {reason_of(exc)}; the finished points are saved, "
-                                 f"resume to run the rest") from None
+                raise SweepError(f"dask task failed: {reason_of(exc)}") from None
             yield from rows
     finally:
         left = [f for f in futures if not f.done()]

@@ -13,6 +13,7 @@ import functools
 import time
 from typing import Any, Callable, Hashable, Mapping
 
+from .errors import SweepError
 from .task import reason_of
 
 __all__ = ["precompute", "Precomputed", "PARALLEL_AFTER"]
@@ -77,6 +78,9 @@ def precompute(calls: Mapping[Hashable, Callable[[], float]], *, workers: int | 
             n = max(1, min(workers or cpu_count(), len(rest)))
             if n > 1:
                 task = functools.partial(_call_chunk, angle_models=tuple(angle_models))
-                results.update(pool_map(task, [[item] for item in rest], workers=n))
+                try:
+                    results.update(pool_map(task, [[item] for item in rest], workers=n))
+                except SweepError as exc:
+                    raise ValueError(f"parallel solves failed: {exc}") from None
                 break
     return Precomputed(results)

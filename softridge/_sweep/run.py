@@ -6,7 +6,7 @@ import math
 from typing import Any, Callable, Iterator, Mapping, Sequence
 
 from ..scene import Scene
-from .errors import Terminated
+from .errors import SweepError, Terminated
 
 __all__ = ["sweep", "read_sweep", "SweepRun", "INLINE_POINTS", "MAX_CHUNK"]
 
@@ -73,17 +73,23 @@ class SweepRun:
         failed = sum(_failed(r, self.plan) for r in self.previous)
         old = _install_sigterm()
         rows = self._runner()
+        saved = done
         try:
             if self._progress is not None:
                 self._progress(done, failed, self.total)
             for row in rows:
                 if self._store is not None:
                     self._store.append(row)
+                    saved += 1
                 done += 1
                 failed += _failed(row, self.plan)
                 if self._progress is not None:
                     self._progress(done, failed, self.total)
                 yield row
+        except SweepError as exc:
+            where = (f"; {saved} of {self.total} points are saved in {self._store.path}, resume to run the rest"
+                     if self._store is not None else "")
+            raise SweepError(f"{exc}{where}") from None
         finally:
             rows.close()
             self._release()
