@@ -410,8 +410,9 @@ def test_repeatedly_broken_pool_raises_sweep_error(monkeypatch, tmp_path):
     register_angle_model("costly_test_model", na.linear_angle, uses_scene=True)
     try:
         run = sweep(PAPER_SCENE, {"stretch": "1:1.5:3"}, "costly_test_model", workers=2, out=tmp_path / "r.csv")
-        with pytest.raises(SweepError, match=r"worker processes died 1 times \(BrokenProcessPool: a child process terminated abruptly\); "
-                                             r"0 of 3 points are saved in .*r.csv, resume to run the rest"):
+        with pytest.raises(SweepError, match=r"worker processes died 1 times \(BrokenProcessPool: a child process "
+                                             r"terminated abruptly\); 0 of 3 points are saved in .*r.csv, resume "
+                                             r"to run the rest"):
             list(run)
     finally:
         ANGLE_MODELS.pop("costly_test_model")

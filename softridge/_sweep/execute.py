@@ -19,8 +19,8 @@ from concurrent.futures.process import BrokenProcessPool, ProcessPoolExecutor
 from .errors import SweepError
 from .task import evaluate_chunk, reason_of, worker_init
 
-__all__ = ["SweepError", "run_inline", "pool_map", "run_pool", "run_executor", "run_dask", "connect_dask", "is_dask_client",
-           "cpu_count", "chunk", "MAX_POOL_RESTARTS"]
+__all__ = ["SweepError", "run_inline", "pool_map", "run_pool", "run_executor", "run_dask", "connect_dask",
+           "is_dask_client", "cpu_count", "chunk", "MAX_POOL_RESTARTS"]
 
 MAX_POOL_RESTARTS = 3
 DASK_TIMEOUT = 5.0
@@ -47,8 +47,9 @@ def run_inline(base, points, models):
 
 
 def _collect(executor, task, chunks, on_broken):
-    """Submit ``task(chunk)`` for every chunk, yield its results (a list per chunk) as chunks finish; ``on_broken(exc, executor)`` returns a new executor
-    (or raises) when the executor breaks, and the chunks not yet finished are submitted to it again.
+    """Submit ``task(chunk)`` for every chunk, yield the items of its result (a list) as chunks finish;
+    ``on_broken(exc, executor)`` returns a new executor (or raises) when the executor breaks, and the chunks
+    not yet finished are submitted to it again.
     Futures still queued when the caller stops are cancelled."""
     pending = dict(enumerate(chunks))
     futures = {}
