@@ -9,7 +9,7 @@ The FEM sweep: the paper's scene (gamma_l/2gamma_s = 0.8), stretch 1:1.5:11, mod
 includes starting the executor (pool processes or cluster) and the workers' first import of the FEM and its
 Numba cache, as a user would see it.  Closed form: ``--points`` stretches (default 20000) of the "approx" model
 (eq. opening angle); overhead = (sweep time - plain loop time) / points.  Run it alone on the machine: the
-numbers are wall times.
+numbers are wall times (the mean solve time per point shows how much the workers shared the cores).
 """
 
 from __future__ import annotations
@@ -41,6 +41,11 @@ def _timed(run):
     return time.perf_counter() - start, rows
 
 
+def _mean_solve(rows) -> float:
+    """Mean wall time of one point inside its worker: it grows when the workers share busy cores."""
+    return sum(r["seconds"] for r in rows) / len(rows)
+
+
 def fem_table(refinement: int) -> None:
     vary = {"stretch": "1:1.5:11"}
     options = {"fem": {"refinement": refinement}}
@@ -50,7 +55,8 @@ def fem_table(refinement: int) -> None:
     for label, kwargs in (("pool, 1 worker", dict(executor="pool", workers=1)),
                           ("pool, 2 workers", dict(executor="pool", workers=2))):
         results[label] = _timed(sweep(PAPER_SCENE, vary, "fem", options=options, **kwargs))
-        print(f"  {label:<28s} {results[label][0]:8.2f} s", flush=True)
+        print(f"  {label:<28s} {results[label][0]:8.2f} s  (mean solve {_mean_solve(results[label][1]):.2f} s/point)",
+              flush=True)
     start = time.perf_counter()
     cluster, client = _cluster()
     up = time.perf_counter() - start
@@ -60,7 +66,8 @@ def fem_table(refinement: int) -> None:
         client.close()
         cluster.close()
     results["LocalCluster, 2 workers"] = (seconds + up, rows)
-    print(f"  {'LocalCluster, 2 workers':<28s} {seconds + up:8.2f} s  (of which cluster start {up:.2f} s)")
+    print(f"  {'LocalCluster, 2 workers':<28s} {seconds + up:8.2f} s  (mean solve {_mean_solve(rows):.2f} s/point;"
+          f" cluster start {up:.2f} s included)")
     first = None
     for label, (_, rows) in results.items():
         thetas = [r["theta_fem"] for r in rows]
