@@ -37,7 +37,7 @@ def test_sweep_to_file_equals_the_api(tmp_path):
                  "--model", "approx,linear,neumann", "--out", out, "--gamma-s", "30mN/m")
     assert result.exit_code == 0, result.output
     assert result.stdout == ""
-    assert "6/6 done, 3 failed, 0 left" in result.stderr and "sweep: 6 points run" in result.stderr
+    assert result.stderr.startswith("sweep: 6 points run (3 with a failed model)")  # no bar: not a terminal
     expected = sweep(PAPER_SCENE, {"stretch": [1.0, 1.25, 1.5], "gamma_l": [0.04, 0.07]}, "approx,linear,neumann")
     meta, rows = read_sweep(out)
     assert _strip(rows) == _strip(expected)
@@ -135,6 +135,12 @@ def test_sweep_on_a_dask_local_cluster_from_the_cli(tmp_path):
 
 
 # ---- the parallel solves of theta / invert --------------------------------------------------------------
+def _csv_rows(text):
+    """The data rows of a command's CSV output (after the '#' comment lines and the header)."""
+    lines = [line for line in text.splitlines() if line and not line.startswith("#")]
+    return [line.split(",") for line in lines[1:]]
+
+
 @pytest.fixture
 def slow(monkeypatch, tmp_path):
     monkeypatch.syspath_prepend(str(TESTS))
@@ -173,14 +179,16 @@ def test_theta_and_invert_with_a_slow_model_use_the_pool(slow, monkeypatch):
     monkeypatch.setattr(parallel, "PARALLEL_AFTER", 0.1)
     out = run("theta", "--model", "approx,slow", "--stretch", "1:1.5:4", "--csv")
     assert out.exit_code == 0, out.output
-    rows = [line.split(",") for line in out.stdout.splitlines()[1:]]
+    rows = _csv_rows(out.stdout)
+    assert len(rows) == 4
     assert [float(r[2]) for r in rows] == [float(r[1]) for r in rows]  # slow = approx, in deg
     assert len({int(p) for p in slow.read_text().split()} - {os.getpid()}) >= 1
     monkeypatch.setenv("SWEEP_TEST_DELAY", "0.01")  # a root find calls the model some 30 times
     slow.unlink()
     inv = run("invert", "--theta", "120deg", "--model", "approx,slow", "--stretch", "1.1:1.5:3", "--csv")
     assert inv.exit_code == 0, inv.output
-    rows = [line.split(",") for line in inv.stdout.splitlines()[1:]]
+    rows = _csv_rows(inv.stdout)
+    assert len(rows) == 3
     for r in rows:
         assert float(r[2]) == pytest.approx(float(r[1]), rel=1e-9)  # root find vs closed form of approx
     assert len({int(p) for p in slow.read_text().split()} - {os.getpid()}) >= 1

@@ -16,7 +16,7 @@ from typing import Any, Callable, Hashable, Mapping
 from .errors import SweepError
 from .task import reason_of
 
-__all__ = ["precompute", "Precomputed", "PARALLEL_AFTER"]
+__all__ = ["precompute", "skipping", "Precomputed", "PARALLEL_AFTER"]
 
 PARALLEL_AFTER = 1.0
 """Seconds the first call must take before the others go to a process pool (its start and the workers'
@@ -60,15 +60,18 @@ def _call_chunk(items, angle_models=()) -> list:
 
 
 def precompute(calls: Mapping[Hashable, Callable[[], float]], *, workers: int | None = None,
-               angle_models=()) -> Precomputed:
+               angle_models=(), progress=None) -> Precomputed:
     """The values of ``calls`` (see the module docstring); ``workers`` defaults to the cores.
 
     ``angle_models``: registry entries (:class:`softridge.inverse.AngleModel`) that calls look up by name
-    (``surface_energy_from_angle(..., model=name)``), registered in the workers too.
+    (``surface_energy_from_angle(..., model=name)``), registered in the workers too.  ``progress(*key)``
+    (keys are tuples then) is called before each call made here and as each result of the pool arrives.
     """
     items = list(calls.items())
     results: dict = {}
     for i, (key, call) in enumerate(items):
+        if progress is not None:
+            progress(*key)
         start = time.perf_counter()
         results[key] = _call(call)
         rest = items[i + 1:]
@@ -79,8 +82,18 @@ def precompute(calls: Mapping[Hashable, Callable[[], float]], *, workers: int | 
             if n > 1:
                 task = functools.partial(_call_chunk, angle_models=tuple(angle_models))
                 try:
-                    results.update(pool_map(task, [[item] for item in rest], workers=n))
+                    for key, value in pool_map(task, [[item] for item in rest], workers=n):
+                        if progress is not None:
+                            progress(*key)
+                        results[key] = value
                 except SweepError as exc:
                     raise ValueError(f"parallel solves failed: {exc}") from None
                 break
     return Precomputed(results)
+
+
+def skipping(progress, solved: Precomputed):
+    """A ``progress(name, point)`` callback that leaves out the cells already in ``solved`` (None stays None)."""
+    if progress is None:
+        return None
+    return lambda name, point: None if (name, point) in solved else progress(name, point)

@@ -5,10 +5,8 @@
 incremental ridge height); the rows go to ``--out`` (CSV, or Parquet for ``.parquet``) as the points finish,
 or to stdout as CSV without ``--out``.  Runs on a local process pool (``--workers N``, default the cores) or
 on a dask.distributed scheduler (``--dask ADDRESS``); see :func:`softridge.sweep`.  One progress bar on
-stderr (rich, imported only here and only without ``-q``).
+stderr when it is a terminal (rich, imported only then; ``-q`` silences it and the closing summary line).
 """
-
-from __future__ import annotations
 
 import sys
 import time
@@ -17,14 +15,19 @@ from typing import Annotated, List, Optional
 
 import typer
 
+from ..inverse import ANGLE_MODELS
 from ._support import (
-    ContactAngleOpt, FemRefinementOpt, GammaLOpt, GammaSOpt, ModelOpt, MuOpt, RadiusOpt, SceneFileOpt, ThicknessOpt,
-    VolumeOpt, build_scene, cli_errors, parse_refinement,
+    ContactAngleOpt, FemRefinementOpt, GammaLOpt, GammaSOpt, MuOpt, QuietOpt, RadiusOpt, SceneFileOpt, ThicknessOpt,
+    VolumeOpt, build_scene, cli_errors, model_option, parse_refinement, read_quantity,
 )
 
-__all__ = ["sweep_command", "VARIADIC"]
+__all__ = ["sweep_command", "VARIADIC", "SUMMARY"]
 
 VARIADIC = ("--vary", "--model")
+SUMMARY = "Any registered models over a grid of scene fields, each point saved at once (pool or dask)."
+
+ModelOpt = model_option({**ANGLE_MODELS, "height": None},
+                        default_text=", ".join(n for n, m in ANGLE_MODELS.items() if m.default))
 
 VaryOpt = Annotated[Optional[List[str]], typer.Option(
     "--vary", metavar="FIELD=START:STOP:N | FIELD=V1,V2,...",
@@ -109,7 +112,7 @@ def sweep_command(
                                           "(pip install 'softridge[dask]').")] = None,
     resume: Annotated[bool, typer.Option("--resume", help="Keep the points already in --out, run the rest.")] = False,
     force: Annotated[bool, typer.Option("--force", help="Overwrite --out even if it holds another sweep.")] = False,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar or summary on stderr.")] = False,
+    quiet: QuietOpt = False,
     fem_refinement: FemRefinementOpt = None,
     stretch: Annotated[Optional[str], typer.Option(
         "--stretch", metavar="LAM", help="Prestretch of the base scene (when it is not varied).")] = None,
@@ -129,10 +132,9 @@ def sweep_command(
     --out results.csv
     """
     from .._sweep import SweepError, Terminated, sweep
-    from ..inverse import ANGLE_MODELS
-    from ..units import parse_quantity
+    from . import _progress
 
-    lam = None if stretch is None else parse_quantity(stretch, "dimensionless", "--stretch")
+    lam = None if stretch is None else read_quantity(stretch, "dimensionless", "--stretch")
     scene = _scene(scene_file, gamma_l=gamma_l, gamma_s=gamma_s, mu=mu, thickness=thickness, radius=radius,
                    volume=volume, contact_angle=contact_angle, stretch=lam)
     fields = _vary(vary)
@@ -149,7 +151,7 @@ def sweep_command(
         raise ValueError("--resume needs --out")
     executor = dask if dask is not None else None
 
-    bar = None if quiet else _Bar()
+    bar = _Bar() if _progress.enabled(quiet) else None
     run = sweep(scene, fields, names, executor=executor, workers=n_workers, zip=zip_, out=out, resume=resume,
                 force=force, options=options, progress=bar)
     if out is None:
