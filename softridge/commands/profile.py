@@ -10,6 +10,7 @@ import typer
 
 from ..units import parse_quantity
 from ._support import (
+    GammaSlOpt, ShuttleworthOpt,
     ContactAngleOpt, CsvOpt, GammaLOpt, GammaSOpt, JsonOpt, MuOpt, OutputColumn, PlotOpt, QuietOpt, RadiusOpt,
     Report, SceneFileOpt, ThicknessOpt, VolumeOpt, build_scene, check_plot_path, check_thickness, cli_errors,
     describe_scene, emit, output_format,
@@ -143,6 +144,8 @@ def profile_command(
     radius: RadiusOpt = None,
     volume: VolumeOpt = None,
     contact_angle: ContactAngleOpt = None,
+    gamma_sl: GammaSlOpt = None,
+    shuttleworth: ShuttleworthOpt = None,
 ):
     """Incremental ridge profile zeta(r') of eq. (solution): summary (height, tip slopes, theta) and a table.
 
@@ -155,7 +158,8 @@ def profile_command(
     check_plot_path(plot)
     lam = _stretch_value(stretch)
     scene = build_scene(scene_file, gamma_l=gamma_l, gamma_s=gamma_s, mu=mu, thickness=thickness,
-                        radius=radius, volume=volume, contact_angle=contact_angle, stretch=lam)
+                        radius=radius, volume=volume, contact_angle=contact_angle, stretch=lam,
+                        gamma_sl=gamma_sl, shuttleworth=shuttleworth)
     n = parse_points(points)
     lo, hi = parse_range(range_, scene.drop_radius)
     tol = _parse_rtol(rtol)
