@@ -416,3 +416,19 @@ def test_repeatedly_broken_pool_raises_sweep_error(monkeypatch, tmp_path):
             list(run)
     finally:
         ANGLE_MODELS.pop("costly_test_model")
+
+
+def test_scene_with_a_surface_law_object_has_a_json_definition(tmp_path):
+    """A scene field that holds an object (a Shuttleworth surface law) enters the definition by its repr."""
+    from softridge.surface_law import LinearShuttleworth
+
+    scene = PAPER_SCENE.replace(shuttleworth=LinearShuttleworth(0.5))
+    out = tmp_path / "r.csv"
+    rows = list(sweep(scene, {"stretch": "1:1.5:3"}, "linear", out=out))
+    meta, back = read_sweep(out)
+    assert meta["definition"]["scene"]["shuttleworth"] == repr(LinearShuttleworth(0.5))
+    assert back == rows and [r["theta_linear"] for r in rows] == [na.linear_angle(scene.replace(stretch=s))
+                                                                  for s in (1.0, 1.25, 1.5)]
+    with pytest.raises(ValueError, match="its scene differ"):
+        sweep(scene.replace(shuttleworth=LinearShuttleworth(0.25)), {"stretch": "1:1.5:3"}, "linear", out=out,
+              resume=True)

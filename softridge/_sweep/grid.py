@@ -213,6 +213,14 @@ def _normal(definition: dict) -> dict:
     return json.loads(json.dumps(definition))
 
 
+def _jsonable(value):
+    """A scene value for the JSON definition: a finite float as is, inf as "inf", an object (a surface law) by
+    its repr."""
+    if value is None or (isinstance(value, float) and math.isfinite(value)):
+        return value
+    return repr(value)
+
+
 def make_plan(scene: Scene, vary: Mapping[str, Any], models, *, zip: bool = False,
               options: Mapping[str, Mapping] | None = None) -> Plan:
     """Validate and expand a sweep; ValueError (one line) for an unknown field or model, a bad range, ..."""
@@ -237,9 +245,9 @@ def make_plan(scene: Scene, vary: Mapping[str, Any], models, *, zip: bool = Fals
     else:
         combos = list(itertools.product(*values.values()))
     points = tuple((i, dict(builtins.zip(fields, c))) for i, c in enumerate(combos))
-    base = {k: v for k, v in dataclasses.asdict(scene).items() if k not in values}
+    base = {f.name: getattr(scene, f.name) for f in dataclasses.fields(scene) if f.name not in values}
     definition = _normal({
-        "scene": {k: (v if math.isfinite(v) else repr(v)) for k, v in base.items()},
+        "scene": {k: _jsonable(v) for k, v in base.items()},
         "vary": [[f, v] for f, v in values.items()],  # a list: the order of the fields sets the points' order
         "zip": bool(zip),
         "models": [s.name for s in specs],
