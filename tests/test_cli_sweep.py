@@ -64,6 +64,13 @@ def test_sweep_to_stdout_zip_quiet_and_scene_flags():
     assert [float(v[3]) for v in values] == [na.linear_angle(base.replace(gamma_l=float(v[1]))) for v in values]
 
 
+def test_surface_flags_reach_the_base_scene():
+    result = run("sweep", "--vary", "stretch=1,1.2", "--model", "linear", "--shuttleworth", "0.5", "-q")
+    assert result.exit_code == 0, result.output
+    definition = json.loads(result.stdout.splitlines()[2].partition(": ")[2])
+    assert "0.5" in str(definition["scene"]["shuttleworth"])
+
+
 def test_resume_force_and_a_different_definition(tmp_path):
     out = tmp_path / "r.csv"
     args = ("sweep", "--vary", "stretch=1:1.5:4", "--model", "approx", "--out", out, "-q")

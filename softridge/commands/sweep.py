@@ -17,8 +17,8 @@ import typer
 
 from ..inverse import ANGLE_MODELS
 from ._support import (
-    ContactAngleOpt, FemRefinementOpt, GammaLOpt, GammaSOpt, MuOpt, QuietOpt, RadiusOpt, SceneFileOpt, ThicknessOpt,
-    VolumeOpt, build_scene, cli_errors, model_option, parse_refinement, read_quantity,
+    ContactAngleOpt, FemRefinementOpt, GammaLOpt, GammaSlOpt, GammaSOpt, MuOpt, QuietOpt, RadiusOpt, SceneFileOpt,
+    ShuttleworthOpt, ThicknessOpt, VolumeOpt, build_scene, cli_errors, model_option, parse_refinement, read_quantity,
 )
 
 __all__ = ["sweep_command", "VARIADIC", "SUMMARY"]
@@ -124,6 +124,8 @@ def sweep_command(
     radius: RadiusOpt = None,
     volume: VolumeOpt = None,
     contact_angle: ContactAngleOpt = None,
+    gamma_sl: GammaSlOpt = None,
+    shuttleworth: ShuttleworthOpt = None,
 ):
     """Sweep scene fields with any registered model; rows (SI units, a reason where a model has no value) are
     saved point by point, so an interrupted sweep continues with --resume.
@@ -136,7 +138,8 @@ def sweep_command(
 
     lam = None if stretch is None else read_quantity(stretch, "dimensionless", "--stretch")
     scene = _scene(scene_file, gamma_l=gamma_l, gamma_s=gamma_s, mu=mu, thickness=thickness, radius=radius,
-                   volume=volume, contact_angle=contact_angle, stretch=lam)
+                   volume=volume, contact_angle=contact_angle, stretch=lam, gamma_sl=gamma_sl,
+                   shuttleworth=shuttleworth)
     fields = _vary(vary)
     names = [p for m in (model or []) for p in m.replace(",", " ").split()] or \
         [n for n, m in ANGLE_MODELS.items() if m.default]
