@@ -6,11 +6,13 @@ eq. (solution) (:func:`softridge.inverse.surface_energy_from_height`).
 """
 
 import contextlib
+import functools
 import math
 from typing import Annotated, List, Optional
 
 import typer
 
+from .._sweep.parallel import precompute, skipping
 from ..inverse import ANGLE_MODELS, surface_energy_from_angle, surface_energy_from_height
 from ._support import (
     ContactAngleOpt, CsvOpt, FemRefinementOpt, GammaLOpt, JsonOpt, MuOpt, OutputColumn, QuietOpt, RadiusOpt,
@@ -89,13 +91,17 @@ def invert_command(
         scene.replace(stretch=lam)  # validate every stretch first (Biot)
 
     def compute(name, lam):
-        gs = surface_energy_from_angle(theta_rad, scene.gamma_l, lam, scene.contact_angle, model=name,
-                                       scene=scene, options=options.get(name))
+        gs = solved[name, lam] if (name, lam) in solved else surface_energy_from_angle(
+            theta_rad, scene.gamma_l, lam, scene.contact_angle, model=name, scene=scene, options=options.get(name))
         return gs * 1e3
 
     slow = [n for n in names if ANGLE_MODELS[n].uses_scene]
     with _progress(slow, lams, quiet) as step:
-        values, reasons, notes = model_table(names, explicit, lams, compute, progress=step)
+        solved = precompute({(n, lam): functools.partial(surface_energy_from_angle, theta_rad, scene.gamma_l, lam,
+                                                         scene.contact_angle, model=n, scene=scene,
+                                                         options=options.get(n)) for n in slow for lam in lams},
+                            angle_models=[ANGLE_MODELS[n] for n in slow], progress=step)  # on a process pool
+        values, reasons, notes = model_table(names, explicit, lams, compute, progress=skipping(step, solved))
     rows = [{"stretch": lam, **v} for lam, v in zip(lams, values)]
     notes += _ratio_notes(scene.gamma_l, rows, names)
     out_cols = [OutputColumn("stretch", "stretch", "", 4)] + [OutputColumn(n, n, "mN/m", 3) for n in names]
@@ -153,7 +159,8 @@ def invert_height(height_text: str, scene, lams, fmt: str, quiet: bool = False) 
     scenes = [scene.replace(stretch=lam) for lam in lams]  # validates every stretch (Biot)
 
     def compute(name, s):
-        gs = surface_energy_from_height(height, s.gamma_l, s.stretch, s.contact_angle, model="incremental", scene=s)
+        gs = solved[name, s] if (name, s) in solved else surface_energy_from_height(
+            height, s.gamma_l, s.stretch, s.contact_angle, model="incremental", scene=s)
         load = s.gamma_l * math.sin(s.contact_angle) / gs
         if load >= math.pi:
             raise ValueError(f"gamma_s = {gs * 1e3:.4g} mN/m reproduces the height but gives gamma_l sin(alpha)/"
@@ -161,8 +168,11 @@ def invert_height(height_text: str, scene, lams, fmt: str, quiet: bool = False) 
         return gs * 1e3
 
     with _progress(["incremental"], scenes, quiet) as step:
+        solved = precompute({("incremental", s): functools.partial(
+            surface_energy_from_height, height, s.gamma_l, s.stretch, s.contact_angle, model="incremental", scene=s)
+            for s in scenes}, progress=step)  # root finds on a process pool once one takes a second
         values, reasons, notes = model_table(["incremental"], False, scenes, compute,
-                                             point_label=lambda s: f"{s.stretch:g}", progress=step)
+                                             point_label=lambda s: f"{s.stretch:g}", progress=skipping(step, solved))
     rows = []
     for lam, s, v in zip(lams, scenes, values):
         gs = v["incremental"]

@@ -7,12 +7,14 @@ models are closed forms: ``softridge theta`` imports neither numba, scipy nor th
 """
 
 import contextlib
+import functools
 import math
 from dataclasses import dataclass
 from typing import Annotated, List, Optional
 
 import typer
 
+from .._sweep.parallel import precompute, skipping
 from ..inverse import ANGLE_MODELS, HEIGHT_MODELS, AngleModel
 from ._support import (
     GammaSlOpt, ShuttleworthOpt,
@@ -109,15 +111,18 @@ def theta_command(
         col = columns[name]
         if col.quantity == "length":
             check_thickness(s)  # refuse at once what the quadrature cannot resolve
-        value = float(col.model(s, **options.get(name, {})))
+        value = solved[name, s] if (name, s) in solved else float(col.model(s, **options.get(name, {})))
         if col.quantity == "angle":
             return value if radians else math.degrees(value)
         return value * col.scale
 
     slow = [n for n in names if n == "fem" or columns[n].quantity == "length"]
     with _progress(slow, scenes, quiet) as step:
-        values, reasons, notes = model_table(names, explicit, scenes, display,
-                                             point_label=lambda s: f"{s.stretch:g}", progress=step)
+        solved = precompute({(n, s): functools.partial(columns[n].model, s, **options.get(n, {})) for n in names
+                             if columns[n].model.uses_scene and columns[n].quantity == "angle" for s in scenes},
+                            progress=step)  # slow solves (the FEM) on a process pool
+        values, reasons, notes = model_table(names, explicit, scenes, display, point_label=lambda s: f"{s.stretch:g}",
+                                             progress=skipping(step, solved))
     rows = [{"stretch": lam, **v} for lam, v in zip(lams, values)]
     out_cols = [OutputColumn("stretch", "stretch", "", 4)]
     for name in names:
