@@ -21,7 +21,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-from .material import BIOT_STRETCH, biot_stretch, g_inf
+from .material import BIOT_STRETCH, biot_stretch, g_inf, real_array
 from .scene import Scene
 
 __all__ = ["profile", "ridge_height", "ProfileResult", "NEGLECTED", "tip_parts", "plane_strain_height",
@@ -123,11 +123,14 @@ def _validate(scene, rtol):
     return rtol
 
 
+def _validate_flag(half_space):
+    if not isinstance(half_space, (bool, np.bool_)):
+        raise ValueError(f"half_space must be True or False, got {half_space!r}")
+    return bool(half_space)
+
+
 def _validate_r(r):
-    try:
-        ra = np.array(r, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"r must be a real number or an array of them (m), got {r!r}") from None
+    ra = np.array(real_array(r, "r"), dtype=float)
     flat = ra.reshape(-1)
     bad = ~(np.isfinite(flat) & (flat >= 0.0))
     if bad.any():
@@ -173,6 +176,7 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
         logarithmic tip singularity is not resolved in double precision).
     """
     rtol = _validate(scene, rtol)
+    half_space = _validate_flag(half_space)
     ra = _validate_r(r)
     from ._hankel.problem import solve_profile
 
@@ -192,7 +196,7 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
         "tangential_load_neglected": scene.gamma_l * math.cos(scene.contact_angle),
     })
     return ProfileResult(
-        r=_readonly(ra.copy()), zeta=_readonly((-pref * sol["z"]).reshape(ra.shape)),
+        r=_readonly(ra.copy()), zeta=_readonly((-pref * sol["z"] + 0.0).reshape(ra.shape)),
         error=_readonly((pref * sol["err"]).reshape(ra.shape)),
         height=-pref * sol["z_tip"], height_error=pref * sol["err_tip"],
         slope_inner=slope_in, slope_outer=slope_out, slope_error=abs(slope_fac) * sol["slope_err"],
@@ -207,6 +211,7 @@ def ridge_height(scene: Scene, rtol: float = 1e-9, half_space: bool = False) -> 
     Same quadrature, parameters and errors as :func:`profile` at the single point r' = rho.
     """
     rtol = _validate(scene, rtol)
+    half_space = _validate_flag(half_space)
     from ._hankel.problem import solve_height
 
     return solve_height(scene, rtol, half_space)

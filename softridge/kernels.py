@@ -53,12 +53,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from ._jit import njit
 
-from .material import BIOT_CUBE_C0, BIOT_CUBE_C1, BIOT_STRETCH, BIOT_STRETCH_LO
+from .material import BIOT_CUBE_C0, BIOT_CUBE_C1, BIOT_STRETCH, BIOT_STRETCH_LO, LAM_MAX, real_array
 
-# Largest stretch accepted by ``g`` (far beyond any physical stretch; keeps every polynomial finite).
-LAM_MAX = 1.0e6
 # Below c x = SERIES_CX (c = max(1, lam^3)) the denominator is summed as a positive series (<= 17 terms;
 # thresholds 0.5, 1, 1.5, 2, 3 measured: worst error near the switch 3.9e-15, 1.8e-15, 1.3e-15, 1.3e-15, 1.3e-15
 # at equal cost).
@@ -201,14 +199,8 @@ def g(x, lam):
         If x is NaN, <= 0 or -inf, if lam is not a finite number in (Biot stretch, LAM_MAX], or if
         x is so small (below ~1e-103) that g ~ 3 / (2 lam^4 x^3) overflows float64.
     """
-    try:
-        xa = np.asarray(x, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"x must be a real number or array, got {x!r}") from None
-    try:
-        la = np.asarray(lam, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"lam must be a real number or array, got {lam!r}") from None
+    xa = real_array(x, "x")
+    la = real_array(lam, "lam")
     bad = ~(xa > 0.0)  # catches NaN too
     if bad.any():
         raise ValueError(f"x must be > 0 (or +inf), got {_first_bad(xa, bad)!r}")

@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["g_inf", "biot_stretch", "BIOT_STRETCH", "BIOT_STRETCH_LO", "BIOT_CUBE_C1", "BIOT_CUBE_C0"]
+__all__ = ["g_inf", "biot_stretch", "BIOT_STRETCH", "BIOT_STRETCH_LO", "BIOT_CUBE_C1", "BIOT_CUBE_C0", "LAM_MAX",
+           "real_array"]
 
 # The Biot stretch lam_B, real root of lam^9 + lam^6 + 3 lam^3 - 1 (numerator of g_inf, paper below
 # eq. (solution)), as a double-double BIOT_STRETCH + BIOT_STRETCH_LO, from
@@ -22,6 +23,21 @@ _KB = BIOT_STRETCH**3
 # k^3 + k^2 + 3k - 1 = (k - k_B) (k^2 + (k_B + 1) k + k_B^2 + k_B + 3), k = lam^3, k_B = lam_B^3
 BIOT_CUBE_C1 = _KB + 1.0
 BIOT_CUBE_C0 = _KB * _KB + _KB + 3.0
+# Largest stretch served: the appendix kernel g(x, lam) is evaluated up to it (its polynomials in
+# lam^3 stay finite; far beyond any physical stretch).
+LAM_MAX = 1.0e6
+
+
+def real_array(value, name: str) -> np.ndarray:
+    """``value`` as a float array; ValueError naming ``name`` unless it is a real number or an array of
+    them (bool, str and other non-numeric inputs are refused)."""
+    try:
+        arr = np.asarray(value)
+    except (TypeError, ValueError):
+        arr = None
+    if arr is None or arr.dtype.kind not in "iuf":
+        raise ValueError(f"{name} must be a real number or an array of them, got {value!r}")
+    return arr.astype(float, copy=False)
 
 
 def biot_stretch() -> float:
@@ -46,15 +62,24 @@ def g_inf(lam):
     Parameters
     ----------
     lam : float or array_like
-        Equibiaxial prestretch (> 0).  Not checked: g_inf is negative below the Biot stretch (no stable
-        flat state there; :class:`softridge.Scene` refuses such stretches).
+        Equibiaxial prestretch, BIOT_STRETCH < lam <= LAM_MAX (below the Biot stretch g_inf is negative:
+        no stable flat state).
 
     Returns
     -------
     float or ndarray
-        Dimensionless effective stiffness; 1 at lam = 1, 0 at the Biot point.
+        Dimensionless effective stiffness; 1 at lam = 1, -> 0 at the Biot point.
+
+    Raises
+    ------
+    ValueError
+        If lam is not a real number (bool and str are not) or not in (BIOT_STRETCH, LAM_MAX].
     """
-    lam = np.asarray(lam, dtype=float)
+    lam = real_array(lam, "lam")
+    bad = ~((lam > BIOT_STRETCH) & (lam <= LAM_MAX))
+    if bad.any():
+        raise ValueError(f"lam must be > {BIOT_STRETCH!r} (the Biot stretch: surface instability) and "
+                         f"<= {LAM_MAX:g}, got {float(lam[bad].flat[0])!r}")
     k = lam**3
     dl = (lam - BIOT_STRETCH) - BIOT_STRETCH_LO
     near = dl * (lam * lam + lam * BIOT_STRETCH + BIOT_STRETCH**2) * ((k + BIOT_CUBE_C1) * k + BIOT_CUBE_C0)

@@ -13,7 +13,7 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-from .material import BIOT_STRETCH
+from .material import BIOT_STRETCH, LAM_MAX
 from .units import parse_quantity
 
 __all__ = ["Scene", "PAPER_SCENE", "FIELD_KINDS"]
@@ -47,7 +47,8 @@ class Scene:
     drop_radius : float
         rho, contact-line radius in the prestretched state, m.
     stretch : float
-        Equibiaxial prestretch lam, strictly above the Biot stretch 0.66614...
+        Equibiaxial prestretch lam, strictly above the Biot stretch 0.66614... and <= LAM_MAX = 1e6 (the
+        largest stretch at which the appendix kernel g is evaluated).
     contact_angle : float
         Macroscopic contact angle alpha of the drop, rad, in (0, pi).
     """
@@ -77,6 +78,9 @@ class Scene:
         if not self.stretch > BIOT_STRETCH:
             raise ValueError(f"stretch must be > {BIOT_STRETCH:.6f} (the Biot surface instability of the "
                              f"compressed layer), got {self.stretch!r}")
+        if not self.stretch <= LAM_MAX:
+            raise ValueError(f"stretch must be <= {LAM_MAX:g} (the largest the kernel g(x, lam) serves), "
+                             f"got {self.stretch!r}")
         if not 0.0 < self.contact_angle < math.pi:
             raise ValueError(f"contact_angle must be in (0, pi) rad, got {self.contact_angle!r}")
 

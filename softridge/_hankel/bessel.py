@@ -34,7 +34,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from .._jit import njit
 
 __all__ = ["j0", "j1", "j2", "j012", "j012_array", "jn_complex", "hankel1_complex", "hankel2_complex", "X_ASYM"]
 

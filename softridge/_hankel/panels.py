@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from .._jit import njit
 
 from ..kernels import g_scalar
 from .bessel import j012
@@ -36,7 +36,9 @@ def gl_exp_error(sigma, n):
 def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods):
     """Nodes u_j, weights F_j = w_j J2(u_j) Rh(u_j) on [0, u0]; also the GL error estimate and sums.
 
-    Returns (u, F, egl, sum|F|, sum|F| sqrt(u), sum|F| u, panel mids, panel half-widths); the full-length
+    Returns (u, F, egl, sum|F|, (sum F^2 u)^(1/2), (sum F^2 u^2)^(1/2), panel mids, panel half-widths)
+    (the root-sum-squares scale the rounding of the node positions and of u x; ``points._point``); the
+    full-length
     panels all have the half-width lmax/2 exactly (``points.profile_z`` reuses cos/sin of hw t_k x for
     them).
     """
@@ -91,11 +93,11 @@ def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods):
             u[p * n + k] = uk
             f[p * n + k] = v
             sabs += abs(v)
-            sabs_u += abs(v) * math.sqrt(uk)
-            sabs_uu += abs(v) * uk
+            sabs_u += v * v * uk
+            sabs_uu += (v * uk) * (v * uk)
             env = abs(rr) * min(0.125 * uk * uk, math.sqrt(2.0 / (math.pi * uk)))  # |J2(u)| bound
             if env > amp:
                 amp = env
         sigma = (1.0 + xmax) * half_w
         egl += half_w * amp * 2.0 * gl_exp_error(sigma, n)
-    return u[: npan * n], f[: npan * n], egl, sabs, sabs_u, sabs_uu, mids, hws
+    return u[: npan * n], f[: npan * n], egl, sabs, math.sqrt(sabs_u), math.sqrt(sabs_uu), mids, hws

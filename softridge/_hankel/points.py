@@ -7,11 +7,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from .._jit import njit, prange
 
 from .bessel import _A0, _INV_SQRT2, _SQRT_2_PI, X_ASYM, _pq_inv, j0, j012
 from .closed_form import w1
 from .tail import tail_adaptive
+
+POS_SAFETY = 10.0  # safety factor on the root-sum-square of the node-position rounding
 
 
 @njit(cache=True)
@@ -73,11 +75,12 @@ def _point(xi, u, f, iu, fs, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0
     form = 0 if xi <= 1.0 else 1
     tv, te = tail_adaptive(xi, u0, cc, False, form, rx, rw, rn, tol)
     a1 = w1(xi)
-    # rounding and function accuracy: plain panel sums ((ng - 1) eps sum|v|) compensated across
-    # panels, J0 ~1e-15 absolute, rounding of u x in J0 (~2e-16 sqrt(u x) |F|) and of the node
-    # positions (~2e-16 u |F|)
+    # rounding and function accuracy, bounded linearly: plain panel sums ((ng - 1) eps sum|v|)
+    # compensated across panels, J0 ~1e-15 absolute.  The rounding of u x in J0 (~2e-16 sqrt(u x) |F|
+    # per node) and of the node positions (~2e-16 u |F|) has a pseudo-random sign from node to node:
+    # estimated as POS_SAFETY times its root-sum-square (the linear sum is ~sqrt(N) times larger)
     rnd = ((2e-15 + (ng - 1) * 1.2e-16) * sa + 4e-16 * abs(tv) + 1e-16 * abs(a1) + 1e-15 * fabs
-           + 2e-16 * (math.sqrt(xi) * fabs_u + fabs_uu))
+           + POS_SAFETY * 2e-16 * (math.sqrt(xi) * fabs_u + fabs_uu))
     return a1 + s + tv, te + egl + rnd + etrunc
 
 

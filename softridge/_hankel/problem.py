@@ -15,6 +15,7 @@ from .bessel import X_ASYM
 from .tail import TAIL_PAIRS, U_MIN
 
 U_C_MAX = 1e5  # U0 >= min(2C, U_C_MAX): the rotated tail starts beyond the pole u = -C's scale
+U0_MAX = 1e6  # largest real-axis length U0 = x_h rho / h served (~3e6 nodes for the points up to 3 rho)
 N_REAL = (32, 40)  # Gauss-Legendre points per real-axis panel at refinement level 0, 1
 
 
@@ -85,6 +86,13 @@ class Problem:
                 if x > 1e4:  # pragma: no cover - g_scalar always converges far earlier
                     raise RuntimeError("g(x, lam) did not reach g_inf")
             self.xh = x
+            if x / self.eta > U0_MAX:
+                h_min = x * self.rho / U0_MAX
+                raise ValueError(
+                    f"thickness: the prestretched thickness H/stretch^2 = {scene.prestretched_thickness:.3g} m "
+                    f"is below {h_min:.3g} m, the smallest the incremental quadrature serves for drop_radius "
+                    f"{self.rho:.3g} m (h/rho >= {x / U0_MAX:.2g}: the real axis runs to U0 = {x:.3g} rho/h "
+                    f"<= {U0_MAX:g})")
             self.u0 = max(self.u_floor, x / self.eta)
             self.etrunc = self.trunc_bound(self.u0) + 1e-300
 
@@ -182,6 +190,71 @@ def _tip(prob: Problem, level: int, slopes: bool = True):
     return zt[0], et[0], si, so, max(ei, eo)
 
 
+# the small-u expansion J2(u) = sum_m B_m u^m (m = 2, 4, 6, 8) and the Hankel-transform factors
+# c_n = 2^n Gamma((1 + n)/2) / Gamma((1 - n)/2) = (-1)^(n/2) ((n - 1)!!)^2 of u^n (n even; 0 for n odd)
+_J2_SERIES = {2: 1.0 / 8.0, 4: -1.0 / 96.0, 6: 1.0 / 3072.0, 8: -1.0 / 184320.0}
+_HANKEL_POWER = {2: -1.0, 4: 9.0, 6: -225.0, 8: 11025.0}
+FAR_MIN = 3.0  # far-field forms only for x = r'/rho beyond this
+FAR_SAMPLES = (1.0, 1.1, 1.25)  # finite layer: Z sampled at 1 + d times these before it is taken as 0
+
+
+def half_space_far(cc: float, x: np.ndarray):
+    """Z(x) of the half-space for large x and its error: with k = 1/(u + C) the integrand J2(u)/(u + C)
+    = sum_n a_n u^n, a_n = sum_m B_m / C^(n - m + 1), and int_0^inf J0(ux) u^n du = c_n x^-(n+1) in the
+    sense of the asymptotic expansion of Hankel transforms (odd n give c_n = 0), so
+    Z ~ -a_2/x^3 + 9 a_4/x^5 - 225 a_6/x^7; the error is taken as twice the next term 11025 a_8/x^9
+    (the expansion is used only where that term is below the tolerance, C x >= 30: the terms then fall
+    by a factor >= ~10 each)."""
+    a = {n: sum(b / cc ** (n - m + 1) for m, b in _J2_SERIES.items() if m <= n) for n in (2, 4, 6, 8)}
+    z = sum(_HANKEL_POWER[n] * a[n] * x ** -(n + 1.0) for n in (2, 4, 6))
+    return z, 2.0 * abs(_HANKEL_POWER[8] * a[8]) * x**-9.0
+
+
+def _far_start(prob: Problem, x: np.ndarray, level: int, tol: float, tol_tail: float):
+    """(x_far, kind, error) beyond which Z comes from a far-field form instead of the quadrature.
+
+    Half-space: the asymptotic series (``half_space_far``) from the x where its error is <= tol/4.
+    Finite layer: k(u) = 1/(u + G(u)) is odd in u and analytic near the real axis (G(u) ~ u^-3 at
+    u -> 0), so Z decays exponentially beyond the layer's decay length; Z is sampled at
+    1 + d FAR_SAMPLES (d = max(2, 20 eta), doubled until all samples are <= tol with their errors,
+    which are themselves ~tol) and taken as 0 beyond, with that sample bound as its error."""
+    xmax = float(x.max()) if x.size else 0.0
+    if xmax <= FAR_MIN:
+        return math.inf, None, 0.0
+    if prob.half:
+        a8 = sum(b / prob.cc ** (8 - m + 1) for m, b in _J2_SERIES.items())
+        xf = max(FAR_MIN, 30.0 / prob.cc, (8.0 * abs(_HANKEL_POWER[8] * a8) / tol) ** (1.0 / 9.0))
+        return xf, "asymptotic", 0.0
+    d = max(FAR_MIN - 1.0, 20.0 * prob.eta)
+    while 1.0 + d < xmax and d < 1e6:
+        xs = 1.0 + d * np.array(FAR_SAMPLES)
+        zs, es, _ = _compute(prob, xs, level, tol, tol_tail)
+        bound = float(np.max(np.abs(zs) + es))
+        if bound <= tol:
+            return float(xs[-1]), "zero", bound
+        d *= 2.0
+    return math.inf, None, 0.0
+
+
+def _compute_all(prob: Problem, x: np.ndarray, level: int, tol: float, tol_tail: float):
+    """``_compute`` for the points up to the far-field start, the far-field form beyond it."""
+    xf, kind, bound = _far_start(prob, x, level, tol, tol_tail)
+    far = x > xf
+    if not far.any():
+        return _compute(prob, x, level, tol, tol_tail)
+    z = np.empty(x.size)
+    err = np.empty(x.size)
+    near = ~far
+    z[near], err[near], nnodes = _compute(prob, x[near], level, tol, tol_tail)
+    if kind == "asymptotic":
+        z[far], err[far] = half_space_far(prob.cc, x[far])
+        err[far] += 4e-16 * np.abs(z[far])
+    else:
+        z[far] = 0.0
+        err[far] = bound
+    return z, err, nnodes
+
+
 def solve_profile(scene, x: np.ndarray, rtol: float, half_space: bool) -> dict:
     """Z(x), its error and the tip values for flat x = r'/rho (validated), refined once if the estimate
     exceeds rtol * max|Z|; RuntimeError if it still does."""
@@ -192,7 +265,7 @@ def solve_profile(scene, x: np.ndarray, rtol: float, half_space: bool) -> dict:
         bulk = Problem(scene, half_space)
         tol = (0.1 if level == 0 else 0.01) * rtol * abs(zt)  # real axis and U0
         bulk.relax_u0(tol)
-        z, ez, nnodes = _compute(bulk, x, level, tol, 5.0 * tol)  # the rotated tail gets half of rtol
+        z, ez, nnodes = _compute_all(bulk, x, level, tol, 5.0 * tol)  # the rotated tail gets half of rtol
         scale = max(abs(zt), float(np.max(np.abs(z))) if z.size else 0.0)
         worst = max(et, float(np.max(ez)) if z.size else 0.0)
         if worst <= rtol * scale:

@@ -7,16 +7,20 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from .._jit import njit
 
 from .bessel import X_ASYM, _hankel_sums, jn_complex
 from .closed_form import beat_lead
 
 U_MIN = 30.0  # smallest U0 (keeps |u| >= 30 on the rotated line: Hankel expansions exact to 1e-20)
-# (check, main) Gauss-Legendre sizes for the mapped tail rules, tried in order until they agree
-TAIL_PAIRS = ((8, 12), (12, 16), (20, 24), (28, 32), (40, 48), (56, 64))
-TAIL_SLOW_START = 2  # index in TAIL_PAIRS of the first pair tried for the slow part
-TAIL_FAST_START = 2  # the same for the fast part
+# (check, main) Gauss-Legendre sizes of the mapped tail rules, tried in order until they agree; the
+# check rule has half the points of the main one, so that its error dominates their difference
+TAIL_PAIRS = ((12, 24), (16, 32), (24, 48), (32, 64), (48, 96))
+# decay lengths of the map t = L v / (1 - v): L = FAST_SCALE / (1 + x) for the fast part and
+# min(U0, SLOW_SCALE / |1 - x|) for the slow part (several decay lengths per unit of v keep the
+# essential singularity of exp(-t / L) at v = 1 weak and the poles of Rh_inf far from [0, 1])
+FAST_SCALE = 3.0
+SLOW_SCALE = 8.0
 
 
 @njit(cache=True)
@@ -38,6 +42,8 @@ def _part(t, x, u0, cc, form, which, deriv, ph0=1.0 + 0.0j, ipsx=-1.0):
     rinf = -cc * iw
     zx = z * x
     if which == 2:
+        if (1.0 - x) * t > 700.0:  # |integrand| ~ exp(-(1 - x) t) underflows (and J0(zx) would overflow)
+            return 0.0
         s1b, _ = _hankel_sums(2, z)
         p = jn_complex(na, zx) * np.sqrt(2.0 / (math.pi * z)) * np.exp(1j * (z - 1.25 * math.pi)) * s1b
     else:
@@ -89,16 +95,28 @@ def _mapped(ell, x, u0, cc, form, which, deriv, gx, gw):
 
 
 @njit(cache=True)
-def _adaptive_part(ell, x, u0, cc, form, which, deriv, rx, rw, rn, k0, tol):
-    """One part on pairs k = k0, k0 + 1, ... (rules 2k + 1, 2k: (n, n - 4) points) until
-    |I_n - I_(n-4)| <= tol; (I_n, |I_n - I_(n-4)|) of the last pair tried."""
+def _adaptive_part(ell, x, u0, cc, form, which, deriv, rx, rw, rn, tol):
+    """One part on the pairs k = 0, 1, ... (rules 2k + 1, 2k: n and n/2 points) until
+    |I_n - I_(n/2)| <= tol; (I_n, |I_n - I_(n/2)|) of the last pair tried (a check rule that was the
+    main rule of an earlier pair is not evaluated again)."""
     val = 0.0
     err = 0.0
-    for k in range(k0, rn.size // 2):
+    n_prev = np.zeros(2, dtype=np.int64)  # sizes and values of the last two main rules
+    v_prev = np.zeros(2)
+    for k in range(rn.size // 2):
         im = 2 * k + 1
         ic = 2 * k
         v1 = _mapped(ell, x, u0, cc, form, which, deriv, rx[im, :rn[im]], rw[im, :rn[im]])
-        v2 = _mapped(ell, x, u0, cc, form, which, deriv, rx[ic, :rn[ic]], rw[ic, :rn[ic]])
+        if rn[ic] == n_prev[0]:
+            v2 = v_prev[0]
+        elif rn[ic] == n_prev[1]:
+            v2 = v_prev[1]
+        else:
+            v2 = _mapped(ell, x, u0, cc, form, which, deriv, rx[ic, :rn[ic]], rw[ic, :rn[ic]])
+        n_prev[0] = n_prev[1]
+        v_prev[0] = v_prev[1]
+        n_prev[1] = rn[im]
+        v_prev[1] = v1
         val = v1
         err = abs(v1 - v2)
         if err <= tol:
@@ -110,17 +128,18 @@ def _adaptive_part(ell, x, u0, cc, form, which, deriv, rx, rw, rn, k0, tol):
 def tail_adaptive(x, u0, cc, deriv, form, rx, rw, rn, tol):
     """Tail on the rotated line, each exponential part on its own mapped Gauss rule; (value, error).
 
-    Each part is refined on its own (``_adaptive_part``) to half of tol: the fast part from
-    TAIL_FAST_START, the slow part and the unsplit product from TAIL_SLOW_START.  The n-point values
-    are returned with the differences |I_n - I_(n-4)| as their error.
+    Each part is refined on its own (``_adaptive_part``) to half of tol.  The n-point values are
+    returned with the differences |I_n - I_(n/2)| as their error: for the analytic integrands here the
+    n-point error is far below the n/2-point one (squared in relative terms when converging
+    geometrically), so the difference bounds the n-point error.
     """
     if form == 0 and u0 * x < X_ASYM:
-        return _adaptive_part(1.0 / (1.0 - x), x, u0, cc, form, 2, deriv, rx, rw, rn, TAIL_SLOW_START, tol)
+        return _adaptive_part(SLOW_SCALE / (1.0 - x), x, u0, cc, form, 2, deriv, rx, rw, rn, tol)
     rs = abs(1.0 - x)
-    ell_s = u0 if rs * u0 < 1.0 else 1.0 / rs
-    ell_f = 1.0 / (1.0 + x)
-    fv, fe = _adaptive_part(ell_f, x, u0, cc, form, 0, deriv, rx, rw, rn, TAIL_FAST_START, 0.5 * tol)
-    sv, se = _adaptive_part(ell_s, x, u0, cc, form, 1, deriv, rx, rw, rn, TAIL_SLOW_START, 0.5 * tol)
+    ell_s = u0 if rs * u0 < SLOW_SCALE else SLOW_SCALE / rs
+    ell_f = FAST_SCALE / (1.0 + x)
+    fv, fe = _adaptive_part(ell_f, x, u0, cc, form, 0, deriv, rx, rw, rn, 0.5 * tol)
+    sv, se = _adaptive_part(ell_s, x, u0, cc, form, 1, deriv, rx, rw, rn, 0.5 * tol)
     val = fv + sv
     err = fe + se
     if not deriv:
