@@ -28,7 +28,7 @@ __all__ = ["profile", "ridge_height", "ProfileResult", "NEGLECTED", "tip_parts",
            "tangential_coupling", "tangential_coupling_half_space", "g_inf", "biot_stretch", "BIOT_STRETCH",
            "RTOL_MIN", "RTOL_MAX"]
 
-RTOL_MIN = 1e-14
+RTOL_MIN = 1e-12
 RTOL_MAX = 1e-2
 
 NEGLECTED = (
@@ -153,14 +153,28 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
     r : float or array_like
         Prestretched radii r' >= 0 (m), any shape.
     rtol : float
-        Target accuracy relative to max |zeta| (over the points and the tip), in [1e-14, 1e-2].  If the
+        Target accuracy relative to max |zeta| (over the points and the tip), in [1e-12, 1e-2].  If the
         error estimate exceeds the target the quadrature is refined once, and if it still does a
-        RuntimeError is raised.  The floor of the estimate is set by rounding through the cancellation
-        between the closed-form part w1 and the remainder, ~C/log(C) (C = rho g_inf / l_s): estimates
-        ~1e-10 and actual errors <= 7e-11 against the mpmath references for the paper's scene and for
-        stiff layers (mu = 1e4, 1e5 Pa); rtol 1e-9 also holds for H = 0.1 um << l_s.
+        RuntimeError is raised.  The floor of the estimate is rounding through the cancellation between
+        the closed-form part w1 and the remainder, ~1e-16 C / ln C relative (C = rho g_inf / l_s): the
+        paper's scene reaches 1e-12; the default 1e-9 holds for C <= ~5e5 (e.g. mu = 576 kPa, rho =
+        0.74 mm, gamma_s = 10.5 mN/m), not for the stiffest scenes (C ~ 1e6 and more).
     half_space : bool
         Use the half-space kernel g_inf(lam) whatever the thickness.
+
+    The error estimate (``error``) bounds |zeta - zeta_exact| at each point.  Its terms: the Gauss-
+    Legendre remainder bound on the real axis (rigorous for the oscillation of the integrand); the
+    rotated tail's |I_n - I_(n/2)| of two Gauss rules (n and n/2 points: the n-point error is far
+    below the n/2-point one); the truncation of g - g_inf beyond U0 (a bound on its exponential tail);
+    rounding bounded linearly (sums, products, Bessel and kernel accuracy), except the rounding of the
+    node positions and of u x, estimated as 4 times its root-sum-square (random signs); points beyond
+    the layer's decay length: zero with the bound of three sampled points (finite layer) or the
+    half-space asymptotic series with twice its next term.  Checked against the mpmath table and tighter
+    runs on random scenes (tests/test_hard_cases.py).
+
+    Limits (refused at once with ValueError): the prestretched thickness h = H/lam^2 must be >= x_h rho
+    / 1e6 (x_h ~ 20: where g = g_inf to rounding; the real axis runs to U0 = x_h rho / h <= 1e6),
+    i.e. h/rho >= ~2e-5; stretch <= 1e6 (:class:`Scene`).
 
     Returns
     -------
@@ -170,7 +184,8 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
     Raises
     ------
     ValueError
-        Bad scene, r (must be finite and >= 0) or rtol.
+        Bad scene, r (real, finite and >= 0; bool and str refused), rtol or half_space (a bool), or a layer
+        thinner than the limit above.
     RuntimeError
         If the estimated error stays above rtol * max|zeta| (e.g. gamma_s so small that the ridge's
         logarithmic tip singularity is not resolved in double precision).

@@ -36,8 +36,8 @@ def gl_exp_error(sigma, n):
 def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods):
     """Nodes u_j, weights F_j = w_j J2(u_j) Rh(u_j) on [0, u0]; also the GL error estimate and sums.
 
-    Returns (u, F, egl, sum|F|, (sum F^2 u)^(1/2), (sum F^2 u^2)^(1/2), panel mids, panel half-widths)
-    (the root-sum-squares scale the rounding of the node positions and of u x; ``points._point``); the
+    Returns (u, F, egl, sum |F|, (sum F^2 u)^(1/2), (sum F^2 u^2)^(1/2), panel mids, panel
+    half-widths) (they scale the rounding errors estimated in ``points._point``); the
     full-length
     panels all have the half-width lmax/2 exactly (``points.profile_z`` reuses cos/sin of hw t_k x for
     them).

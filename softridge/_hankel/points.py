@@ -13,7 +13,7 @@ from .bessel import _A0, _INV_SQRT2, _SQRT_2_PI, X_ASYM, _pq_inv, j0, j012
 from .closed_form import w1
 from .tail import tail_adaptive
 
-POS_SAFETY = 10.0  # safety factor on the root-sum-square of the node-position rounding
+RND_SAFETY = 4.0  # safety factor (standard deviations) on the root-sum-square of the node-position rounding
 
 
 @njit(cache=True)
@@ -47,7 +47,7 @@ def _point(xi, u, f, iu, fs, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0
         mid = mids[p]
         base = p * ng
         fast = hws[p] == hw_u and (mid - hw_u) * xi >= X_ASYM
-        sp = 0.0  # plain sum over the panel's ng nodes (rounding <= (ng - 1) eps sum|terms|)
+        sp = 0.0  # plain sum over the panel's ng nodes (rounding <= eps sum of |partial sums|)
         if fast:
             cm = math.cos(mid * xi)
             sm = math.sin(mid * xi)
@@ -58,13 +58,13 @@ def _point(xi, u, f, iu, fs, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0
                 pp, qq = _pq_inv(_A0, iu[j] * ixi)
                 v = (fs[j] * sxi) * (pp * (ca + sn) - qq * (sn - ca))
                 sp += v
-                sa += abs(v)
+                sa += abs(sp)
         else:
             for k in range(ng):
                 j = base + k
                 v = f[j] * j0(u[j] * xi)
                 sp += v
-                sa += abs(v)
+                sa += abs(sp)
         t = s + sp
         if abs(s) >= abs(sp):
             comp += (s - t) + sp
@@ -75,12 +75,15 @@ def _point(xi, u, f, iu, fs, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0
     form = 0 if xi <= 1.0 else 1
     tv, te = tail_adaptive(xi, u0, cc, False, form, rx, rw, rn, tol)
     a1 = w1(xi)
-    # rounding and function accuracy, bounded linearly: plain panel sums ((ng - 1) eps sum|v|)
-    # compensated across panels, J0 ~1e-15 absolute.  The rounding of u x in J0 (~2e-16 sqrt(u x) |F|
-    # per node) and of the node positions (~2e-16 u |F|) has a pseudo-random sign from node to node:
-    # estimated as POS_SAFETY times its root-sum-square (the linear sum is ~sqrt(N) times larger)
-    rnd = ((2e-15 + (ng - 1) * 1.2e-16) * sa + 4e-16 * abs(tv) + 1e-16 * abs(a1) + 1e-15 * fabs
-           + POS_SAFETY * 2e-16 * (math.sqrt(xi) * fabs_u + fabs_uu))
+    # rounding and function accuracy.  Bounded linearly: the plain panel sums (eps times the sum of
+    # the |partial sums|, ``sa``), compensated across panels (~2 eps |s|), the products F_j J0 (eps |F|),
+    # J0 (<= 5e-16 absolute, tests/test_bessel.py) and F_j (J2 Rh, ~5e-16 relative): 1e-15 sum|F|; the
+    # final additions.  The rounding of u x in J0 (~2e-16 sqrt(u x) |F|) and of the node positions
+    # (~2e-16 u |F|) has a pseudo-random sign from node to node and grows with u, where there are
+    # 1e3-1e6 nodes: estimated as RND_SAFETY times its root-sum-square (the linear sum is ~sqrt(N)
+    # times larger than the actual error)
+    rnd = (1.2e-16 * sa + 1.2e-15 * fabs + 3e-16 * abs(s) + 4e-16 * abs(tv) + 1e-16 * abs(a1)
+           + RND_SAFETY * 2e-16 * (math.sqrt(xi) * fabs_u + fabs_uu))
     return a1 + s + tv, te + egl + rnd + etrunc
 
 

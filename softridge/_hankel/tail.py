@@ -28,7 +28,8 @@ def _part(t, x, u0, cc, form, which, deriv, ph0=1.0 + 0.0j, ipsx=-1.0):
     """One exponential part of the tail integrand at z = u0 + i t (real part of i P Rh_inf).
 
     which 0: the fast part ~exp(i (1 + x) z); 1: the slow (beat) part ~exp(i (1 - x) z) or
-    exp(i (x - 1) z); 2: the whole product (form 0 with |z x| < X_ASYM, where J0(zx) is not split).
+    exp(i (x - 1) z) minus its leading term (added back by ``beat_lead``); 3: the slow part as it is
+    (when it decays within U0); 2: the whole product (form 0 with |z x| < X_ASYM, where J0(zx) is not split).
     ph0 (``_part_phase``): the t-independent factor of that exponential, so that each node costs one
     real exp instead of a complex one; ipsx = 1 / (pi sqrt(x)) (computed here if < 0).
     """
@@ -60,7 +61,7 @@ def _part(t, x, u0, cc, form, which, deriv, ph0=1.0 + 0.0j, ipsx=-1.0):
             e = ph0 * math.exp(-abs(1.0 - x) * t)
             ph = -e if na == 0 else (-1j * e if form == 0 else 1j * e)
             p = pref * (s1b * s2a if form == 0 else s1a * s2b) * ph
-            if not deriv:
+            if which == 1 and not deriv:
                 # minus the leading beat term i C e / (pi sqrt(x) z^3), added back by beat_lead:
                 # i (p rinf - C e / (pi sqrt(x) z^3))
                 return (1j * (p * rinf - (cc * ipsx) * e * (iz * iz * iz))).real
@@ -136,13 +137,16 @@ def tail_adaptive(x, u0, cc, deriv, form, rx, rw, rn, tol):
     if form == 0 and u0 * x < X_ASYM:
         return _adaptive_part(SLOW_SCALE / (1.0 - x), x, u0, cc, form, 2, deriv, rx, rw, rn, tol)
     rs = abs(1.0 - x)
-    ell_s = u0 if rs * u0 < SLOW_SCALE else SLOW_SCALE / rs
+    # the slow part decays like exp(-rs t) within U0 (no subtraction: the closed form of the leading
+    # term cancels for large rs U0), or algebraically (minus the leading term, added back in closed form)
+    near = rs * u0 < SLOW_SCALE
+    ell_s = u0 if near else SLOW_SCALE / rs
     ell_f = FAST_SCALE / (1.0 + x)
     fv, fe = _adaptive_part(ell_f, x, u0, cc, form, 0, deriv, rx, rw, rn, 0.5 * tol)
-    sv, se = _adaptive_part(ell_s, x, u0, cc, form, 1, deriv, rx, rw, rn, 0.5 * tol)
+    sv, se = _adaptive_part(ell_s, x, u0, cc, form, 1 if near else 3, deriv, rx, rw, rn, 0.5 * tol)
     val = fv + sv
     err = fe + se
-    if not deriv:
+    if near and not deriv:
         bl, be = beat_lead(rs, u0, cc, x)
         val += bl
         err += be
