@@ -185,7 +185,7 @@ def test_hard_scenes_are_stable(changes):
     far away (r = 30 rho), zeta(rho) is the maximum."""
     sc = PAPER_SCENE.replace(**changes)
     r = np.array([0.0, 0.5, 1.0 - 1e-6, 1.0, 1.0 + 1e-6, 3.0, 30.0]) * RHO
-    # H = 0.1 um << l_s: Z = w1 - C w2 + remainder cancels 5 digits, so ask 1e-8 there
+    # H = 0.1 um << l_s: asked at 1e-8
     rtol = 1e-8 if changes.get("thickness", 1.0) < 1e-6 else 1e-9
     res = profile(sc, r, rtol=rtol)
     assert np.all(np.isfinite(res.zeta)) and np.all(res.error <= rtol * res.height)

@@ -29,17 +29,26 @@ split at U0:
   capped at U0).  The leading beat term -C e / (pi sqrt(x) z^3) is removed from the integrand and added
   back in closed form (``closed_form.beat_lead``, with the cosine integral), so the remainder decays like
   t^-4 at the tip x = 1.  Points with 3 < U0 x < 20 get U0 raised to 20/x so that J0(zx) is either
-  Hankel's expansion or (U0 x <= 3) a short power series.
+  Hankel's expansion or (U0 x <= 3) a short power series.  Where the slow part decays within U0
+  (|1 - x| U0 >= SLOW_SCALE) it is integrated as it is, without the subtraction.
 * The finite-thickness part cannot be rotated: K(s) has poles in Re s > 0 near Re(h s) ~ log|h s|
   (zeros of the numerator of g), so only the half-space rational tail goes to the complex line.
 
-Error estimate (per point, absolute, on Z; ``points._point``): |I_n - I_{n-4}| for the mapped Gauss rules
-of the tail (the n-point value is used); the Gauss-Legendre remainder bound for exp(i sigma t) at the
-largest panel frequency times the panel envelope of J2 Rh on the real axis; rounding (2e-15 times the sum
-of |terms|, plus the rounding of u x and of the node positions); the Bessel-function accuracy (1e-15
-absolute); 1e-15 times the size of the terms of the beat closed form; and a bound on the neglected
-g - g_inf beyond U0 (``problem.Problem.trunc_bound``).  Rounding through the subtraction of w1 costs
-~log10(C / log C) digits.
+Error estimate (per point, absolute, on Z; ``points._point``), meant as a bound:
+* real axis: the Gauss-Legendre remainder bound for exp(i sigma t) at the largest panel frequency times
+  the panel envelope of J2 Rh (``panels.real_nodes``);
+* rotated tail: |I_n - I_(n/2)| of the mapped Gauss rules with n and n/2 points, the n-point value
+  being used (its error is far below the n/2-point one), plus 1e-15 times the terms of the beat closed
+  form;
+* truncation: a bound on the neglected g - g_inf beyond U0 (``problem.Problem.trunc_bound``);
+* rounding, bounded linearly: the plain panel sums (eps times the sum of the |partial sums|), products,
+  J0 (5e-16 absolute) and F_j; the rounding of the node positions and of u x (random signs over
+  1e3-1e6 nodes) as 4 times its root-sum-square;
+* far points (x > 3 beyond the far-field start, ``problem._far_start``): the half-space asymptotic
+  series with twice its next term as error; a finite layer's Z, which decays exponentially, as 0 with
+  the bound of three sampled points.
+Rounding through the subtraction of w1 costs ~log10(C / log C) digits.  Checked against the mpmath
+table and tighter runs on random scenes (tests/test_hard_cases.py, benchmarks/profile_error_bound.py).
 
 Accuracy and cost: against the mpmath table (tests/data/profile_reference.json, 8 scenes, mu = 1e3-1e5
 Pa) the deviations are <= 7e-11 of max|zeta|, at most 0.3 times the estimate.  2000 points at rtol 1e-9
