@@ -47,13 +47,18 @@ def bound_ratio(scene: Scene, rtol: float = 1e-9, tight: float = 1e-11, xs=POINT
     |zeta - zeta_tight| / (error + error_tight) over all points (> 1: the estimates cannot both be
     bounds) and of |zeta - zeta_tight| / (error - error_tight) over the points where the tight run's
     estimate is below a tenth of the other's (> 1: the estimate of the rtol run is not a bound, the tight
-    run being the reference).  A refused scene raises ValueError, an unreachable rtol RuntimeError."""
+    run being the reference).  A refused scene raises ValueError, an rtol not reachable RuntimeError
+    (no reference reachable below rtol: ratio 0 on 0 points)."""
     r = xs * scene.drop_radius
-    a = profile(scene, r, rtol=rtol)
-    try:
-        b = profile(scene, r, rtol=tight)
-    except RuntimeError:  # the tight reference is not reachable: one decade looser
-        b = profile(scene, r, rtol=10.0 * tight)
+    a = profile(scene, r, rtol=rtol)  # RuntimeError here: rtol not reachable for this scene
+    for t in (tight, 10.0 * tight, 0.3 * rtol):  # the tightest reachable reference
+        try:
+            b = profile(scene, r, rtol=t)
+            break
+        except RuntimeError:
+            continue
+    else:
+        return 0.0, math.nan, 0
     d = np.abs(a.zeta - b.zeta)
     both = d / np.maximum(a.error + b.error, 1e-300)
     sharp = b.error <= 0.1 * a.error

@@ -274,8 +274,8 @@ def solve_profile(scene, x: np.ndarray, rtol: float, half_space: bool) -> dict:
         raise RuntimeError(
             f"profile: estimated error {worst * prob.pref:.3e} m exceeds rtol * max|zeta| = "
             f"{rtol * scale * prob.pref:.3e} m after refinement (C = rho g_inf / l_s = {prob.cc:.4g}, "
-            f"U0 = {prob.u0:.4g}): the closed-form subtraction cancels ~log10(C / log C) digits, so very small "
-            f"gamma_s (zeta(rho) grows like log(rho/l_s)) limits the accuracy; ask a larger rtol")
+            f"U0 = {prob.u0:.4g}): the closed-form subtraction cancels ~log10(C / log C) digits, so a large C "
+            f"(stiff layer, small gamma_s) limits the accuracy; ask rtol >= {2.0 * worst / scale:.1e}")
     return {"z": z, "err": ez, "z_tip": zt, "err_tip": et, "slope_in": si, "slope_out": so, "slope_err": es,
             "pref": prob.pref, "half": prob.half, "C": prob.cc, "U0": bulk.u0, "U0_tip": prob.u0,
             "eta": prob.eta, "x_h": prob.xh, "real_nodes": nnodes, "refinement_level": level}
