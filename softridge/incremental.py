@@ -157,8 +157,8 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
         error estimate exceeds the target the quadrature is refined once, and if it still does a
         RuntimeError is raised.  The floor of the estimate is rounding through the cancellation between
         the closed-form part w1 and the remainder, ~1e-16 C / ln C relative (C = rho g_inf / l_s): the
-        paper's scene reaches 1e-12; the default 1e-9 holds for C <= ~5e5 (e.g. mu = 576 kPa, rho =
-        0.74 mm, gamma_s = 10.5 mN/m), not for the stiffest scenes (C ~ 1e6 and more).
+        paper's scene reaches 1e-12; the default 1e-9 holds for C <= ~2e5 (e.g. mu = 576 kPa, rho =
+        0.74 mm, gamma_s = 10.5 mN/m), not for the stiffest scenes (C ~ 3e5 and more on thin layers, 6e5 on thick ones).
     half_space : bool
         Use the half-space kernel g_inf(lam) whatever the thickness.
 
@@ -167,7 +167,7 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
     rotated tail's |I_n - I_(n/2)| of two Gauss rules (n and n/2 points: the n-point error is far
     below the n/2-point one); the truncation of g - g_inf beyond U0 (a bound on its exponential tail);
     rounding bounded linearly (sums, products, Bessel and kernel accuracy), except the rounding of the
-    node positions and of u x, estimated as 4 times its root-sum-square (random signs); points beyond
+    node positions and of u x, estimated as 10 times its root-sum-square (random signs); points beyond
     the layer's decay length: zero with the bound of three sampled points (finite layer) or the
     half-space asymptotic series with twice its next term.  Checked against the mpmath table and tighter
     runs on random scenes (tests/test_hard_cases.py).

@@ -38,7 +38,7 @@ SOFT_HALF_SPACE = Scene(shear_modulus=21.0, thickness=math.inf, gamma_s=3.6e-3, 
                         stretch=2.5, contact_angle=math.radians(102))
 STIFF_HALF_SPACE = Scene(shear_modulus=576e3, thickness=math.inf, gamma_s=10.5e-3, gamma_l=48e-3, drop_radius=0.74e-3,
                          stretch=1.25, contact_angle=math.radians(17))
-C_DEFAULT_MAX = 5e5  # rho g_inf / l_s up to which the default rtol is reachable (profile's docstring)
+C_DEFAULT_MAX = 2e5  # rho g_inf / l_s up to which the default rtol is reachable (profile's docstring)
 
 
 # ---- the estimate is a bound -----------------------------------------------------------------------

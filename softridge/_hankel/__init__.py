@@ -43,7 +43,7 @@ Error estimate (per point, absolute, on Z; ``points._point``), meant as a bound:
 * truncation: a bound on the neglected g - g_inf beyond U0 (``problem.Problem.trunc_bound``);
 * rounding, bounded linearly: the plain panel sums (eps times the sum of the |partial sums|), products,
   J0 (5e-16 absolute) and F_j; the rounding of the node positions and of u x (random signs over
-  1e3-1e6 nodes) as 4 times its root-sum-square;
+  1e3-1e6 nodes) as 10 times its root-sum-square;
 * far points (x > 3 beyond the far-field start, ``problem._far_start``): the half-space asymptotic
   series with twice its next term as error; a finite layer's Z, which decays exponentially, as 0 with
   the bound of three sampled points.

@@ -13,7 +13,7 @@ from .bessel import _A0, _INV_SQRT2, _SQRT_2_PI, X_ASYM, _pq_inv, j0, j012
 from .closed_form import w1
 from .tail import tail_adaptive
 
-RND_SAFETY = 4.0  # safety factor (standard deviations) on the root-sum-square of the node-position rounding
+RND_SAFETY = 10.0  # safety factor (standard deviations) on the root-sum-square of the node-position rounding
 
 
 @njit(cache=True)
