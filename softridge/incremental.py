@@ -21,7 +21,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-from .material import BIOT_STRETCH, biot_stretch, g_inf
+from .material import BIOT_STRETCH, biot_stretch, g_inf, real_array
 from .scene import Scene
 from .surface_law import NEGLECTED_INCREMENTAL, incremental_scene
 
@@ -29,7 +29,7 @@ __all__ = ["profile", "ridge_height", "ProfileResult", "NEGLECTED", "tip_parts",
            "tangential_coupling", "tangential_coupling_half_space", "g_inf", "biot_stretch", "BIOT_STRETCH",
            "RTOL_MIN", "RTOL_MAX"]
 
-RTOL_MIN = 1e-14
+RTOL_MIN = 1e-12
 RTOL_MAX = 1e-2
 
 NEGLECTED = (
@@ -124,11 +124,14 @@ def _validate(scene, rtol):
     return rtol
 
 
+def _validate_flag(half_space):
+    if not isinstance(half_space, (bool, np.bool_)):
+        raise ValueError(f"half_space must be True or False, got {half_space!r}")
+    return bool(half_space)
+
+
 def _validate_r(r):
-    try:
-        ra = np.array(r, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"r must be a real number or an array of them (m), got {r!r}") from None
+    ra = np.array(real_array(r, "r"), dtype=float)
     flat = ra.reshape(-1)
     bad = ~(np.isfinite(flat) & (flat >= 0.0))
     if bad.any():
@@ -151,14 +154,30 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
     r : float or array_like
         Prestretched radii r' >= 0 (m), any shape.
     rtol : float
-        Target accuracy relative to max |zeta| (over the points and the tip), in [1e-14, 1e-2].  If the
+        Target accuracy relative to max |zeta| (over the points and the tip), in [1e-12, 1e-2].  If the
         error estimate exceeds the target the quadrature is refined once, and if it still does a
-        RuntimeError is raised.  The floor of the estimate is set by rounding through the cancellation
-        between the closed-form part w1 and the remainder, ~C/log(C) (C = rho g_inf / l_s): estimates
-        ~1e-10 and actual errors <= 7e-11 against the mpmath references for the paper's scene and for
-        stiff layers (mu = 1e4, 1e5 Pa); rtol 1e-9 also holds for H = 0.1 um << l_s.
+        RuntimeError is raised.  The floor of the estimate is rounding through the cancellation between
+        the closed-form part w1 and the remainder, ~1e-16 C / ln C relative (C = rho g_inf / l_s): the
+        paper's scene reaches 1e-12; the default 1e-9 holds for C <= ~2e5 (e.g. mu = 576 kPa, rho =
+        0.74 mm, gamma_s = 10.5 mN/m), not for the stiffest scenes (C ~ 3e5 and more on thin layers, 6e5 on thick ones).
     half_space : bool
         Use the half-space kernel g_inf(lam) whatever the thickness.
+
+    The error estimate (``error``) bounds |zeta - zeta_exact| at each point.  Its terms: the Gauss-
+    Legendre remainder bound on the real axis (rigorous for the oscillation of the integrand); the
+    rotated tail's |I_n - I_(n/2)| of two Gauss rules (n and n/2 points: the n-point error is far
+    below the n/2-point one); the truncation of g - g_inf beyond U0 (a bound on its exponential tail);
+    rounding bounded linearly (sums, products, Bessel and kernel accuracy), except the rounding of the
+    node positions and of u x, estimated as 10 times its root-sum-square (random signs); points beyond
+    the layer's decay length: zero with the bound of three sampled points (finite layer) or the
+    half-space asymptotic series with twice its next term.  Checked against the mpmath table and tighter
+    runs on random scenes (tests/test_hard_cases.py).  A scene with a surface law (``shuttleworth``) adds
+    the surface-elastic correction of :mod:`softridge._hankel.surface` and its error, 1e-5 of the height
+    (``CORRECTION_RTOL``, ten times the largest change measured in that correction).
+
+    Limits (refused at once with ValueError): the prestretched thickness h = H/lam^2 must be >= x_h rho
+    / 1e6 (x_h ~ 20: where g = g_inf to rounding; the real axis runs to U0 = x_h rho / h <= 1e6),
+    i.e. h/rho >= ~2e-5; stretch <= 1e6 (:class:`Scene`).
 
     Returns
     -------
@@ -168,12 +187,14 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
     Raises
     ------
     ValueError
-        Bad scene, r (must be finite and >= 0) or rtol.
+        Bad scene, r (real, finite and >= 0; bool and str refused), rtol or half_space (a bool), or a layer
+        thinner than the limit above.
     RuntimeError
         If the estimated error stays above rtol * max|zeta| (e.g. gamma_s so small that the ridge's
         logarithmic tip singularity is not resolved in double precision).
     """
     rtol = _validate(scene, rtol)
+    half_space = _validate_flag(half_space)
     ra = _validate_r(r)
     from ._hankel.problem import solve_profile
 
@@ -197,17 +218,20 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
         "g_inf": g_inf(scene.stretch), "angle_scale": "linear theory: at the tip",
         "tangential_load_neglected": scene.gamma_l * math.cos(scene.contact_angle),
     })
-    zeta = (-pref * sol["z"]).reshape(ra.shape)
+    zeta = (-pref * sol["z"] + 0.0).reshape(ra.shape)
     height = -pref * sol["z_tip"]
+    error, height_error = (pref * sol["err"]).reshape(ra.shape), pref * sol["err_tip"]
     if kscene is not scene:  # the surface elasticity of the law (softridge._hankel.surface)
-        from ._hankel.surface import surface_elastic_correction
+        from ._hankel.surface import CORRECTION_RTOL, surface_elastic_correction
 
         zeta = zeta + surface_elastic_correction(scene, ra.reshape(-1), half_space).reshape(ra.shape)
         height = height + float(surface_elastic_correction(scene, [scene.drop_radius], half_space)[0])
+        error = error + CORRECTION_RTOL * abs(height)
+        height_error += CORRECTION_RTOL * abs(height)
     return ProfileResult(
         r=_readonly(ra.copy()), zeta=_readonly(zeta),
-        error=_readonly((pref * sol["err"]).reshape(ra.shape)),
-        height=height, height_error=pref * sol["err_tip"],
+        error=_readonly(error),
+        height=height, height_error=height_error,
         slope_inner=slope_in, slope_outer=slope_out, slope_error=abs(slope_fac) * sol["slope_err"],
         theta=math.pi - (slope_in - slope_out),
         theta_expected=math.pi - scene.gamma_l * math.sin(scene.contact_angle) / kscene.gamma_s,
@@ -220,6 +244,7 @@ def ridge_height(scene: Scene, rtol: float = 1e-9, half_space: bool = False) -> 
     Same quadrature, parameters and errors as :func:`profile` at the single point r' = rho.
     """
     rtol = _validate(scene, rtol)
+    half_space = _validate_flag(half_space)
     from ._hankel.problem import solve_height
 
     kscene = incremental_scene(scene)

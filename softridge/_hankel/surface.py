@@ -26,7 +26,8 @@ J0(ux) J2(u)) is added in closed form with the cosine integral (measured: U_MAX 
 the profile by < 1e-6 of the peak on the paper's scene, lam = 1.5, k1 = 0.5: 7e-7 on the axis); the
 layer terms come from the 4x4 solve for 1e-3 <= hk <= 40/min(1, lam^3) and take their half-space values
 beyond (exponentially close); below hk = 1e-3 dk is neglected (both kernels ~ (hk)^3 there).  Accuracy
-~1e-6 of the peak: a validation tool, not the fast quadrature of the package.
+~1e-6 of the peak (``CORRECTION_RTOL`` = 1e-5 of the height is what ``softridge.incremental.profile`` adds to its
+error estimate for a scene with a surface law): a validation tool, not the fast quadrature of the package.
 """
 
 from __future__ import annotations
@@ -38,6 +39,9 @@ import numpy as np
 __all__ = ["layer_compliance", "g_effective", "surface_elastic_correction"]
 
 U_MAX = 3000.0
+CORRECTION_RTOL = 1e-5
+"""Error bound of the correction relative to the ridge height, added to ``profile``'s error estimate: ten times
+the largest change measured when U_MAX is quadrupled (7e-7 of the peak; module docstring)."""
 _X_THIN = 1e-3
 
 
