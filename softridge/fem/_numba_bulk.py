@@ -7,7 +7,7 @@ Imported lazily by ``softridge.fem.assembly`` (Numba is never imported by light 
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from .._jit import njit
 
 
 @njit(cache=True)
