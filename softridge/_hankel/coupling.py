@@ -62,41 +62,48 @@ def tangential_coupling(x, lam):
     if not np.all(xa > 0.0):
         raise ValueError("x must be > 0")
     lam = float(lam)
-    L = lam**3
-    eps = (lam - 1.0) * (lam * lam + lam + 1.0)
-    lam4 = lam**4
     out = np.empty_like(xa)
-    smin = min(1.0, L)
+    smin = min(1.0, lam**3)
     thin = xa < 1e-3
     far = smin * xa > 40.0
     mid = ~(thin | far)
     out[thin] = 1.5 / xa[thin]
     out[far] = tangential_coupling_half_space(lam)
     if mid.any():
-        xm = xa[mid]
-
-        def basis(z, d):
-            w = z - xm
-            s_d = sum(L**j for j in range(d))  # (L^d - 1)/(L - 1)
-            sign = -1.0 if d % 2 else 1.0
-            p1 = np.exp(w)
-            p2 = sign * np.exp(-z)
-            p3 = s_d * np.exp(L * w) + np.exp(w) * _em(eps, w)
-            p4 = sign * (s_d * np.exp(-L * z) + np.exp(-z) * _em(eps, -z))
-            return np.stack([p1, p2, p3, p4], axis=-1)
-
-        z0 = np.zeros_like(xm)
-        m = np.empty((xm.size, 4, 4))
-        m[:, 0] = basis(z0, 0)                                  # psi(0) = 0
-        m[:, 1] = basis(z0, 1)                                  # psi'(0) = 0
-        m[:, 2] = basis(xm, 2) + basis(xm, 0)                     # lam^4 t_x / (i mu k^2)
-        m[:, 3] = (2.0 + L * L) * basis(xm, 1) - basis(xm, 3)     # lam^4 t_z / (mu k^2)
-        rhs = np.zeros((xm.size, 4, 2))
-        rhs[:, 3, 0] = lam4
-        rhs[:, 2, 1] = lam4
-        c = np.linalg.solve(m, rhs)
-        top = basis(xm, 0)
+        top, _, c = layer_solution(xa[mid], lam)
         phi_n = np.einsum("nj,nj->n", top, c[:, :, 0])  # = 1/(2 g)
         phi_t = np.einsum("nj,nj->n", top, c[:, :, 1])
         out[mid] = phi_t / phi_n
     return float(out[0]) if np.ndim(x) == 0 else out.reshape(np.shape(x))
+
+
+def layer_solution(xm, lam):
+    """The 4 x 4 incremental problem of the prestretched layer at x = h k > 0 (array ``xm``), bonded base,
+    unit surface loads: ``(top, dtop, c)`` with ``top`` and ``dtop`` the basis functions and their first
+    derivatives at the surface (n, 4) and ``c`` (n, 4, 2) the coefficients for a normal (column 0) and a
+    tangential (column 1) load; the normal surface displacement is ``top . c``, the tangential ``dtop . c``.
+    """
+    L = lam**3
+    eps = (lam - 1.0) * (lam * lam + lam + 1.0)
+    lam4 = lam**4
+
+    def basis(z, d):
+        w = z - xm
+        s_d = sum(L**j for j in range(d))  # (L^d - 1)/(L - 1)
+        sign = -1.0 if d % 2 else 1.0
+        p1 = np.exp(w)
+        p2 = sign * np.exp(-z)
+        p3 = s_d * np.exp(L * w) + np.exp(w) * _em(eps, w)
+        p4 = sign * (s_d * np.exp(-L * z) + np.exp(-z) * _em(eps, -z))
+        return np.stack([p1, p2, p3, p4], axis=-1)
+
+    z0 = np.zeros_like(xm)
+    m = np.empty((xm.size, 4, 4))
+    m[:, 0] = basis(z0, 0)                                  # psi(0) = 0
+    m[:, 1] = basis(z0, 1)                                  # psi'(0) = 0
+    m[:, 2] = basis(xm, 2) + basis(xm, 0)                   # lam^4 t_x / (i mu k^2)
+    m[:, 3] = (2.0 + L * L) * basis(xm, 1) - basis(xm, 3)   # lam^4 t_z / (mu k^2)
+    rhs = np.zeros((xm.size, 4, 2))
+    rhs[:, 3, 0] = lam4
+    rhs[:, 2, 1] = lam4
+    return basis(xm, 0), basis(xm, 1), np.linalg.solve(m, rhs)

@@ -47,34 +47,10 @@ _X_THIN = 1e-3
 
 def layer_compliance(x, lam):
     """(phi_n, phi_t, d_n, d_t) of the prestretched layer at x = h k (module docstring), arrays."""
-    from .coupling import _em
+    from .coupling import layer_solution
 
     xm = np.atleast_1d(np.asarray(x, dtype=float))
-    L = lam**3
-    eps = (lam - 1.0) * (lam * lam + lam + 1.0)
-    lam4 = lam**4
-
-    def basis(z, d):
-        w = z - xm
-        s_d = sum(L**j for j in range(d))
-        sign = -1.0 if d % 2 else 1.0
-        p1 = np.exp(w)
-        p2 = sign * np.exp(-z)
-        p3 = s_d * np.exp(L * w) + np.exp(w) * _em(eps, w)
-        p4 = sign * (s_d * np.exp(-L * z) + np.exp(-z) * _em(eps, -z))
-        return np.stack([p1, p2, p3, p4], axis=-1)
-
-    z0 = np.zeros_like(xm)
-    m = np.empty((xm.size, 4, 4))
-    m[:, 0] = basis(z0, 0)
-    m[:, 1] = basis(z0, 1)
-    m[:, 2] = basis(xm, 2) + basis(xm, 0)
-    m[:, 3] = (2.0 + L * L) * basis(xm, 1) - basis(xm, 3)
-    rhs = np.zeros((xm.size, 4, 2))
-    rhs[:, 3, 0] = lam4
-    rhs[:, 2, 1] = lam4
-    c = np.linalg.solve(m, rhs)
-    top, dtop = basis(xm, 0), basis(xm, 1)
+    top, dtop, c = layer_solution(xm, float(lam))
     phi_n = np.einsum("nj,nj->n", top, c[:, :, 0])
     phi_t = np.einsum("nj,nj->n", top, c[:, :, 1])
     d_n = np.einsum("nj,nj->n", dtop, c[:, :, 0])

@@ -14,7 +14,7 @@ belong inside the command functions.
   number is SI, with a "did you mean ...?" for an angle outside (0, pi) rad (error) or a value outside its
   plausible SI range (warning; the lab unit is suggested where it makes the value plausible).
 * :func:`parse_stretches` (lists and ``start:stop:n`` ranges), :func:`parse_models`, :func:`model_option`,
-  :func:`parse_tolerance` (``1%``, ``0.5deg``, ``0.1um``), :func:`parse_refinement`, :func:`check_plot_path`
+  :func:`parse_tolerance` (``1%``, ``0.5deg``, ``0.1um``), :func:`parse_positive_int`, :func:`check_plot_path`
   (suffix and writability, before any computation).
 * Output: :class:`Report` + :func:`emit` (aligned table, JSON or CSV) and :func:`json_text`, the one JSON
   schema of every command (README, "Machine-readable output"); :func:`model_table` (the n/a rule: a model
@@ -46,7 +46,7 @@ __all__ = [
     "SceneFileOpt", "GammaLOpt", "GammaSOpt", "MuOpt", "ThicknessOpt", "RadiusOpt", "VolumeOpt",
     "ContactAngleOpt", "StretchOpt", "model_option", "FemRefinementOpt", "QuietOpt", "JsonOpt", "CsvOpt", "PlotOpt",
     "SCENE_FLAG_NAMES", "build_scene", "scene_file_fields", "describe_scene", "parse_stretches", "parse_models",
-    "parse_tolerance", "parse_refinement", "OutputColumn", "Report", "emit", "json_text", "output_format", "jsonable",
+    "parse_tolerance", "parse_positive_int", "OutputColumn", "Report", "emit", "json_text", "output_format", "jsonable",
     "scene_document", "model_table", "stretches_or_default", "model_names", "check_plot_path", "read_quantity",
     "warn", "usage_error_line", "check_thickness", "MIN_THICKNESS_OVER_LS", "DEFAULT_STRETCHES", "SCENE_UNITS",
     "PLOT_FORMATS",
@@ -448,8 +448,8 @@ def parse_tolerance(text: str) -> tuple[str, float]:
     return kind, value
 
 
-def parse_refinement(text: str | None, flag: str = "--fem-refinement") -> int | None:
-    """An FEM refinement level from ``flag``: None stays None, else an integer >= 1."""
+def parse_positive_int(text: str | None, flag: str) -> int | None:
+    """An integer >= 1 from the option ``flag`` (a refinement level, a worker count); None stays None."""
     if text is None:
         return None
     try:

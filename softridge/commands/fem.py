@@ -23,7 +23,7 @@ from ._support import (
     GammaSlOpt, ShuttleworthOpt,
     ContactAngleOpt, GammaLOpt, GammaSOpt, JsonOpt, MuOpt, OutputColumn, PlotOpt, QuietOpt, RadiusOpt, Report,
     SceneFileOpt, ThicknessOpt, VolumeOpt, build_scene, check_plot_path, cli_errors, describe_scene, emit,
-    json_text, parse_refinement, read_quantity,
+    json_text, parse_positive_int, read_quantity,
 )
 
 __all__ = ["fem_command", "shear_stress", "VARIADIC", "SUMMARY"]
@@ -170,7 +170,7 @@ def fem_command(
         raise ValueError(f"--geometry must be one of {', '.join(GEOMETRIES)}, got {geometry!r}")
     if tip not in TIP_MODELS:
         raise ValueError(f"--tip must be one of {', '.join(TIP_MODELS)}, got {tip!r}")
-    level = parse_refinement(refinement, "--refinement")
+    level = parse_positive_int(refinement, "--refinement")
     if level is not None and level > 6:
         raise ValueError(f"--refinement must be between 1 and 6, got {level}")
     lam = None if stretch is None else _one_stretch(stretch)

@@ -17,7 +17,7 @@ from ..inverse import ANGLE_MODELS, surface_energy_from_angle, surface_energy_fr
 from ._support import (
     ContactAngleOpt, CsvOpt, FemRefinementOpt, GammaLOpt, JsonOpt, MuOpt, OutputColumn, QuietOpt, RadiusOpt,
     Report, SceneFileOpt, ThicknessOpt, VolumeOpt, build_scene, cli_errors, emit, model_names, model_option,
-    model_table, output_format, parse_refinement, read_quantity, stretches_or_default,
+    model_table, output_format, parse_positive_int, read_quantity, stretches_or_default,
 )
 
 __all__ = ["invert_command", "invert_height", "VARIADIC", "SUMMARY"]
@@ -65,7 +65,7 @@ def invert_command(
     fmt = output_format(json, csv)
     if (theta is None) == (height is None):
         raise ValueError("give exactly one of --theta (opening angle) and --height (ridge height)")
-    refinement = parse_refinement(fem_refinement)
+    refinement = parse_positive_int(fem_refinement, "--fem-refinement")
     if height is not None:
         if model:
             raise ValueError("--model applies to --theta only (--height uses the incremental profile)")

@@ -18,7 +18,7 @@ import typer
 from ..inverse import ANGLE_MODELS
 from ._support import (
     ContactAngleOpt, FemRefinementOpt, GammaLOpt, GammaSlOpt, GammaSOpt, MuOpt, QuietOpt, RadiusOpt, SceneFileOpt,
-    ShuttleworthOpt, ThicknessOpt, VolumeOpt, build_scene, cli_errors, model_option, parse_refinement, read_quantity,
+    ShuttleworthOpt, ThicknessOpt, VolumeOpt, build_scene, cli_errors, model_option, parse_positive_int, read_quantity,
 )
 
 __all__ = ["sweep_command", "VARIADIC", "SUMMARY"]
@@ -56,18 +56,6 @@ def _vary(tokens) -> dict:
             raise ValueError(f"--vary: field {field!r} given twice")
         vary[field] = values
     return vary
-
-
-def _positive_int(text, flag):
-    if text is None:
-        return None
-    try:
-        n = int(str(text))
-    except ValueError:
-        raise ValueError(f"{flag} must be an integer >= 1, got {text!r}") from None
-    if n < 1:
-        raise ValueError(f"{flag} must be an integer >= 1, got {n}")
-    return n
 
 
 class _Bar:
@@ -143,11 +131,11 @@ def sweep_command(
     fields = _vary(vary)
     names = [p for m in (model or []) for p in m.replace(",", " ").split()] or \
         [n for n, m in ANGLE_MODELS.items() if m.default]
-    refinement = parse_refinement(fem_refinement)
+    refinement = parse_positive_int(fem_refinement, "--fem-refinement")
     options = {"fem": {"refinement": refinement}} if refinement is not None else None
     if options and "fem" not in names:
         raise ValueError("--fem-refinement applies to the model fem only (add --model fem)")
-    n_workers = _positive_int(workers, "--workers")
+    n_workers = parse_positive_int(workers, "--workers")
     if dask is not None and n_workers is not None:
         raise ValueError("give either --workers (local pool) or --dask (a scheduler), not both")
     if out is None and resume:

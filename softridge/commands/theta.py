@@ -21,7 +21,7 @@ from ._support import (
     DEFAULT_STRETCHES, ContactAngleOpt, CsvOpt, FemRefinementOpt, GammaLOpt, GammaSOpt, JsonOpt, MuOpt,
     OutputColumn, PlotOpt, QuietOpt, RadiusOpt, SceneFileOpt, ThicknessOpt, VolumeOpt, build_scene, check_plot_path,
     check_thickness,
-    Report, cli_errors, describe_scene, emit, model_names, model_option, model_table, output_format, parse_refinement,
+    Report, cli_errors, describe_scene, emit, model_names, model_option, model_table, output_format, parse_positive_int,
     stretches_or_default,
 )
 
@@ -100,7 +100,7 @@ def theta_command(
     lams = stretches_or_default(stretch, scene_file, scene, DEFAULT_STRETCHES)
     columns = theta_columns()
     names, explicit = model_names(model, columns)
-    refinement = parse_refinement(fem_refinement)
+    refinement = parse_positive_int(fem_refinement, "--fem-refinement")
     options = {"fem": {"refinement": refinement}} if refinement is not None else {}
     if options and "fem" not in names:
         raise ValueError("--fem-refinement applies to the model fem only (add --model fem)")
