@@ -8,8 +8,8 @@ belong inside the command functions.
   2; :class:`SoftridgeGroup` does the same for click's usage errors (a bad flag, a detached unit).
 * :func:`variadic_command` -- the command class: ``--stretch 1 1.1 1.2`` (several values after one flag)
   and a plain coercion of string options (cold start).
-* Scene flags as ``Annotated`` option types (``SceneFileOpt``, ``GammaLOpt``, ... with the parameter names
-  of :data:`SCENE_FLAG_NAMES`, their help showing the paper scene's values) and :func:`build_scene`
+* Scene flags as ``Annotated`` option types (``SceneFileOpt``, ``GammaLOpt``, ..., :data:`SCENE_OPTIONS`,
+  their help showing the paper scene's values), given to a command by :func:`scene_options`, and :func:`build_scene`
   (PAPER_SCENE, then the TOML file, then the flags).  :func:`read_quantity` reads a flag's value: a bare
   number is SI, with a "did you mean ...?" for an angle outside (0, pi) rad (error) or a value outside its
   plausible SI range (warning; the lab unit is suggested where it makes the value plausible).
@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import inspect
 import io
 import json as _json
 import math
@@ -45,7 +46,7 @@ __all__ = [
     "SoftridgeGroup", "cli_errors", "variadic_command", "expand_variadic",
     "SceneFileOpt", "GammaLOpt", "GammaSOpt", "MuOpt", "ThicknessOpt", "RadiusOpt", "VolumeOpt",
     "ContactAngleOpt", "StretchOpt", "model_option", "FemRefinementOpt", "QuietOpt", "JsonOpt", "CsvOpt", "PlotOpt",
-    "SCENE_FLAG_NAMES", "build_scene", "scene_file_fields", "describe_scene", "parse_stretches", "parse_models",
+    "SCENE_OPTIONS", "scene_options", "build_scene", "scene_file_fields", "describe_scene", "parse_stretches", "parse_models",
     "parse_tolerance", "parse_positive_int", "OutputColumn", "Report", "emit", "json_text", "output_format", "jsonable",
     "scene_document", "model_table", "stretches_or_default", "model_names", "check_plot_path", "read_quantity",
     "warn", "usage_error_line", "check_thickness", "MIN_THICKNESS_OVER_LS", "DEFAULT_STRETCHES", "SCENE_UNITS",
@@ -270,7 +271,33 @@ def model_option(registry: dict, *, default_text: str | None = None):
                                            f"[default: {default_text or defaults}]")]
 
 
-SCENE_FLAG_NAMES = ("scene_file", "gamma_l", "gamma_s", "mu", "thickness", "radius", "volume", "contact_angle")
+
+SCENE_OPTIONS = {"scene_file": SceneFileOpt, "gamma_l": GammaLOpt, "gamma_s": GammaSOpt, "mu": MuOpt,
+                 "thickness": ThicknessOpt, "radius": RadiusOpt, "volume": VolumeOpt,
+                 "contact_angle": ContactAngleOpt, "gamma_sl": GammaSlOpt, "shuttleworth": ShuttleworthOpt}
+
+
+def scene_options(*, exclude: Sequence[str] = ()):
+    """Decorator: give a command the scene flags (:data:`SCENE_OPTIONS` less ``exclude``) as options, after its
+    own, and pass their values to it as one dict ``scene_flags`` (``build_scene(**scene_flags)``)."""
+    names = [n for n in SCENE_OPTIONS if n not in exclude]
+
+    def decorate(func):
+        sig = inspect.signature(func)
+        own = [p for p in sig.parameters.values() if p.name != "scene_flags"]
+        extra = [inspect.Parameter(n, inspect.Parameter.POSITIONAL_OR_KEYWORD, default=None,
+                                   annotation=SCENE_OPTIONS[n]) for n in names]
+
+        @functools.wraps(func)
+        def wrapper(*args, **kwargs):
+            flags = {n: kwargs.pop(n, None) for n in names}
+            return func(*args, scene_flags=flags, **kwargs)
+
+        wrapper.__signature__ = sig.replace(parameters=own + extra)
+        return wrapper
+
+    return decorate
+
 
 # flag parameter -> (Scene field, kind of quantity, flag spelling)
 _SCENE_FLAGS = {

@@ -14,9 +14,7 @@ import typer
 
 from ..units import parse_quantity
 from ._support import (
-    GammaSlOpt, ShuttleworthOpt,
-    ContactAngleOpt, GammaLOpt, GammaSOpt, JsonOpt, MuOpt, QuietOpt, RadiusOpt, SceneFileOpt, ThicknessOpt, VolumeOpt,
-    build_scene, cli_errors, describe_scene, json_text, parse_tolerance, warn,
+    JsonOpt, QuietOpt, build_scene, cli_errors, describe_scene, json_text, parse_tolerance, scene_options, warn,
 )
 
 __all__ = ["explain_command", "assessment_to_dict", "format_assessment", "VARIADIC", "SUMMARY"]
@@ -100,8 +98,10 @@ def format_assessment(a) -> str:
     return "\n".join(lines) + "\n"
 
 
+@scene_options()
 @cli_errors
 def explain_command(
+    scene_flags: dict,
     quantity: Annotated[str, typer.Option("--quantity", metavar="theta|height|both",
                                           help="Which quantity to assess (default both).")] = "both",
     tolerance: Annotated[Optional[str], typer.Option(
@@ -115,16 +115,6 @@ def explain_command(
                                                       help="FEM refinement level with --fem.")] = None,
     json: JsonOpt = False,
     quiet: QuietOpt = False,
-    scene_file: SceneFileOpt = None,
-    gamma_l: GammaLOpt = None,
-    gamma_s: GammaSOpt = None,
-    mu: MuOpt = None,
-    thickness: ThicknessOpt = None,
-    radius: RadiusOpt = None,
-    volume: VolumeOpt = None,
-    contact_angle: ContactAngleOpt = None,
-    gamma_sl: GammaSlOpt = None,
-    shuttleworth: ShuttleworthOpt = None,
 ):
     """Which physics the scene needs: each effect's impact on theta and the ridge height, and the cheapest
     model whose stated error fits --tolerance."""
@@ -133,9 +123,7 @@ def explain_command(
     lam = None
     if stretch is not None:
         lam = parse_quantity(stretch, "dimensionless", "--stretch")
-    scene = build_scene(scene_file, gamma_l=gamma_l, gamma_s=gamma_s, mu=mu, thickness=thickness, radius=radius,
-                        volume=volume, contact_angle=contact_angle, stretch=lam,
-                        gamma_sl=gamma_sl, shuttleworth=shuttleworth)
+    scene = build_scene(**scene_flags, stretch=lam)
     fem_options = {}
     if refinement is not None:
         if not fem:

@@ -20,10 +20,8 @@ import typer
 
 from ..units import parse_quantity
 from ._support import (
-    GammaSlOpt, ShuttleworthOpt,
-    ContactAngleOpt, GammaLOpt, GammaSOpt, JsonOpt, MuOpt, OutputColumn, PlotOpt, QuietOpt, RadiusOpt, Report,
-    SceneFileOpt, ThicknessOpt, VolumeOpt, build_scene, check_plot_path, cli_errors, describe_scene, emit,
-    json_text, parse_positive_int, read_quantity,
+    JsonOpt, OutputColumn, PlotOpt, QuietOpt, Report, build_scene, check_plot_path, cli_errors, describe_scene,
+    emit, json_text, parse_positive_int, read_quantity, scene_options,
 )
 
 __all__ = ["fem_command", "shear_stress", "VARIADIC", "SUMMARY"]
@@ -122,8 +120,10 @@ TIP_MODELS = ("sliding", "material")  # softridge.fem.TIP_MODELS (not imported h
 DEFAULT_REFINEMENT = 2  # softridge.fem.DEFAULT_REFINEMENT (not imported here: cold start; a test compares them)
 
 
+@scene_options()
 @cli_errors
 def fem_command(
+    scene_flags: dict,
     stretch: Annotated[Optional[str], typer.Option(
         "--stretch", metavar="LAM", help="Equibiaxial prestretch lam (one value).  [default: the scene's, 1]")] = None,
     refinement: Annotated[Optional[str], typer.Option(
@@ -148,16 +148,6 @@ def fem_command(
     quiet: QuietOpt = False,
     json: JsonOpt = False,
     plot: PlotOpt = None,
-    scene_file: SceneFileOpt = None,
-    gamma_l: GammaLOpt = None,
-    gamma_s: GammaSOpt = None,
-    mu: MuOpt = None,
-    thickness: ThicknessOpt = None,
-    radius: RadiusOpt = None,
-    volume: VolumeOpt = None,
-    contact_angle: ContactAngleOpt = None,
-    gamma_sl: GammaSlOpt = None,
-    shuttleworth: ShuttleworthOpt = None,
 ):
     """Solve the full nonlinear problem (eq. 1) by FEM and report theta, theta(delta), the height and the forces.
 
@@ -174,9 +164,7 @@ def fem_command(
     if level is not None and level > 6:
         raise ValueError(f"--refinement must be between 1 and 6, got {level}")
     lam = None if stretch is None else _one_stretch(stretch)
-    scene = build_scene(scene_file, gamma_l=gamma_l, gamma_s=gamma_s, mu=mu, thickness=thickness, radius=radius,
-                        volume=volume, contact_angle=contact_angle, stretch=lam,
-                        gamma_sl=gamma_sl, shuttleworth=shuttleworth)
+    scene = build_scene(**scene_flags, stretch=lam)
     if scene.half_space:
         raise ValueError("--thickness must be finite for the FEM, got inf")
     deltas = [read_quantity(d, "length", "--delta") for p in (delta or ["1um"]) for d in p.replace(",", " ").split()]

@@ -15,9 +15,9 @@ import typer
 from .._sweep.parallel import precompute, skipping
 from ..inverse import ANGLE_MODELS, surface_energy_from_angle, surface_energy_from_height
 from ._support import (
-    ContactAngleOpt, CsvOpt, FemRefinementOpt, GammaLOpt, JsonOpt, MuOpt, OutputColumn, QuietOpt, RadiusOpt,
-    Report, SceneFileOpt, ThicknessOpt, VolumeOpt, build_scene, cli_errors, emit, model_names, model_option,
-    model_table, output_format, parse_positive_int, read_quantity, stretches_or_default,
+    CsvOpt, FemRefinementOpt, JsonOpt, OutputColumn, QuietOpt, Report, build_scene, cli_errors, emit, model_names,
+    model_option, model_table, output_format, parse_positive_int, read_quantity, scene_options,
+    stretches_or_default,
 )
 
 __all__ = ["invert_command", "invert_height", "VARIADIC", "SUMMARY"]
@@ -31,8 +31,10 @@ _ROOT_FIND = {"fem": "fem (a root find over gamma_s: ~10-20 FEM solves)"}
 ModelOpt = model_option(ANGLE_MODELS)
 
 
+@scene_options(exclude=("gamma_s",))
 @cli_errors
 def invert_command(
+    scene_flags: dict,
     theta: Annotated[Optional[str], typer.Option(
         "--theta", metavar="ANGLE", help="Measured opening angle, e.g. 91.2deg (a bare number is in rad).")] = None,
     height: Annotated[Optional[str], typer.Option(
@@ -47,13 +49,6 @@ def invert_command(
     json: JsonOpt = False,
     csv: CsvOpt = False,
     quiet: QuietOpt = False,
-    scene_file: SceneFileOpt = None,
-    gamma_l: GammaLOpt = None,
-    mu: MuOpt = None,
-    thickness: ThicknessOpt = None,
-    radius: RadiusOpt = None,
-    volume: VolumeOpt = None,
-    contact_angle: ContactAngleOpt = None,
 ):
     """The solid surface energy gamma_s [mN/m] that each model needs to reproduce a measured angle or height.
 
@@ -71,18 +66,16 @@ def invert_command(
             raise ValueError("--model applies to --theta only (--height uses the incremental profile)")
         if refinement is not None:
             raise ValueError("--fem-refinement applies to --theta with --model fem only")
-        scene = build_scene(scene_file, gamma_l=gamma_l, mu=mu, thickness=thickness, radius=radius, volume=volume,
-                            contact_angle=contact_angle)
-        invert_height(height, scene, stretches_or_default(stretch, scene_file, scene, ("1",)), fmt, quiet)
+        scene = build_scene(**scene_flags)
+        invert_height(height, scene, stretches_or_default(stretch, scene_flags["scene_file"], scene, ("1",)), fmt, quiet)
         return
     theta_rad = read_quantity(theta, "angle", "--theta")
     if not (math.isfinite(theta_rad) and 0.0 < theta_rad < math.pi):
         raise ValueError(f"--theta must be in (0, 180) deg, got {theta!r}")
-    scene = build_scene(scene_file, gamma_l=gamma_l, mu=mu, thickness=thickness, radius=radius, volume=volume,
-                        contact_angle=contact_angle)
+    scene = build_scene(**scene_flags)
     if not scene.gamma_l > 0.0:
         raise ValueError("--gamma-l must be > 0 to infer gamma_s from an angle")
-    lams = stretches_or_default(stretch, scene_file, scene, ("1",))
+    lams = stretches_or_default(stretch, scene_flags["scene_file"], scene, ("1",))
     names, explicit = model_names(model, ANGLE_MODELS)
     options = {"fem": {"refinement": refinement}} if refinement is not None else {}
     if options and "fem" not in names:

@@ -10,10 +10,8 @@ import typer
 
 from ..units import parse_quantity
 from ._support import (
-    GammaSlOpt, ShuttleworthOpt,
-    ContactAngleOpt, CsvOpt, GammaLOpt, GammaSOpt, JsonOpt, MuOpt, OutputColumn, PlotOpt, QuietOpt, RadiusOpt,
-    Report, SceneFileOpt, ThicknessOpt, VolumeOpt, build_scene, check_plot_path, check_thickness, cli_errors,
-    describe_scene, emit, output_format,
+    CsvOpt, JsonOpt, OutputColumn, PlotOpt, QuietOpt, Report, build_scene, check_plot_path, check_thickness,
+    cli_errors, describe_scene, emit, output_format, scene_options,
 )
 
 __all__ = ["parse_range", "parse_points", "profile_command", "DEFAULT_RANGE", "VARIADIC", "SUMMARY"]
@@ -120,8 +118,10 @@ def _stretch_value(text):
     return lam
 
 
+@scene_options()
 @cli_errors
 def profile_command(
+    scene_flags: dict,
     points: Annotated[str, typer.Option("--points", metavar="N", help="Number of points r' (uniform over --range).")] = "2000",
     range_: Annotated[str, typer.Option(
         "--range", metavar="A:B", help="A:B, the r' interval: bare numbers in units of rho (default 0:3), or lengths "
@@ -136,16 +136,6 @@ def profile_command(
     plot: PlotOpt = None,
     quiet: QuietOpt = False,
     window: Annotated[str, typer.Option("--window", metavar="W", help="Half-width of the --plot window in units of l_s.")] = "20",
-    scene_file: SceneFileOpt = None,
-    gamma_l: GammaLOpt = None,
-    gamma_s: GammaSOpt = None,
-    mu: MuOpt = None,
-    thickness: ThicknessOpt = None,
-    radius: RadiusOpt = None,
-    volume: VolumeOpt = None,
-    contact_angle: ContactAngleOpt = None,
-    gamma_sl: GammaSlOpt = None,
-    shuttleworth: ShuttleworthOpt = None,
 ):
     """Incremental ridge profile zeta(r') of eq. (solution): summary (height, tip slopes, theta) and a table.
 
@@ -157,9 +147,7 @@ def profile_command(
     fmt = output_format(json, csv)
     check_plot_path(plot)
     lam = _stretch_value(stretch)
-    scene = build_scene(scene_file, gamma_l=gamma_l, gamma_s=gamma_s, mu=mu, thickness=thickness,
-                        radius=radius, volume=volume, contact_angle=contact_angle, stretch=lam,
-                        gamma_sl=gamma_sl, shuttleworth=shuttleworth)
+    scene = build_scene(**scene_flags, stretch=lam)
     n = parse_points(points)
     lo, hi = parse_range(range_, scene.drop_radius)
     tol = _parse_rtol(rtol)

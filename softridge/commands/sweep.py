@@ -17,8 +17,8 @@ import typer
 
 from ..inverse import ANGLE_MODELS
 from ._support import (
-    ContactAngleOpt, FemRefinementOpt, GammaLOpt, GammaSlOpt, GammaSOpt, MuOpt, QuietOpt, RadiusOpt, SceneFileOpt,
-    ShuttleworthOpt, ThicknessOpt, VolumeOpt, build_scene, cli_errors, model_option, parse_positive_int, read_quantity,
+    FemRefinementOpt, QuietOpt, build_scene, cli_errors, model_option, parse_positive_int, read_quantity,
+    scene_options,
 )
 
 __all__ = ["sweep_command", "VARIADIC", "SUMMARY"]
@@ -34,7 +34,7 @@ VaryOpt = Annotated[Optional[List[str]], typer.Option(
     help="A scene field and its values (units allowed, e.g. gamma_l=10mN/m:50mN/m:5); several make a grid.")]
 
 
-def _scene(scene_file, **flags):
+def _scene(scene_file=None, **flags):
     """build_scene, with the scene file named in its errors."""
     try:
         return build_scene(scene_file, **flags)
@@ -85,8 +85,10 @@ class _Bar:
         self.progress.stop()
 
 
+@scene_options()
 @cli_errors
 def sweep_command(
+    scene_flags: dict,
     vary: VaryOpt = None,
     model: ModelOpt = None,
     out: Annotated[Optional[Path], typer.Option(
@@ -104,16 +106,6 @@ def sweep_command(
     fem_refinement: FemRefinementOpt = None,
     stretch: Annotated[Optional[str], typer.Option(
         "--stretch", metavar="LAM", help="Prestretch of the base scene (when it is not varied).")] = None,
-    scene_file: SceneFileOpt = None,
-    gamma_l: GammaLOpt = None,
-    gamma_s: GammaSOpt = None,
-    mu: MuOpt = None,
-    thickness: ThicknessOpt = None,
-    radius: RadiusOpt = None,
-    volume: VolumeOpt = None,
-    contact_angle: ContactAngleOpt = None,
-    gamma_sl: GammaSlOpt = None,
-    shuttleworth: ShuttleworthOpt = None,
 ):
     """Sweep scene fields with any registered model; rows (SI units, a reason where a model has no value) are
     saved point by point, so an interrupted sweep continues with --resume.
@@ -125,9 +117,7 @@ def sweep_command(
     from . import _progress
 
     lam = None if stretch is None else read_quantity(stretch, "dimensionless", "--stretch")
-    scene = _scene(scene_file, gamma_l=gamma_l, gamma_s=gamma_s, mu=mu, thickness=thickness, radius=radius,
-                   volume=volume, contact_angle=contact_angle, stretch=lam, gamma_sl=gamma_sl,
-                   shuttleworth=shuttleworth)
+    scene = _scene(**scene_flags, stretch=lam)
     fields = _vary(vary)
     names = [p for m in (model or []) for p in m.replace(",", " ").split()] or \
         [n for n, m in ANGLE_MODELS.items() if m.default]

@@ -17,12 +17,9 @@ import typer
 from .._sweep.parallel import precompute, skipping
 from ..inverse import ANGLE_MODELS, HEIGHT_MODELS, AngleModel
 from ._support import (
-    GammaSlOpt, ShuttleworthOpt,
-    DEFAULT_STRETCHES, ContactAngleOpt, CsvOpt, FemRefinementOpt, GammaLOpt, GammaSOpt, JsonOpt, MuOpt,
-    OutputColumn, PlotOpt, QuietOpt, RadiusOpt, SceneFileOpt, ThicknessOpt, VolumeOpt, build_scene, check_plot_path,
-    check_thickness,
-    Report, cli_errors, describe_scene, emit, model_names, model_option, model_table, output_format, parse_positive_int,
-    stretches_or_default,
+    CsvOpt, DEFAULT_STRETCHES, FemRefinementOpt, JsonOpt, OutputColumn, PlotOpt, QuietOpt, Report, build_scene,
+    check_plot_path, check_thickness, cli_errors, describe_scene, emit, model_names, model_option, model_table,
+    output_format, parse_positive_int, scene_options, stretches_or_default,
 )
 
 __all__ = ["theta_command", "theta_columns", "ThetaColumn", "VARIADIC", "SUMMARY"]
@@ -63,8 +60,10 @@ def theta_columns() -> dict[str, ThetaColumn]:
 ModelOpt = model_option(theta_columns())
 
 
+@scene_options()
 @cli_errors
 def theta_command(
+    scene_flags: dict,
     stretch: Annotated[Optional[List[str]], typer.Option(
         "--stretch", metavar="LAM... | START:STOP:N",
         help="Equibiaxial prestretch(es): a list '1 1.1 1.2' and/or ranges start:stop:n (n points, both ends).  "
@@ -76,16 +75,6 @@ def theta_command(
     csv: CsvOpt = False,
     plot: PlotOpt = None,
     quiet: QuietOpt = False,
-    scene_file: SceneFileOpt = None,
-    gamma_l: GammaLOpt = None,
-    gamma_s: GammaSOpt = None,
-    mu: MuOpt = None,
-    thickness: ThicknessOpt = None,
-    radius: RadiusOpt = None,
-    volume: VolumeOpt = None,
-    contact_angle: ContactAngleOpt = None,
-    gamma_sl: GammaSlOpt = None,
-    shuttleworth: ShuttleworthOpt = None,
 ):
     """Opening angle theta(stretch) of the ridge by every model, side by side.
 
@@ -94,10 +83,8 @@ def theta_command(
     """
     fmt = output_format(json, csv)
     check_plot_path(plot)
-    scene = build_scene(scene_file, gamma_l=gamma_l, gamma_s=gamma_s, mu=mu, thickness=thickness,
-                        radius=radius, volume=volume, contact_angle=contact_angle,
-                        gamma_sl=gamma_sl, shuttleworth=shuttleworth)
-    lams = stretches_or_default(stretch, scene_file, scene, DEFAULT_STRETCHES)
+    scene = build_scene(**scene_flags)
+    lams = stretches_or_default(stretch, scene_flags["scene_file"], scene, DEFAULT_STRETCHES)
     columns = theta_columns()
     names, explicit = model_names(model, columns)
     refinement = parse_positive_int(fem_refinement, "--fem-refinement")
