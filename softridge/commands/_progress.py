@@ -8,7 +8,8 @@ Shown only when stderr is a terminal and ``-q/--quiet`` was not given (:func:`en
   (step, estimated steps, load fraction): a bar over the load fraction 0..1 (a total that does not move),
   steps done, elapsed time and an ETA from a smoothed rate of load fraction per second.
 * :class:`Steps` -- a bar over the N computations of a command that runs several solves (e.g. one FEM
-  solve per stretch), with elapsed time and ETA.
+  solve per stretch), with elapsed time and ETA; :func:`model_cells` -- such a bar over the slow cells
+  (model x point) of a table.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ import sys
 import time
 from pathlib import Path
 
-__all__ = ["enabled", "numba_cache_is_cold", "numba_status", "FemProgress", "Steps"]
+__all__ = ["enabled", "numba_cache_is_cold", "numba_status", "FemProgress", "Steps", "model_cells"]
 
 
 def enabled(quiet: bool = False, stream=None) -> bool:
@@ -167,3 +168,17 @@ class Steps:
         if self._progress is not None:
             where = "" if point is None else f" at stretch {getattr(point, 'stretch', point):g}"
             self._progress.update(self._task, completed=self.done, description=f"{self.label}: {name}{where}")
+
+
+@contextlib.contextmanager
+def model_cells(label: str, slow, n_points: int, quiet: bool, *, compiles: bool = True, names=None):
+    """A :class:`Steps` bar over the cells of the ``slow`` models at ``n_points`` points; yields the callback
+    ``(name, point)`` that steps it (None when nothing is slow or progress is off).  ``compiles``: say that the
+    first run compiles the Numba kernels when their cache is cold; ``names``: display names of the models."""
+    if not slow or not enabled(quiet):
+        yield None
+        return
+    if compiles and numba_cache_is_cold():
+        label += " (first run compiles the Numba kernels, ~20 s)"
+    with Steps(label, len(slow) * n_points) as bar:
+        yield lambda name, point: bar.step((names or {}).get(name, name), point) if name in slow else None

@@ -5,7 +5,6 @@
 eq. (solution) (:func:`softridge.inverse.surface_energy_from_height`).
 """
 
-import contextlib
 import functools
 import math
 from typing import Annotated, List, Optional
@@ -122,22 +121,11 @@ def _ratio_notes(gamma_l, rows, names) -> list[str]:
     return notes
 
 
-@contextlib.contextmanager
 def _progress(slow, points, quiet):
     """A bar over the cells of the models that run solves (fem, incremental) when stderr is a terminal."""
-    if not slow:
-        yield None
-        return
-    from . import _progress as progress
+    from ._progress import model_cells
 
-    if not progress.enabled(quiet):
-        yield None
-        return
-    label = "invert"
-    if progress.numba_cache_is_cold():
-        label += " (first run compiles the Numba kernels, ~20 s)"
-    with progress.Steps(label, len(slow) * len(points)) as bar:
-        yield lambda name, point: bar.step(_ROOT_FIND.get(name, name), point) if name in slow else None
+    return model_cells("invert", slow, len(points), quiet, names=_ROOT_FIND)
 
 
 def invert_height(height_text: str, scene, lams, fmt: str, quiet: bool = False) -> None:

@@ -6,7 +6,6 @@ of :data:`~softridge.inverse.HEIGHT_MODELS` (opt-in; ``incremental`` is the colu
 models are closed forms: ``softridge theta`` imports neither numba, scipy nor the FEM (cold start).
 """
 
-import contextlib
 import functools
 import math
 from dataclasses import dataclass
@@ -142,19 +141,8 @@ def _markers(scene) -> dict:
             r"$\Upsilon \to 0$, end of the approx.": na.zero_tension_stretch(scene)}
 
 
-@contextlib.contextmanager
 def _progress(slow, scenes, quiet):
     """A bar over the slow cells (FEM solves, Numba heights) when stderr is a terminal; yields the callback."""
-    if not slow:
-        yield None
-        return
-    from . import _progress as progress
+    from ._progress import model_cells
 
-    if not progress.enabled(quiet):
-        yield None
-        return
-    label = "theta"
-    if any(n != "fem" for n in slow) and progress.numba_cache_is_cold():
-        label += " (first run compiles the Numba kernels, ~20 s)"
-    with progress.Steps(label, len(slow) * len(scenes)) as bar:
-        yield lambda name, point: bar.step(name, point) if name in slow else None
+    return model_cells("theta", slow, len(scenes), quiet, compiles=any(n != "fem" for n in slow))
