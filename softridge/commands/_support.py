@@ -50,7 +50,7 @@ __all__ = [
     "parse_tolerance", "parse_positive_int", "OutputColumn", "Report", "emit", "json_text", "output_format", "jsonable",
     "scene_document", "model_table", "stretches_or_default", "model_names", "check_plot_path", "read_quantity",
     "warn", "usage_error_line", "check_thickness", "MIN_THICKNESS_OVER_LS", "DEFAULT_STRETCHES", "SCENE_UNITS",
-    "PLOT_FORMATS",
+    "PLOT_FORMATS", "precompute_slow",
 ]
 
 
@@ -763,3 +763,14 @@ def model_names(model, registry):
     if names:
         return names, True
     return [n for n, entry in registry.items() if entry.default], False
+
+
+def precompute_slow(calls, step, **kw):
+    """Run ``calls`` (slow solves) ahead, on the process pool once one takes long (``softridge._sweep.parallel``);
+    returns the values and the progress callback that skips them.  No calls: nothing imported."""
+    if not calls:
+        return {}, step
+    from .._sweep.parallel import precompute, skipping
+
+    solved = precompute(calls, progress=step, **kw)
+    return solved, skipping(step, solved)

@@ -5,15 +5,16 @@
 eq. (solution) (:func:`softridge.inverse.surface_energy_from_height`).
 """
 
+import contextlib
 import functools
 import math
 from typing import Annotated, List, Optional
 
 import typer
 
-from .._sweep.parallel import precompute, skipping
 from ..inverse import ANGLE_MODELS, surface_energy_from_angle, surface_energy_from_height
 from ._support import (
+    precompute_slow,
     CsvOpt, FemRefinementOpt, JsonOpt, OutputColumn, QuietOpt, Report, build_scene, cli_errors, emit, model_names,
     model_option, model_table, output_format, parse_positive_int, read_quantity, scene_options,
     stretches_or_default,
@@ -89,11 +90,11 @@ def invert_command(
 
     slow = [n for n in names if ANGLE_MODELS[n].uses_scene]
     with _progress(slow, lams, quiet) as step:
-        solved = precompute({(n, lam): functools.partial(surface_energy_from_angle, theta_rad, scene.gamma_l, lam,
-                                                         scene.contact_angle, model=n, scene=scene,
-                                                         options=options.get(n)) for n in slow for lam in lams},
-                            angle_models=[ANGLE_MODELS[n] for n in slow], progress=step)  # on a process pool
-        values, reasons, notes = model_table(names, explicit, lams, compute, progress=skipping(step, solved))
+        solved, step = precompute_slow({(n, lam): functools.partial(
+            surface_energy_from_angle, theta_rad, scene.gamma_l, lam, scene.contact_angle, model=n, scene=scene,
+            options=options.get(n)) for n in slow for lam in lams},
+            step, angle_models=[ANGLE_MODELS[n] for n in slow])  # on a process pool
+        values, reasons, notes = model_table(names, explicit, lams, compute, progress=step)
     rows = [{"stretch": lam, **v} for lam, v in zip(lams, values)]
     notes += _ratio_notes(scene.gamma_l, rows, names)
     out_cols = [OutputColumn("stretch", "stretch", "", 4)] + [OutputColumn(n, n, "mN/m", 3) for n in names]
@@ -123,6 +124,8 @@ def _ratio_notes(gamma_l, rows, names) -> list[str]:
 
 def _progress(slow, points, quiet):
     """A bar over the cells of the models that run solves (fem, incremental) when stderr is a terminal."""
+    if not slow:
+        return contextlib.nullcontext()
     from ._progress import model_cells
 
     return model_cells("invert", slow, len(points), quiet, names=_ROOT_FIND)
@@ -149,11 +152,11 @@ def invert_height(height_text: str, scene, lams, fmt: str, quiet: bool = False) 
         return gs * 1e3
 
     with _progress(["incremental"], scenes, quiet) as step:
-        solved = precompute({("incremental", s): functools.partial(
+        solved, step = precompute_slow({("incremental", s): functools.partial(
             surface_energy_from_height, height, s.gamma_l, s.stretch, s.contact_angle, model="incremental", scene=s)
-            for s in scenes}, progress=step)  # root finds on a process pool once one takes a second
+            for s in scenes}, step)  # root finds on a process pool once one takes a second
         values, reasons, notes = model_table(["incremental"], False, scenes, compute,
-                                             point_label=lambda s: f"{s.stretch:g}", progress=skipping(step, solved))
+                                             point_label=lambda s: f"{s.stretch:g}", progress=step)
     rows = []
     for lam, s, v in zip(lams, scenes, values):
         gs = v["incremental"]

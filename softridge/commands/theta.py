@@ -6,6 +6,7 @@ of :data:`~softridge.inverse.HEIGHT_MODELS` (opt-in; ``incremental`` is the colu
 models are closed forms: ``softridge theta`` imports neither numba, scipy nor the FEM (cold start).
 """
 
+import contextlib
 import functools
 import math
 from dataclasses import dataclass
@@ -13,9 +14,9 @@ from typing import Annotated, List, Optional
 
 import typer
 
-from .._sweep.parallel import precompute, skipping
 from ..inverse import ANGLE_MODELS, HEIGHT_MODELS, AngleModel
 from ._support import (
+    precompute_slow,
     CsvOpt, DEFAULT_STRETCHES, FemRefinementOpt, JsonOpt, OutputColumn, PlotOpt, QuietOpt, Report, build_scene,
     check_plot_path, check_thickness, cli_errors, describe_scene, emit, model_names, model_option, model_table,
     output_format, parse_positive_int, scene_options, stretches_or_default,
@@ -104,11 +105,11 @@ def theta_command(
 
     slow = [n for n in names if n == "fem" or columns[n].quantity == "length"]
     with _progress(slow, scenes, quiet) as step:
-        solved = precompute({(n, s): functools.partial(columns[n].model, s, **options.get(n, {})) for n in names
-                             if columns[n].model.uses_scene and columns[n].quantity == "angle" for s in scenes},
-                            progress=step)  # slow solves (the FEM) on a process pool
+        calls = {(n, s): functools.partial(columns[n].model, s, **options.get(n, {})) for n in names
+                 if columns[n].model.uses_scene and columns[n].quantity == "angle" for s in scenes}
+        solved, step = precompute_slow(calls, step)  # slow solves (the FEM) on a process pool
         values, reasons, notes = model_table(names, explicit, scenes, display, point_label=lambda s: f"{s.stretch:g}",
-                                             progress=skipping(step, solved))
+                                             progress=step)
     rows = [{"stretch": lam, **v} for lam, v in zip(lams, values)]
     out_cols = [OutputColumn("stretch", "stretch", "", 4)]
     for name in names:
@@ -143,6 +144,8 @@ def _markers(scene) -> dict:
 
 def _progress(slow, scenes, quiet):
     """A bar over the slow cells (FEM solves, Numba heights) when stderr is a terminal; yields the callback."""
+    if not slow:
+        return contextlib.nullcontext()
     from ._progress import model_cells
 
     return model_cells("theta", slow, len(scenes), quiet, compiles=any(n != "fem" for n in slow))
