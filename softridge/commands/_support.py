@@ -50,7 +50,7 @@ __all__ = [
     "parse_tolerance", "parse_positive_int", "OutputColumn", "Report", "emit", "json_text", "output_format", "jsonable",
     "scene_document", "model_table", "stretches_or_default", "model_names", "check_plot_path", "read_quantity",
     "warn", "usage_error_line", "check_thickness", "MIN_THICKNESS_OVER_LS", "DEFAULT_STRETCHES", "SCENE_UNITS",
-    "PLOT_FORMATS", "precompute_slow",
+    "PLOT_FORMATS", "precompute_slow", "one_stretch",
 ]
 
 
@@ -774,3 +774,16 @@ def precompute_slow(calls, step, **kw):
 
     solved = precompute(calls, progress=step, **kw)
     return solved, skipping(step, solved)
+
+
+def one_stretch(text, refusal: str) -> float | None:
+    """``--stretch`` of a command that takes ONE value (None stays None).  A list or a start:stop:n range is
+    refused with ``refusal`` (what to run instead), quoting the text."""
+    if text is None:
+        return None
+    if ":" in str(text) or len(str(text).replace(",", " ").split()) > 1:
+        raise ValueError(refusal.format(text=text))
+    value = parse_quantity(text, "dimensionless", "--stretch")
+    if not math.isfinite(value):
+        raise ValueError(f"--stretch must be finite, got {text!r}")
+    return value

@@ -18,8 +18,8 @@ from typing import Annotated, List, Optional
 
 import typer
 
-from ..units import parse_quantity
 from ._support import (
+    one_stretch,
     JsonOpt, OutputColumn, PlotOpt, QuietOpt, Report, build_scene, check_plot_path, cli_errors, describe_scene,
     emit, json_text, parse_positive_int, read_quantity, scene_options,
 )
@@ -163,7 +163,8 @@ def fem_command(
     level = parse_positive_int(refinement, "--refinement")
     if level is not None and level > 6:
         raise ValueError(f"--refinement must be between 1 and 6, got {level}")
-    lam = None if stretch is None else _one_stretch(stretch)
+    lam = one_stretch(stretch, "--stretch: fem solves one stretch, got {text!r} (run it once per stretch, or "
+                               "'softridge theta --model fem --stretch {text}')")
     scene = build_scene(**scene_flags, stretch=lam)
     if scene.half_space:
         raise ValueError("--thickness must be finite for the FEM, got inf")
@@ -232,16 +233,6 @@ def _reference_angles(scene) -> dict:
         except ValueError:
             out[name] = None
     return out
-
-
-def _one_stretch(text):
-    if ":" in str(text) or len(str(text).replace(",", " ").split()) > 1:
-        raise ValueError(f"--stretch: fem solves one stretch, got {text!r} (run it once per stretch, or "
-                         f"'softridge theta --model fem --stretch {text}')")
-    value = parse_quantity(text, "dimensionless", "--stretch")
-    if not math.isfinite(value):
-        raise ValueError(f"--stretch must be finite, got {text!r}")
-    return value
 
 
 def _theta_of_delta(result):

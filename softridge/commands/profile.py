@@ -10,6 +10,7 @@ import typer
 
 from ..units import parse_quantity
 from ._support import (
+    one_stretch,
     CsvOpt, JsonOpt, OutputColumn, PlotOpt, QuietOpt, Report, build_scene, check_plot_path, check_thickness,
     cli_errors, describe_scene, emit, output_format, scene_options,
 )
@@ -105,19 +106,6 @@ def _summary(res) -> tuple[dict, dict]:
     return values, units
 
 
-def _stretch_value(text):
-    """``--stretch`` of profile: ONE value (a list or a start:stop:n range is refused with a hint)."""
-    if text is None:
-        return None
-    if ":" in str(text) or len(str(text).replace(",", " ").split()) > 1:
-        raise ValueError(f"--stretch: profile takes one stretch, got {text!r} (run it once per stretch, or use "
-                         f"'softridge theta --model height --stretch {text}' for the height at several)")
-    lam = parse_quantity(text, "dimensionless", "--stretch")
-    if not math.isfinite(lam):
-        raise ValueError(f"--stretch must be finite, got {text!r}")
-    return lam
-
-
 @scene_options()
 @cli_errors
 def profile_command(
@@ -146,7 +134,8 @@ def profile_command(
     """
     fmt = output_format(json, csv)
     check_plot_path(plot)
-    lam = _stretch_value(stretch)
+    lam = one_stretch(stretch, "--stretch: profile takes one stretch, got {text!r} (run it once per stretch, or "
+                               "use 'softridge theta --model height --stretch {text}' for the height at several)")
     scene = build_scene(**scene_flags, stretch=lam)
     n = parse_points(points)
     lo, hi = parse_range(range_, scene.drop_radius)
