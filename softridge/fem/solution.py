@@ -216,7 +216,7 @@ class FemResult:
             return {"theta": math.nan, "height": math.nan, "theta_1um": math.nan}
         from .estimate import C_THETA_TIP
 
-        pm, pu = self._parent
+        pm, pu = self._parent[:2]
         tm, tp = tip_face_angles(pm, pu)
         return {"theta": C_THETA_TIP * abs(math.pi - tm - tp - self.theta),
                 "height": abs(_height(pm, pu) - self.height), "theta_1um": self.angle_error(1e-6)}
@@ -226,7 +226,7 @@ class FemResult:
         angle on the parent mesh (``softridge.fem.estimate``); NaN without an estimate."""
         if self._parent is None:
             return math.nan
-        pm, pu = self._parent
+        pm, pu = self._parent[:2]
         return abs(_angle_at(pm, pu, delta) - self.angle_at(delta))
 
     @property
@@ -474,30 +474,39 @@ def solve(scene, *, progress=None, **options) -> FemResult:
     return res
 
 
+_PARENT_H_MIN = (1.0, 3.0, 10.0)
+"""Smallest edges of the parent mesh tried, in units of the fine mesh's (softridge.fem.estimate)."""
+
+
 def _parent_solve(scene, o, mesh, u, p, tie, tip_r, h, far_gap, nopts, f_ref, notes):
-    """The solution on the parent mesh (level - 1, same h_min) by Newton at full load from the transferred
-    fine state (``softridge.fem.estimate``); (mesh, u) or None with a note if Newton fails there."""
+    """The solution on the parent mesh (level - 1) by Newton at full load from the transferred fine state,
+    else by a continuation from zero (``softridge.fem.estimate``); first with the fine mesh's h_min, then,
+    should the parent's tip elements invert (the level-0 parent at lam = 2), with 3x and 10x that h_min.
+    Returns (mesh, u, h_min factor) or None with a note saying why the estimate is unavailable."""
     from .estimate import transfer
 
-    pmesh = build_mesh(tip_r, h, tip_r + far_gap, refinement=o.refinement - 1, h_min=mesh.h_min)
-    pasm = Assembler(pmesh, scene.shear_modulus, scene.stretch, scene.gamma_s, scene.contact_angle,
-                     geometry=o.geometry, drop_radius=scene.drop_radius, tip=o.tip, tip_tie=tie,
-                     laplace_pressure=o.laplace_pressure, gamma_sl=scene.gamma_sl, surface_law=law_of(scene))
-    x0 = transfer(mesh, u, p, pmesh)
-    x0[pasm.fixed] = 0.0
     if not tie:
         nopts = dataclasses.replace(nopts, **CAUTIOUS)
     t0 = time.perf_counter()
-    try:
-        x, _, _ = continuation(pasm, scene.gamma_l, nopts, f_ref=f_ref, x0=x0, t0=1.0)
-    except FemConvergenceError as exc:
-        # the transferred state can invert coarse elements at the tip: then a continuation from zero on
-        # the parent mesh (the parent has ~1/3 of the unknowns), within the remaining time budget
-        try:
-            x, _, _ = continuation(pasm, scene.gamma_l, nopts, f_ref=f_ref)
-            notes.append(f"error estimate: Newton from the transferred state failed on the parent mesh "
-                         f"({exc.reason}); parent solved by continuation in {time.perf_counter() - t0:.1f} s")
-        except FemConvergenceError as exc2:
-            notes.append(f"error estimate unavailable: the parent mesh did not converge ({exc2.reason})")
-            return None
-    return pmesh, x[: pasm.n_u].reshape(-1, 2).copy()
+    failures = []
+    for factor in _PARENT_H_MIN:
+        pmesh = build_mesh(tip_r, h, tip_r + far_gap, refinement=o.refinement - 1, h_min=factor * mesh.h_min)
+        pasm = Assembler(pmesh, scene.shear_modulus, scene.stretch, scene.gamma_s, scene.contact_angle,
+                         geometry=o.geometry, drop_radius=scene.drop_radius, tip=o.tip, tip_tie=tie,
+                         laplace_pressure=o.laplace_pressure, gamma_sl=scene.gamma_sl, surface_law=law_of(scene))
+        x0 = transfer(mesh, u, p, pmesh)
+        x0[pasm.fixed] = 0.0
+        for start in ("transferred state", "continuation from zero"):
+            try:
+                kw = {"x0": x0, "t0": 1.0} if start == "transferred state" else {}
+                x, _, _ = continuation(pasm, scene.gamma_l, nopts, f_ref=f_ref, **kw)
+            except FemConvergenceError as exc:
+                failures.append(f"h_min x {factor:g}, {start}: {exc.reason}")
+                continue
+            if failures:
+                notes.append(f"error estimate: parent mesh solved with h_min x {factor:g} by {start} in "
+                             f"{time.perf_counter() - t0:.2f} s after: {'; '.join(failures)}"
+                             + ("; the tip-angle estimate then includes the h_min change" if factor != 1 else ""))
+            return pmesh, x[: pasm.n_u].reshape(-1, 2).copy(), factor
+    notes.append(f"error estimate unavailable: the parent mesh did not converge ({'; '.join(failures)})")
+    return None

@@ -84,9 +84,13 @@ class NewtonOptions:
     chord_contraction: float = 0.25  # reuse the factorisation after a full step with merit ratio below this
     secant: bool = True  # offer the secant predictor
     cautious: bool = False  # step growth x1.5 after <= 5 iterations only
+    tangent_predictor: bool = True  # offer the tangent (Euler) predictor with the latest factorisation
+    predictor_merit: str = "max"  # rank the predictors by the max ("max") or 2-norm ("l2") normalised residual
+    symmetric_mode: bool = True  # SuperLU symmetric mode (diagonal pivots preferred, threshold 0.1)
 
 
-CAUTIOUS = {"secant": False, "cautious": True, "chord_contraction": 0.0, "max_backtracks": 12}
+CAUTIOUS = {"secant": False, "cautious": True, "chord_contraction": 0.0, "max_backtracks": 12,
+            "tangent_predictor": False}
 """NewtonOptions overrides for the untied sliding tip (``softridge.fem.solution``): no secant predictor,
 cautious step growth, no chord steps, 12 backtracks.  Measured on the paper's scene at refinement 2: with
 them the untied tip reaches the full load at lam = 0.75 and 1 without a stall (138 and 152 factorisations),
@@ -113,6 +117,11 @@ class _Failure(Exception):
         self.kind, self.detail, self.hist = kind, detail, hist
 
 
+def _norm2(v):
+    """2-norm without BLAS (a threaded BLAS dot on a shared machine costs milliseconds per call)."""
+    return math.sqrt(float(np.sum(v * v)))
+
+
 def _norms(asm, R, f_ref):
     Ru = R[: asm.n_u][~asm.fixed[: asm.n_u]]
     Rp = R[asm.n_u:] / asm.p_volume
@@ -122,7 +131,7 @@ def _norms(asm, R, f_ref):
 class _Linear:
     """Scaled LU factorisation of the free-dof tangent: solve(b) = K^-1 b."""
 
-    def __init__(self, K, n_u_free, stats):
+    def __init__(self, K, n_u_free, stats, symmetric=True):
         t0 = time.perf_counter()
         d = np.abs(K.diagonal())
         du = d[:n_u_free]
@@ -134,7 +143,10 @@ class _Linear:
         D = 1.0 / np.sqrt(np.concatenate([du, sp_]))
         Ds = sp.diags(D)
         Ks = (Ds @ K @ Ds).tocsc()
-        self.lu = spla.splu(Ks, permc_spec="COLAMD", diag_pivot_thresh=0.1, options={"SymmetricMode": True})
+        if symmetric:
+            self.lu = spla.splu(Ks, permc_spec="COLAMD", diag_pivot_thresh=0.1, options={"SymmetricMode": True})
+        else:
+            self.lu = spla.splu(Ks, permc_spec="COLAMD")
         self.D = D
         stats.factor_count += 1
         stats.solve += time.perf_counter() - t0
@@ -150,12 +162,12 @@ class _Linear:
 
     def merit(self, R, free):
         """||D R_free||: the line-search merit (an energy-like norm of the residual)."""
-        return float(np.linalg.norm(self.D * R[free]))
+        return _norm2(self.D * R[free])
 
 
-def _factor(asm, K, stats):
+def _factor(asm, K, stats, symmetric=True):
     try:
-        return _Linear(K, int(np.count_nonzero(asm.free < asm.n_u)), stats)
+        return _Linear(K, int(np.count_nonzero(asm.free < asm.n_u)), stats, symmetric)
     except (np.linalg.LinAlgError, RuntimeError) as exc:
         raise _Failure("linear solve", f"factorisation failed: {exc}", []) from None
 
@@ -173,7 +185,7 @@ def _normalised_merit(asm, R, f_ref):
     """2-norm of the normalised residuals (displacement / F_ref, constraint / lumped volume)."""
     Ru = R[: asm.n_u][~asm.fixed[: asm.n_u]] / f_ref
     Rp = R[asm.n_u:] / asm.p_volume
-    return math.sqrt(float(Ru @ Ru + Rp @ Rp))
+    return math.sqrt(float(np.sum(Ru * Ru) + np.sum(Rp * Rp)))
 
 
 def newton(asm, x0, load, opts: NewtonOptions, stats: _Stats, f_ref, *, merit="scaled"):
@@ -191,11 +203,13 @@ def newton(asm, x0, load, opts: NewtonOptions, stats: _Stats, f_ref, *, merit="s
     R, K, _ = asm.evaluate(x, load)
     res = _norms(asm, R, f_ref)
     hist = [res]
-    lin = None
+    lin = last_lin = None  # last_lin: the latest factorisation (for the tangent predictor)
     theta0 = 1.0
     it = 0
     while True:
         if res <= opts.rtol and (it > 0 or res <= 0.01 * opts.rtol):
+            if lin is None and opts.tangent_predictor:
+                lin = last_lin
             stats.lin = lin if lin is not None else stats.lin
             return x, hist, it, theta0
         if it >= opts.max_iter:
@@ -207,7 +221,7 @@ def newton(asm, x0, load, opts: NewtonOptions, stats: _Stats, f_ref, *, merit="s
             if K is None:
                 _, K, _ = asm.evaluate(x, load)
             try:
-                lin = _factor(asm, K, stats)
+                lin = last_lin = _factor(asm, K, stats, opts.symmetric_mode)
             except _Failure as f:
                 raise _Failure(f.kind, f.detail, hist) from None
         try:
@@ -317,7 +331,7 @@ def continuation(asm, gamma_l, opts: NewtonOptions, *, f_ref, progress=None, x0=
             Rp, ok = _residual(asm, xp, load)
             if not ok:
                 continue
-            m = _norms(asm, Rp, f_ref)
+            m = _norms(asm, Rp, f_ref) if opts.predictor_merit == "max" else _normalised_merit(asm, Rp, f_ref)
             if best is None or m < best[0]:
                 best = (m, name, xp, Rp)
         try:

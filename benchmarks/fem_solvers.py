@@ -1,0 +1,158 @@
+"""Sparse direct solvers on the FEM's own tangents: factorisation time and fill, side by side.
+
+Usage::
+
+    python benchmarks/fem_solvers.py dump [--dir DIR]      # with softridge's venv: tangents from real solves
+    python benchmarks/fem_solvers.py compare [--dir DIR]   # any venv with numpy/scipy (+ the candidates)
+
+``dump`` runs ``softridge.fem.solve`` on the paper's scene (gamma_l/2gamma_s = 0.8) at lam = 1 and 1.5,
+refinements 1-3, and stores the first and the last scaled free-dof tangent D K D of each solve (exactly the
+matrix ``softridge.fem.solver`` factorises) as DIR/<name>.npz.  ``compare`` factorises every stored matrix
+with each solver available in the running interpreter and prints one markdown row per (matrix, solver):
+factorisation time (best of 3; for PARDISO analysis + factorisation, as the FEM's pattern changes never
+but the values always), fill (nnz(L) + nnz(U), or PARDISO's reported factor size), the relative residual
+||A x - b|| / ||b|| of one solve.  Candidates: SuperLU (scipy.sparse.linalg.splu) with the orderings
+COLAMD (what the FEM uses), MMD_AT_PLUS_A and NATURAL after a reverse Cuthill-McKee permutation; UMFPACK
+(scikit-umfpack, ``scikits.umfpack.splu``); PARDISO (pypardiso, MKL).  Install the candidates in a separate
+venv (they are not dependencies of softridge): ``python3 -m venv /tmp/solvers && /tmp/solvers/bin/pip
+install numpy scipy pypardiso scikit-umfpack``.
+
+Timings are wall-clock on a shared machine: compare rows of one run, not runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import glob
+import os
+import sys
+import time
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+DIR = "/tmp/fem_tangents"
+
+
+def dump(directory):
+    import math
+
+    from softridge import fem
+    from softridge.fem import solver
+    from softridge.scene import PAPER_SCENE as P
+
+    os.makedirs(directory, exist_ok=True)
+    captured = []
+    orig = solver.spla.splu
+
+    def capture(A, *a, **k):
+        captured.append(A.copy())
+        return orig(A, *a, **k)
+
+    solver.spla.splu = capture
+    try:
+        for lam in (1.0, 1.5):
+            for ref in (1, 2, 3):
+                captured.clear()
+                s = P.replace(stretch=lam, gamma_l=2 * 0.8 * P.gamma_s)
+                fem.solve(s, refinement=ref, error_estimate=False)
+                for tag, A in (("first", captured[0]), ("last", captured[-1])):
+                    A = A.tocsc()
+                    name = f"lam{lam:g}_ref{ref}_{tag}"
+                    np.savez(os.path.join(directory, name + ".npz"), data=A.data, indices=A.indices,
+                             indptr=A.indptr, shape=A.shape)
+                    print(name, A.shape[0], A.nnz, flush=True)
+    finally:
+        solver.spla.splu = orig
+
+
+def _load(path):
+    z = np.load(path)
+    return sp.csc_matrix((z["data"], z["indices"], z["indptr"]), shape=tuple(z["shape"]))
+
+
+def _best(f, n=3):
+    best, out = np.inf, None
+    for _ in range(n):
+        t = time.perf_counter()
+        out = f()
+        best = min(best, time.perf_counter() - t)
+    return best, out
+
+
+def _superlu(A, b, spec, rcm=False):
+    if rcm:
+        from scipy.sparse.csgraph import reverse_cuthill_mckee
+
+        perm = reverse_cuthill_mckee(A.tocsr(), symmetric_mode=True)
+        A = A[perm][:, perm].tocsc()
+        b = b[perm]
+    t, lu = _best(lambda: spla.splu(A, permc_spec=spec, diag_pivot_thresh=0.1,
+                                    options={"SymmetricMode": True}))
+    x = lu.solve(b)
+    return t, lu.L.nnz + lu.U.nnz, np.linalg.norm(A @ x - b) / np.linalg.norm(b)
+
+
+def _umfpack(A, b):
+    import scikits.umfpack as um
+
+    t, lu = _best(lambda: um.splu(A))
+    x = lu.solve(b)
+    return t, lu.L.nnz + lu.U.nnz, np.linalg.norm(A @ x - b) / np.linalg.norm(b)
+
+
+def _pardiso(A, b):
+    import pypardiso
+
+    Ar = A.tocsr()
+
+    def run():
+        ps = pypardiso.PyPardisoSolver(mtype=11)
+        ps.factorize(Ar)
+        return ps
+
+    t, ps = _best(run)
+    x = ps.solve(Ar, b)
+    fill = int(ps.iparm[17]) if hasattr(ps, "iparm") else -1  # iparm(18): nonzeros in the factors
+    return t, fill, np.linalg.norm(Ar @ x - b) / np.linalg.norm(b)
+
+
+def compare(directory):
+    solvers = [("SuperLU COLAMD (FEM)", lambda A, b: _superlu(A, b, "COLAMD")),
+               ("SuperLU MMD_AT_PLUS_A", lambda A, b: _superlu(A, b, "MMD_AT_PLUS_A")),
+               ("SuperLU RCM + NATURAL", lambda A, b: _superlu(A, b, "NATURAL", rcm=True))]
+    try:
+        import scikits.umfpack  # noqa: F401
+        solvers.append(("UMFPACK (scikit-umfpack)", _umfpack))
+    except ImportError as exc:
+        print(f"# UMFPACK unavailable: {exc}", file=sys.stderr)
+    try:
+        import pypardiso  # noqa: F401
+        solvers.append(("PARDISO (pypardiso)", _pardiso))
+    except ImportError as exc:
+        print(f"# PARDISO unavailable: {exc}", file=sys.stderr)
+    print("| matrix | n | nnz(A) | solver | factorisation [s] | fill nnz(L+U) | residual |")
+    print("|---|---:|---:|---|---:|---:|---:|")
+    for path in sorted(glob.glob(os.path.join(directory, "*.npz"))):
+        A = _load(path)
+        b = np.random.default_rng(0).standard_normal(A.shape[0])
+        name = os.path.basename(path)[:-4]
+        for label, f in solvers:
+            try:
+                t, fill, res = f(A, b)
+                print(f"| {name} | {A.shape[0]} | {A.nnz} | {label} | {t:.4f} | {fill} | {res:.1e} |", flush=True)
+            except Exception as exc:  # a solver that fails on a matrix is a result too
+                print(f"| {name} | {A.shape[0]} | {A.nnz} | {label} | failed: {type(exc).__name__}: {exc} | | |")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("what", choices=("dump", "compare"))
+    ap.add_argument("--dir", default=DIR)
+    args = ap.parse_args(argv)
+    (dump if args.what == "dump" else compare)(args.dir)
+
+
+if __name__ == "__main__":
+    main()
