@@ -25,7 +25,11 @@ Usage::
    PYTHONPATH) side by side, interleaved, at each ``--lam`` (default 0.75 1 1.5 2) on the paper's scene:
    wall time, Newton iterations per load step, factorisations, theta at the tip, theta(1 um), height and
    their errors against this tree's refinement ``--reference`` (default 3) solve of the same run; plus this
-   tree's own error estimate (FemResult.error) and its effectivity.
+   tree's own error estimate (FemResult.error) and its effectivity.  ``--compare-levels 1 2`` compares
+   those refinements (each with the tree's other defaults, the error estimate included where the tree has
+   one); ``--reference-data tests/data/fem_reference.json`` takes the reference values from that file
+   (made by tests/data/make_fem_reference.py) instead of solving them; ``--figure`` then draws the error
+   of each quantity against wall time for both trees.
 
 Timings are wall-clock on a shared machine: compare rows of one run, not runs.
 """
@@ -285,7 +289,8 @@ from softridge.scene import PAPER_SCENE
 lam, ratio, ref = float(sys.argv[1]), float(sys.argv[2]), sys.argv[3]
 fem.solve(PAPER_SCENE.replace(gamma_l=1e-3), refinement=1)  # compile / load the Numba cache
 s = PAPER_SCENE.replace(stretch=lam, gamma_l=2 * ratio * PAPER_SCENE.gamma_s)
-opts = {} if ref == "default" else {"refinement": int(ref), "error_estimate": False}
+est = len(sys.argv) > 4 and sys.argv[4] == "est"  # a compared solve: the tree's own defaults otherwise
+opts = {} if ref == "default" else {"refinement": int(ref), **({} if est else {"error_estimate": False})}
 t0 = time.perf_counter()
 try:
     r = fem.solve(s, **opts)
@@ -303,13 +308,14 @@ print(json.dumps(out, default=float))
 """
 
 
-def _child(pythonpath, lam, ratio, ref):
+def _child(pythonpath, lam, ratio, ref, est=False):
     import os
     import subprocess
 
     env = dict(os.environ, PYTHONPATH=pythonpath)
     # cwd = the tree itself: "python -c" puts the working directory first on sys.path
-    out = subprocess.run([sys.executable, "-c", _CHILD, str(lam), str(ratio), str(ref)], env=env,
+    out = subprocess.run([sys.executable, "-c", _CHILD, str(lam), str(ratio), str(ref)] + (["est"] if est else []),
+                         env=env,
                          capture_output=True, text=True, cwd=pythonpath)
     lines = [ln for ln in out.stdout.splitlines() if ln.startswith("{")]
     if lines:
@@ -340,7 +346,50 @@ def _print_rows(lam, ref, new, prev, deg):
               flush=True)
 
 
-def compare(rev, lams, ratio, reference, log):
+def _stored_reference(path, lam, ratio):
+    """The reference values of tests/data/fem_reference.json for (lam, ratio), or None."""
+    if not path:
+        return None
+    doc = json.loads(open(path).read())
+    for entry in doc["scenes"].values():
+        sc = entry["scene"]
+        if math.isclose(sc["stretch"], lam) and math.isclose(sc["gamma_l"], 2 * ratio * sc["gamma_s"]) and all(
+                math.isclose(sc[k], getattr(PAPER_SCENE, k)) for k in ("shear_modulus", "thickness", "drop_radius")):
+            return {**entry["reference"], "refinement": entry["level"], "source": path}
+    return None
+
+
+def compare_figure(path, rows, rev):
+    """Error against wall time, one panel per quantity, both trees, every lam and compared level."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
+    quantities = (("theta", "theta at the tip [deg]", math.degrees), ("theta_1um", "theta(1 um) [deg]", math.degrees),
+                  ("height", "height [%]", None))
+    colors = {}
+    for lam, ref, runs in rows:
+        c = colors.setdefault(lam, f"C{len(colors)}")
+        for code, marker, ls in (("new", "o", "-"), ("old", "s", "--")):
+            pts = [(r["time"], r) for level, new, old in runs for r in ((new if code == "new" else old),)
+                   if "failed" not in r]
+            pts.sort(key=lambda p: p[0])
+            for ax, (q, label, f) in zip(axes, quantities):
+                err = [abs(f(r[q] - ref[q])) if f else abs(100 * (r[q] / ref[q] - 1)) for _, r in pts]
+                ax.loglog([p[0] for p in pts], err, marker=marker, ls=ls, color=c,
+                          label=f"lam {lam:g} {'this tree' if code == 'new' else rev}")
+    for ax, (q, label, _) in zip(axes, quantities):
+        ax.set_xlabel("wall time [s]")
+        ax.set_ylabel(f"|error| of {label}")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].legend(fontsize=7)
+    fig.suptitle("FEM error vs wall time (paper scene, gamma_l/2gamma_s = 0.8; points: the compared refinements)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+
+
+def compare(rev, lams, ratio, reference, log, levels=("default",), reference_data=None, figure=None):
     """--compare REV (module docstring, item 4)."""
     import os
     import subprocess
@@ -360,15 +409,23 @@ def compare(rev, lams, ratio, reference, log):
     rows = []
     try:
         for lam in lams:
-            log(f"lam = {lam}: reference (refinement {reference}) ...")
-            ref = _child(here, lam, ratio, reference)
-            new = _child(here, lam, ratio, "default")
-            prev = _child(old, lam, ratio, "default")
-            rows.append((lam, ref, new, prev))
-            log(f"lam = {lam}: new {new.get('time', float('nan')):.1f} s, {rev} {prev.get('time', float('nan')):.1f} s")
-            _print_rows(lam, ref, new, prev, deg)
+            ref = _stored_reference(reference_data, lam, ratio)
+            if ref is None:
+                log(f"lam = {lam}: reference (refinement {reference}) ...")
+                ref = _child(here, lam, ratio, reference)
+            runs = []
+            for level in levels:
+                new = _child(here, lam, ratio, level, est=True)
+                prev = _child(old, lam, ratio, level, est=True)
+                runs.append((level, new, prev))
+                log(f"lam = {lam}, {level}: new {new.get('time', float('nan')):.1f} s, "
+                    f"{rev} {prev.get('time', float('nan')):.1f} s")
+                _print_rows(lam, ref, new, prev, deg)
+            rows.append((lam, ref, runs))
     finally:
         subprocess.run(["git", "-C", here, "worktree", "remove", "--force", old], capture_output=True)
+    if figure:
+        compare_figure(figure, rows, rev)
     return rows
 
 
@@ -385,6 +442,11 @@ def main(argv=None):
     ap.add_argument("--json", default=None, help="write all numbers to this JSON file")
     ap.add_argument("--compare", default=None, metavar="REV", help="default solve side by side with git REV")
     ap.add_argument("--reference", type=int, default=3, help="--compare: refinement of the reference solve")
+    ap.add_argument("--compare-levels", nargs="+", default=["default"],
+                    help="--compare: the solves compared (refinements and/or 'default'), each with the tree's defaults")
+    ap.add_argument("--reference-data", default=None,
+                    help="--compare: take the reference values from this JSON (tests/data/fem_reference.json) "
+                         "where it has the scene")
     args = ap.parse_args(argv)
 
     def log(msg):
@@ -394,7 +456,8 @@ def main(argv=None):
     studies = []
     if args.compare:
         lams = args.lam if any(a.startswith("--lam") for a in (argv or sys.argv[1:])) else [0.75, 1.0, 1.5, 2.0]
-        doc["compare"] = compare(args.compare, lams, args.ratio, args.reference, log)
+        doc["compare"] = compare(args.compare, lams, args.ratio, args.reference, log, levels=args.compare_levels,
+                                 reference_data=args.reference_data, figure=args.figure)
         args.skip_study = True
     if not args.skip_study:
         for lam in args.lam:

@@ -11,7 +11,7 @@ Construction (no mesh generator, every boundary tag set by construction, never f
   aspect ~ 1), the last ring having radius exactly h so that its bottom lies on the base z' = 0;
 * outside the last ring, two structured blocks of vertical columns (n/4 uniform rows over the thickness)
   fill [0, rho - h] and [rho + h, L]; the column width grows geometrically away from the tip and is
-  capped at ``COLUMN_CAP h * 4/n`` (2 row heights; the last column of a block is up to 1.3x wider, so the smallest angle stays above 20 degrees).  Corner quads are split by the diagonal through the corner, so no triangle
+  capped at ``COLUMN_CAP h * 4/n`` (1.5 row heights).  Corner quads are split by the diagonal through the corner, so no triangle
   has edges on two constrained sides.
 
 Node tags are bit masks (AXIS r'=0, BASE z'=0, FAR r'=L, TOP z'=h).  P2 mid-edge nodes carry the AND of
@@ -29,11 +29,12 @@ __all__ = ["Mesh", "build_mesh", "AXIS", "BASE", "FAR", "TOP", "divisions_for"]
 
 AXIS, BASE, FAR, TOP = 1, 2, 4, 8
 
-COLUMN_CAP = 2.0
-"""Largest column width of the structured blocks, in row heights.  Measured on the paper's scene
-(gamma_l/2gamma_s = 0.8, refinement 2, lam = 1): even cap 3 instead of 1.5 (22 % fewer unknowns) changes
-the height by 3e-6 relative, theta at the tip and at 1 um by < 1e-5 deg (the blocks carry the nearly
-uniform layer under the drop and the flat far field); 2 keeps every angle above 20 degrees."""
+COLUMN_CAP = 1.5
+"""Largest column width of the structured blocks, in row heights.  A wider cap saves unknowns but is not
+free: on the paper's scene (gamma_l/2gamma_s = 0.8) cap 2 instead of 1.5 changes the height by 3e-6
+relative at lam = 1 (refinement 2; cap 3: 3e-6 too) but by 7e-4 at lam = 0.75 (the thick compressed layer), and it changes
+which continuation steps the untied tip needs (refinement 1, lam = 0.75: 455 instead of 162
+factorisations); the cap stays at 1.5."""
 
 
 @dataclass(frozen=True, eq=False)
