@@ -9,8 +9,8 @@ Usage::
 refinements 1-3, and stores the first and the last scaled free-dof tangent D K D of each solve (exactly the
 matrix ``softridge.fem.solver`` factorises) as DIR/<name>.npz.  ``compare`` factorises every stored matrix
 with each solver available in the running interpreter and prints one markdown row per (matrix, solver):
-factorisation time (best of 3; for PARDISO analysis + factorisation, as the FEM's pattern changes never
-but the values always), fill (nnz(L) + nnz(U), or PARDISO's reported factor size), the relative residual
+factorisation time (best of 3; for PARDISO analysis + factorisation, and the numerical factorisation
+alone with the analysis reused, as the FEM's pattern is fixed and only the values change), fill (nnz(L) + nnz(U), or PARDISO's reported factor size), the relative residual
 ||A x - b|| / ||b|| of one solve.  Candidates: SuperLU (scipy.sparse.linalg.splu) with the orderings
 COLAMD (what the FEM uses), MMD_AT_PLUS_A and NATURAL after a reverse Cuthill-McKee permutation; UMFPACK
 (scikit-umfpack, ``scikits.umfpack.splu``); PARDISO (pypardiso, MKL).  Install the candidates in a separate
@@ -102,7 +102,7 @@ def _umfpack(A, b):
     return t, lu.L.nnz + lu.U.nnz, np.linalg.norm(A @ x - b) / np.linalg.norm(b)
 
 
-def _pardiso(A, b):
+def _pardiso(A, b, reuse=False):
     import pypardiso
 
     Ar = A.tocsr()
@@ -113,7 +113,13 @@ def _pardiso(A, b):
         return ps
 
     t, ps = _best(run)
-    x = ps.solve(Ar, b)
+    if reuse:  # numerical factorisation only (phase 22), the analysis of the same pattern reused
+        ps.set_phase(22)
+        t, _ = _best(lambda: ps._call_pardiso(Ar, np.zeros_like(b)))
+        ps.set_phase(33)
+        x = ps._call_pardiso(Ar, b)
+    else:
+        x = ps.solve(Ar, b)
     fill = int(ps.iparm[17]) if hasattr(ps, "iparm") else -1  # iparm(18): nonzeros in the factors
     return t, fill, np.linalg.norm(Ar @ x - b) / np.linalg.norm(b)
 
@@ -130,6 +136,7 @@ def compare(directory):
     try:
         import pypardiso  # noqa: F401
         solvers.append(("PARDISO (pypardiso)", _pardiso))
+        solvers.append(("PARDISO, analysis reused", lambda A, b: _pardiso(A, b, reuse=True)))
     except ImportError as exc:
         print(f"# PARDISO unavailable: {exc}", file=sys.stderr)
     print("| matrix | n | nnz(A) | solver | factorisation [s] | fill nnz(L+U) | residual |")

@@ -48,3 +48,11 @@ def test_estimate_of_the_tip_angle_and_the_cost_fields(pair):
     assert cost["ndofs"] == c.ndofs and cost["factorisations"] >= 1 and cost["newton_iterations"] >= 1
     assert 0 < cost["estimate_time"] < cost["wall_time"]
     assert all(math.isnan(v) for v in f.error.values())
+
+
+def test_estimate_is_a_number_where_the_level0_parent_inverts():
+    """lam = 2, refinement 1: the level-0 parent inverts at the fine mesh's h_min; the parent is then solved
+    with a larger h_min and the estimate is a number (the note says so), never a silent NaN."""
+    r = solve(PAPER_SCENE.replace(stretch=2.0, gamma_l=2 * 0.8 * PAPER_SCENE.gamma_s), refinement=1)
+    assert all(math.isfinite(v) and v > 0 for v in r.error.values())
+    assert any("parent mesh solved with h_min x" in n for n in r.notes)

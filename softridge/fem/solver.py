@@ -87,6 +87,7 @@ class NewtonOptions:
     tangent_predictor: bool = True  # offer the tangent (Euler) predictor with the latest factorisation
     predictor_merit: str = "max"  # rank the predictors by the max ("max") or 2-norm ("l2") normalised residual
     symmetric_mode: bool = True  # SuperLU symmetric mode (diagonal pivots preferred, threshold 0.1)
+    stagnation: int = 0  # from this iteration on, give up when 4 iterations did not halve the best residual (0: off)
 
 
 CAUTIOUS = {"secant": False, "cautious": True, "chord_contraction": 0.0, "max_backtracks": 12,
@@ -214,6 +215,8 @@ def newton(asm, x0, load, opts: NewtonOptions, stats: _Stats, f_ref, *, merit="s
             return x, hist, it, theta0
         if it >= opts.max_iter:
             raise _Failure("iterations", f"no convergence in {opts.max_iter} iterations", hist)
+        if opts.stagnation and it >= opts.stagnation and min(hist[-4:]) > 0.5 * min(hist[:-4]):
+            raise _Failure("iterations", f"no progress in the last 4 of {it} iterations", hist)
         if time.perf_counter() > opts.deadline:
             raise _Failure("time", "time budget exhausted", hist)
         chord = lin is not None and K is None
