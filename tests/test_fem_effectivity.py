@@ -5,7 +5,10 @@ of the paper's scene at gamma_l/2gamma_s and lam as named, with its own error bo
 ``ref_error``).  The cheap solves here are refinement 1 (two levels coarser than the reference, as the
 default refinement 2 is to refinement 4).  The actual error is known only within the reference's own
 error, so the bound is tested as estimate >= actual - ref_error and the over-estimate as
-estimate <= K (actual + ref_error), K = 20 for the height and the tip angle.  For theta(1 um), K = 40:
+estimate <= K (actual + ref_error), K = 20 for the height and the tip angle.  Where refinement-4 values
+exist (``level4``: lam = 1 and 1.5 at ratio 0.8, from the runs recorded in benchmarks/README.md), the tip
+angle, which does not converge with the level (its per-level change stays 0.01-0.02 deg), is also tested
+against them.  For theta(1 um), K = 40:
 measured effectivities at refinement 1 were 35 (lam = 1), 5 (lam = 1.5), 12 (lam = 1.2, ratio 0.5),
 2.2 (lam = 1, ratio 0.9); the ~20x goal is missed at lam = 1, where the error itself is 7e-4 deg.
 """
@@ -42,6 +45,10 @@ def test_estimate_bounds_the_error_without_exceeding_it_much(case):
         assert math.isfinite(est)
         assert est >= act - ref_err, q
         assert est <= K[q] * (act + ref_err), q
+    if "level4" in entry:
+        act4 = abs(r.theta - entry["level4"]["theta"])
+        print(f"{name} theta vs level 4: estimate {r.error['theta']:.3e}, actual {act4:.3e}")
+        assert act4 <= r.error["theta"] <= K["theta"] * act4
 
 
 def test_the_reference_is_finer_than_the_tested_error():

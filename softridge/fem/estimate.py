@@ -14,8 +14,13 @@ quantity, the angle at any observation distance included, from the same parent s
 can be measured against finer solutions.  C_Q: the measured per-level error ratios on the paper's scene
 (benchmarks/fem_accuracy_vs_time.py, levels 1-4) are 8-20 for the height and theta(1 um) (order p ~ 3-4
 in the level), so the plain difference (C = 1) over-estimates the level-r error by about the ratio minus
-one; the tip angle (P2 tangents at the tip node) converges slowly, per-level ratio 1.1-1.7, because the
-innermost fan of elements is the same at every level, so its difference is scaled by C_theta = 10.
+one; the tip angle (P2 tangents at the tip node) converges slowly, if at all, because the innermost fan of
+elements is the same at every level: its per-level change does not shrink (0.0034, 0.013, 0.019 deg from
+levels 1-2, 2-3, 3-4 at lam = 1; 0.0043, 0.0093, 0.013 at lam = 1.5), so its difference is scaled by
+C_theta = 25, the ratio (level-1 value - level-4 value) / (level-1 value - level-0 value) measured there
+(23 at lam = 1, 14 at lam = 1.5).  Should the parent's tip elements invert (the level-0 parent at lam = 2),
+the parent is solved with 3x (then 10x) the fine mesh's smallest edge; the height and theta(1 um) do not
+depend on it, and the tip-angle difference, which then contains the h_min change, is used unscaled.
 """
 
 from __future__ import annotations
@@ -26,7 +31,7 @@ from .element import affine_map, p1_shape, p2_shape
 
 __all__ = ["transfer", "C_THETA_TIP"]
 
-C_THETA_TIP = 10.0
+C_THETA_TIP = 25.0
 """Scale of the two-level difference of the tip angle (module docstring)."""
 
 

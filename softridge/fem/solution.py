@@ -216,9 +216,11 @@ class FemResult:
             return {"theta": math.nan, "height": math.nan, "theta_1um": math.nan}
         from .estimate import C_THETA_TIP
 
-        pm, pu = self._parent[:2]
+        pm, pu, factor = self._parent
         tm, tp = tip_face_angles(pm, pu)
-        return {"theta": C_THETA_TIP * abs(math.pi - tm - tp - self.theta),
+        # a parent at a larger h_min: its tip-angle difference carries the h_min change, used unscaled
+        c_theta = C_THETA_TIP if factor == 1.0 else 1.0
+        return {"theta": c_theta * abs(math.pi - tm - tp - self.theta),
                 "height": abs(_height(pm, pu) - self.height), "theta_1um": self.angle_error(1e-6)}
 
     def angle_error(self, delta: float) -> float:
@@ -404,6 +406,11 @@ def solve(scene, *, progress=None, **options) -> FemResult:
                           max_step=o.max_step, deadline=t_start + max_time)
     f_ref = m_tip * scene.gamma_s
     notes = []
+    if not plane and rho < 2.0 * h:
+        raise ValueError(f"the axisymmetric FEM needs drop_radius >= 2 prestretched thicknesses 2 H/lam^2 = "
+                         f"{2e6 * h:.4g} um, got {1e6 * rho:.4g} um (the graded zone around the contact line has "
+                         f"radius h and must fit between the axis and the contact line); small drops on thick "
+                         f"layers are not served (the plane model, geometry='plane', gives the straight-contact-line limit)")
     if not scene.gamma_sl > 0.0:
         raise ValueError(f"gamma_sl must be > 0 for the FEM, got {1e3 * scene.gamma_sl:.4g} mN/m (Young's gamma_sv - "
                          f"gamma_l cos(alpha))")
