@@ -67,3 +67,16 @@ def test_fem_inversion_round_trip(fem_registered):
     got = inv.surface_energy_from_angle(theta, scene.gamma_l, scene.stretch, scene.contact_angle, model="fem",
                                         scene=scene, options={"refinement": 1})
     assert got == pytest.approx(gamma_s, rel=1e-6)
+
+
+def test_linear_solver_option_and_its_fallback():
+    """linear_solver="pardiso" uses pypardiso when it imports and otherwise falls back to SuperLU with a note;
+    the answer is the same either way (the Newton systems are solved to round-off); an unknown name is refused."""
+    from softridge.fem.solver import pardiso_available
+
+    with pytest.raises(ValueError, match="linear_solver"):
+        fem.solve(SCENE, refinement=1, linear_solver="mumps")
+    a = fem.solve(SCENE, refinement=1, error_estimate=False)
+    b = fem.solve(SCENE, refinement=1, error_estimate=False, linear_solver="pardiso")
+    assert any("pypardiso is not importable" in n for n in b.notes) != pardiso_available()
+    assert b.theta == pytest.approx(a.theta, abs=1e-9) and b.height == pytest.approx(a.height, rel=1e-8)

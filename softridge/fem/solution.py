@@ -36,7 +36,7 @@ from .post import height as _height
 from .post import kink_force as _kink_force
 from .post import surface as _surface
 from .post import tip_face_angles, vertical_force_balance
-from .solver import CAUTIOUS, FemConvergenceError, NewtonOptions, _Stats, continuation
+from .solver import CAUTIOUS, FemConvergenceError, NewtonOptions, _Stats, continuation, pardiso_available
 from .surface import tip_surface_state
 from ..surface_law import law_of
 
@@ -86,6 +86,10 @@ class FemOptions:
     error_estimate : bool
         Estimate the discretisation error (``FemResult.error``, ``angle_error``) from the parent mesh
         (``softridge.fem.estimate``); costs ~10-30 % of the solve.
+    linear_solver : {"superlu", "pardiso"}
+        Sparse direct solver of the Newton systems: SuperLU (scipy, default) or PARDISO (the optional
+        ``pypardiso``, analysis of the fixed pattern reused; benchmarks/fem_solvers.py and benchmarks/README.md
+        measure both).  "pardiso" without pypardiso installed falls back to SuperLU with a note.
     max_time : float or None
         Time budget of the solve (s); beyond it :class:`FemConvergenceError` (reason "time") is raised.
         Default (None): 60 s at refinement 1, times 4 per refinement level (reported in
@@ -106,6 +110,7 @@ class FemOptions:
     max_iter: int = 25
     max_time: float | None = None
     error_estimate: bool = True
+    linear_solver: str = "superlu"
 
 
 @dataclass(eq=False)
@@ -290,6 +295,8 @@ def _options(kwargs) -> FemOptions:
         raise ValueError("tip_tie applies to tip='sliding' only")
     if o.geometry not in KINEMATICS:
         raise ValueError(f"geometry must be 'axi' or 'plane', got {o.geometry!r}")
+    if o.linear_solver not in ("superlu", "pardiso"):
+        raise ValueError(f"linear_solver must be 'superlu' or 'pardiso', got {o.linear_solver!r}")
     if not (o.rtol > 0 and o.rtol < 1e-3):
         raise ValueError(f"rtol must be in (0, 1e-3), got {o.rtol!r}")
     for name in ("h_min", "far_gap", "max_time"):
@@ -402,10 +409,14 @@ def solve(scene, *, progress=None, **options) -> FemResult:
     plane = o.geometry == "plane"
     m_tip = 1.0 if plane else 2.0 * math.pi * rho  # contact-line length (plane: per unit length)
     max_time = _max_time(o)
-    nopts = NewtonOptions(rtol=o.rtol, max_iter=o.max_iter, initial_step=o.initial_step, min_step=o.min_step,
-                          max_step=o.max_step, deadline=t_start + max_time)
-    f_ref = m_tip * scene.gamma_s
     notes = []
+    backend = o.linear_solver
+    if backend == "pardiso" and not pardiso_available():
+        backend = "superlu"
+        notes.append("linear_solver 'pardiso': pypardiso is not importable, SuperLU used")
+    nopts = NewtonOptions(rtol=o.rtol, max_iter=o.max_iter, initial_step=o.initial_step, min_step=o.min_step,
+                          max_step=o.max_step, deadline=t_start + max_time, linear_solver=backend)
+    f_ref = m_tip * scene.gamma_s
     if not plane and rho < 2.0 * h:
         raise ValueError(f"the axisymmetric FEM needs drop_radius >= 2 prestretched thicknesses 2 H/lam^2 = "
                          f"{2e6 * h:.4g} um, got {1e6 * rho:.4g} um (the graded zone around the contact line has "

@@ -87,6 +87,7 @@ class NewtonOptions:
     tangent_predictor: bool = True  # offer the tangent (Euler) predictor with the latest factorisation
     predictor_merit: str = "max"  # rank the predictors by the max ("max") or 2-norm ("l2") normalised residual
     symmetric_mode: bool = True  # SuperLU symmetric mode (diagonal pivots preferred, threshold 0.1)
+    linear_solver: str = "superlu"  # or "pardiso" (pypardiso; see pardiso_available)
     stagnation: int = 0  # from this iteration on, give up when 4 iterations did not halve the best residual (0: off)
 
 
@@ -108,6 +109,7 @@ class _Stats:
     history: list = field(default_factory=list)
     lin: object = None  # last factorisation (_Linear)
     checkpoints: list = field(default_factory=list)  # (load fraction, state) of converged steps
+    pardiso: dict = None  # {pattern key: _Pardiso} of the PARDISO backend
 
 
 
@@ -129,10 +131,43 @@ def _norms(asm, R, f_ref):
     return max(float(np.max(np.abs(Ru)) / f_ref) if Ru.size else 0.0, float(np.max(np.abs(Rp))))
 
 
+class _Pardiso:
+    """PARDISO (pypardiso, MKL) on one fixed sparsity pattern: the analysis once, then the numerical
+    factorisation (phase 22) and the solves (phase 33) of each new set of values (benchmarks/fem_solvers.py).
+    Uses pypardiso's ``set_phase`` / ``_call_pardiso``; one live factorisation per pattern."""
+
+    def __init__(self, A):
+        import pypardiso
+
+        self.ps = pypardiso.PyPardisoSolver(mtype=11)
+        self.key = (A.shape, A.indptr.tobytes(), A.indices.tobytes())
+        self.ps.set_phase(11)
+        self.ps._call_pardiso(A, np.zeros(A.shape[0]))
+        self.A = A
+
+    def factor(self, A):
+        self.A = A
+        self.ps.set_phase(22)
+        self.ps._call_pardiso(A, np.zeros(A.shape[0]))
+
+    def solve(self, b):
+        self.ps.set_phase(33)
+        return self.ps._call_pardiso(self.A, b)
+
+
+def pardiso_available() -> bool:
+    """Whether pypardiso imports (the optional PARDISO backend of :class:`NewtonOptions`)."""
+    try:
+        import pypardiso  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
 class _Linear:
     """Scaled LU factorisation of the free-dof tangent: solve(b) = K^-1 b."""
 
-    def __init__(self, K, n_u_free, stats, symmetric=True):
+    def __init__(self, K, n_u_free, stats, symmetric=True, backend="superlu"):
         t0 = time.perf_counter()
         d = np.abs(K.diagonal())
         du = d[:n_u_free]
@@ -142,11 +177,22 @@ class _Linear:
         sp_ = np.asarray((Kp.multiply(Kp)) @ (1.0 / du)).ravel()
         sp_ = np.where(sp_ > 0, sp_, 1.0)
         D = 1.0 / np.sqrt(np.concatenate([du, sp_]))
-        Ds = sp.diags(D)
-        Ks = (Ds @ K @ Ds).tocsc()
-        if symmetric:
+        self._pardiso = None
+        if backend == "pardiso":
+            Ks = K.tocsr(copy=True)  # scaled in place: the pattern (and PARDISO's analysis) stays
+            Ks.data *= D[np.repeat(np.arange(Ks.shape[0]), np.diff(Ks.indptr))] * D[Ks.indices]
+            key = (Ks.shape, Ks.indptr.tobytes(), Ks.indices.tobytes())
+            pd = stats.pardiso.get(key) if stats.pardiso is not None else None
+            if pd is None:
+                pd = _Pardiso(Ks)
+                stats.pardiso = {key: pd}
+            pd.factor(Ks)
+            self._pardiso = pd
+        elif symmetric:
+            Ks = (sp.diags(D) @ K @ sp.diags(D)).tocsc()
             self.lu = spla.splu(Ks, permc_spec="COLAMD", diag_pivot_thresh=0.1, options={"SymmetricMode": True})
         else:
+            Ks = (sp.diags(D) @ K @ sp.diags(D)).tocsc()
             self.lu = spla.splu(Ks, permc_spec="COLAMD")
         self.D = D
         stats.factor_count += 1
@@ -155,7 +201,8 @@ class _Linear:
 
     def solve(self, b):
         t0 = time.perf_counter()
-        y = self.D * self.lu.solve(self.D * b)
+        z = self._pardiso.solve(self.D * b) if self._pardiso is not None else self.lu.solve(self.D * b)
+        y = self.D * z
         self._stats.solve += time.perf_counter() - t0
         if not np.all(np.isfinite(y)):
             raise np.linalg.LinAlgError("non-finite solution of the linear system")
@@ -166,9 +213,9 @@ class _Linear:
         return _norm2(self.D * R[free])
 
 
-def _factor(asm, K, stats, symmetric=True):
+def _factor(asm, K, stats, symmetric=True, backend="superlu"):
     try:
-        return _Linear(K, int(np.count_nonzero(asm.free < asm.n_u)), stats, symmetric)
+        return _Linear(K, int(np.count_nonzero(asm.free < asm.n_u)), stats, symmetric, backend)
     except (np.linalg.LinAlgError, RuntimeError) as exc:
         raise _Failure("linear solve", f"factorisation failed: {exc}", []) from None
 
@@ -224,7 +271,7 @@ def newton(asm, x0, load, opts: NewtonOptions, stats: _Stats, f_ref, *, merit="s
             if K is None:
                 _, K, _ = asm.evaluate(x, load)
             try:
-                lin = last_lin = _factor(asm, K, stats, opts.symmetric_mode)
+                lin = last_lin = _factor(asm, K, stats, opts.symmetric_mode, opts.linear_solver)
             except _Failure as f:
                 raise _Failure(f.kind, f.detail, hist) from None
         try:
