@@ -23,6 +23,11 @@ search near the tip), or, with ``cautious`` (:data:`CAUTIOUS`), only x1.5 after 
 the normalised residuals as the merit, then halved and retried from the last converged state.  Failures
 raise :class:`FemConvergenceError` with the residual history, a diagnosed ``reason`` and the last
 converged ``state`` (so a caller may continue from it, e.g. with another tip treatment).
+
+``NewtonOptions.linear_solver = "pardiso"`` factorises with PARDISO (pypardiso) instead, its analysis of the
+fixed pattern done once.  The fields ``tangent_predictor``, ``predictor_merit``, ``symmetric_mode`` and
+``stagnation`` are switches measured on the paper's scene (benchmarks/README.md): none wins at every stretch,
+the defaults are the settings above.
 """
 
 from __future__ import annotations
