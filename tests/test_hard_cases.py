@@ -38,7 +38,16 @@ SOFT_HALF_SPACE = Scene(shear_modulus=21.0, thickness=math.inf, gamma_s=3.6e-3, 
                         stretch=2.5, contact_angle=math.radians(102))
 STIFF_HALF_SPACE = Scene(shear_modulus=576e3, thickness=math.inf, gamma_s=10.5e-3, gamma_l=48e-3, drop_radius=0.74e-3,
                          stretch=1.25, contact_angle=math.radians(17))
-C_DEFAULT_MAX = 2e5  # rho g_inf / l_s up to which the default rtol is reachable (profile's docstring)
+# stiff scenes (C = rho g_inf / l_s from 2e5 to 2.5e8) where the closed-form subtraction of 1/u had cost the
+# default rtol: now the whole kernel is on the real axis (found by benchmarks/profile_error_bound.py, seed 0)
+LARGE_C = {
+    "C=6e5-half-space": Scene(shear_modulus=4.1e5, thickness=math.inf, gamma_s=2.4e-3, gamma_l=5e-3,
+                              drop_radius=1.5e-3, stretch=1.4, contact_angle=math.radians(40)),
+    "C=8e5-layer": Scene(shear_modulus=1e6, thickness=2e-4, gamma_s=5e-3, gamma_l=20e-3, drop_radius=2e-3,
+                         stretch=1.1, contact_angle=math.radians(120)),
+    "C=2.5e8-max": Scene(shear_modulus=1e6, thickness=math.inf, gamma_s=1e-3, gamma_l=1e-3, drop_radius=1e-2,
+                         stretch=5.0, contact_angle=math.radians(90)),
+}
 
 
 # ---- the estimate is a bound -----------------------------------------------------------------------
@@ -66,6 +75,8 @@ def test_estimate_bounds_the_error_on_the_issue_scenes(scene):
 
 
 def _check_random_scene(u):
+    """The default rtol must be reached on every physical scene (no RuntimeError); only a layer thinner
+    than the documented limit is refused."""
     scene = scene_from_unit(u)
     cc = 2 * scene.shear_modulus * g_inf(scene.stretch) * scene.drop_radius / scene.gamma_s
     try:
@@ -73,10 +84,7 @@ def _check_random_scene(u):
     except ValueError as exc:  # the documented refusal of a too thin layer
         assert str(exc).startswith("thickness: the prestretched thickness"), exc
         return
-    except RuntimeError:
-        assert cc > C_DEFAULT_MAX, (scene, cc)
-        return
-    assert ratio <= 1.0, (scene, ratio, x)
+    assert ratio <= 1.0, (scene, cc, ratio, x)
 
 
 @settings(max_examples=20, derandomize=True, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -93,6 +101,17 @@ def test_estimate_bounds_the_error_on_random_scenes(u):
 def test_estimate_bounds_the_error_on_many_random_scenes(u):
     """As above on 300 scenes (run with -m slow)."""
     _check_random_scene(u)
+
+
+@pytest.mark.parametrize("name", sorted(LARGE_C))
+def test_estimate_bounds_the_error_at_large_c(name):
+    """Reference: a run at rtol 1e-11 of the same scene on 59 points (tests/hard_scenes.py); the default
+    rtol and the smallest documented rtol 1e-12 are both reached."""
+    scene = LARGE_C[name]
+    ratio, x, _ = bound_ratio(scene)
+    assert ratio <= 1.0, (ratio, x)
+    res = profile(scene, np.linspace(0.0, 3.0, 31) * scene.drop_radius, rtol=1e-12)
+    assert res.max_error <= 1e-12 * abs(res.height)
 
 
 # ---- hard scenes answer within their estimate ------------------------------------------------------

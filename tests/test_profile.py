@@ -229,9 +229,21 @@ def test_light_import():
     assert out.stdout.strip() == "False"
 
 
-def test_vanishing_gamma_s_raises_instead_of_a_wrong_number():
-    """Reference: the error estimate itself; for gamma_s -> 0 (C = rho/l_s ~ 1e9) double precision
-    cannot resolve the log-singular tip after the closed-form subtraction, so profile must refuse."""
-    sc = PAPER_SCENE.replace(gamma_s=3e-9)
-    with pytest.raises(RuntimeError, match="gamma_s"):
-        profile(sc, [0.5 * RHO, RHO], rtol=1e-6)
+def test_vanishing_gamma_s_tends_to_the_no_tension_half_space():
+    """Reference: the gamma_s = 0 closed form (Weber-Schafheitlin 2F1, ``_zeta_no_surface_tension``) away
+    from the tip, whose deviation falls like 1/C (measured 2.51/C), and the tip height's logarithmic
+    growth d zeta(rho) / d ln C = gamma_l / (2 pi mu g_inf), up to C = rho g_inf / l_s = 1e10 (gamma_s
+    ~ 3e-12 N/m): the whole kernel on the real axis has no cancellation to lose digits to."""
+    base = PAPER_SCENE.replace(thickness=math.inf, stretch=1.2)
+    cc0 = 2 * base.shear_modulus * g_inf(1.2) * RHO
+    xs = np.array([0.5, 2.0])
+    ref = np.array([_zeta_no_surface_tension(base, x) for x in xs])
+    heights = []
+    for cc in (1e8, 1e10):
+        res = profile(base.replace(gamma_s=cc0 / cc), np.append(xs * RHO, RHO))
+        assert np.abs(res.zeta[:2] - ref).max() <= 3.0 / cc * np.abs(ref).max()
+        assert res.max_error <= 1e-9 * res.height
+        heights.append(res.height)
+    slope = (heights[1] - heights[0]) / math.log(100.0)
+    expected = base.gamma_l / (2 * math.pi * base.shear_modulus * g_inf(1.2))
+    assert abs(slope / expected - 1) <= 1e-7  # measured 7e-9

@@ -15,9 +15,12 @@ PANEL_PERIODS = (10.0, 8.0, 6.0, 4.0, 3.0)  # real-axis panel lengths tried (per
 
 
 @njit(cache=True)
-def rhat(u, cc, gfac, eta, lam, half):
-    """Rh(u) = k(u) - 1/u = -G/(u (u + G)), u > 0 (G = C on the half-space)."""
+def rhat(u, cc, gfac, eta, lam, half, full=False):
+    """Rh(u) = k(u) - 1/u = -G/(u (u + G)), or (``full``) k(u) = 1/(u + G), u > 0 (G = C on the
+    half-space)."""
     gg = cc if half else gfac * g_scalar(eta * u, lam)
+    if full:
+        return 1.0 / (u + gg)
     return -gg / (u * (u + gg))
 
 
@@ -33,8 +36,9 @@ def gl_exp_error(sigma, n):
 
 
 @njit(cache=True)
-def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods):
-    """Nodes u_j, weights F_j = w_j J2(u_j) Rh(u_j) on [0, u0]; also the GL error estimate and sums.
+def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods, full=False):
+    """Nodes u_j, weights F_j = w_j J2(u_j) Rh(u_j) (or w_j J2(u_j) k(u_j), ``full``) on [0, u0]; also
+    the GL error estimate and sums.
 
     Returns (u, F, egl, sum |F|, (sum F^2 u)^(1/2), (sum F^2 u^2)^(1/2), panel mids, panel
     half-widths) (they scale the rounding errors estimated in ``points._point``); the
@@ -88,7 +92,7 @@ def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods):
         for k in range(n):
             uk = mid + half_w * gx[k]
             _, _, jj2 = j012(uk)
-            rr = rhat(uk, cc, gfac, eta, lam, half)
+            rr = rhat(uk, cc, gfac, eta, lam, half, full)
             v = gw[k] * half_w * jj2 * rr
             u[p * n + k] = uk
             f[p * n + k] = v

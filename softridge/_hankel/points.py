@@ -29,7 +29,7 @@ def _node_factors(u, f):
 
 @njit(cache=True)
 def _point(xi, u, f, iu, fs, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc, rx, rw, rn,
-           tol):
+           tol, full):
     """(Z(xi), error estimate) for one point; see ``profile_z``."""
     npan = mids.size
     ng = gx.size
@@ -73,17 +73,21 @@ def _point(xi, u, f, iu, fs, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0
         s = t
     s += comp
     form = 0 if xi <= 1.0 else 1
-    tv, te = tail_adaptive(xi, u0, cc, False, form, rx, rw, rn, tol)
-    a1 = w1(xi)
+    tv, te = tail_adaptive(xi, u0, cc, False, form, rx, rw, rn, tol, full)
+    a1 = 0.0 if full else w1(xi)
     # rounding and function accuracy.  Bounded linearly: the plain panel sums (eps times the sum of
     # the |partial sums|, ``sa``), compensated across panels (~2 eps |s|), the products F_j J0 (eps |F|),
     # J0 (<= 5e-16 absolute, tests/test_bessel.py) and F_j (J2 Rh, ~5e-16 relative): 1e-15 sum|F|; the
     # final additions.  The rounding of u x in J0 (~2e-16 sqrt(u x) |F|) and of the node positions
     # (~2e-16 u |F|) has a pseudo-random sign from node to node and grows with u, where there are
     # 1e3-1e6 nodes: estimated as RND_SAFETY times its root-sum-square (the linear sum is ~sqrt(N)
-    # times larger than the actual error)
+    # times larger than the actual error).  The node positions enter through J2'(u) J0(u x): with
+    # |J0(y)| <= min(1, sqrt(2 / (pi y))) their root-sum-square is <= min(fabs_uu, sqrt(2/(pi x)) fabs_u)
+    node = fabs_uu
+    if xi > 0.0:
+        node = min(fabs_uu, math.sqrt(2.0 / (math.pi * xi)) * fabs_u)
     rnd = (1.2e-16 * sa + 1.2e-15 * fabs + 3e-16 * abs(s) + 4e-16 * abs(tv) + 1e-16 * abs(a1)
-           + RND_SAFETY * 2e-16 * (math.sqrt(xi) * fabs_u + fabs_uu))
+           + RND_SAFETY * 2e-16 * (math.sqrt(xi) * fabs_u + node))
     return a1 + s + tv, te + egl + rnd + etrunc
 
 
@@ -97,7 +101,7 @@ def _max_hw(hws):
 
 
 @njit(cache=True, parallel=True)
-def profile_z(x, u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc, rx, rw, rn, tol, out_z,
+def profile_z(x, u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc, rx, rw, rn, tol, full, out_z,
               out_err):
     """Z(x_i) and its absolute error estimate for every x_i (nodes u, f, panels from ``real_nodes``).
 
@@ -109,23 +113,24 @@ def profile_z(x, u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc
     iu, fs = _node_factors(u, f)
     for i in prange(x.size):
         out_z[i], out_err[i] = _point(x[i], u, f, iu, fs, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0, cc,
-                                      etrunc, rx, rw, rn, tol)
+                                      etrunc, rx, rw, rn, tol, full)
 
 
 @njit(cache=True)
 def profile_z_serial(x, u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc, rx, rw, rn, tol,
-                     out_z, out_err):
+                     full, out_z, out_err):
     """``profile_z`` in one thread (a handful of points: waking the thread pool costs more)."""
     hw_u = _max_hw(hws)
     iu, fs = _node_factors(u, f)
     for i in range(x.size):
         out_z[i], out_err[i] = _point(x[i], u, f, iu, fs, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0, cc,
-                                      etrunc, rx, rw, rn, tol)
+                                      etrunc, rx, rw, rn, tol, full)
 
 
 @njit(cache=True)
-def tip_slopes_z(u, f, egl_d, u0, cc, rx, rw, rn):
-    """dZ/dx at x = 1- and 1+ (w1' = -1 | 0, the remainder derivative from both tail forms).
+def tip_slopes_z(u, f, egl_d, u0, cc, rx, rw, rn, full=False):
+    """dZ/dx at x = 1- and 1+ (w1' = -1 | 0, the remainder derivative from both tail forms; ``full``:
+    no w1, the jump comes from the two tail forms of the whole kernel).
 
     Returns (inner, outer, err_inner, err_outer).
     """
@@ -136,9 +141,10 @@ def tip_slopes_z(u, f, egl_d, u0, cc, rx, rw, rn):
         v = -f[j] * u[j] * jj1
         s += v
         sa += abs(v)
-    t_in, e_in = tail_adaptive(1.0, u0, cc, True, 0, rx, rw, rn, 0.0)
-    t_out, e_out = tail_adaptive(1.0, u0, cc, True, 1, rx, rw, rn, 0.0)
+    t_in, e_in = tail_adaptive(1.0, u0, cc, True, 0, rx, rw, rn, 0.0, full)
+    t_out, e_out = tail_adaptive(1.0, u0, cc, True, 1, rx, rw, rn, 0.0, full)
     rnd = 4e-16 * (sa + 1.0) + 1e-15 * sa
-    return -1.0 + s + t_in, s + t_out, e_in + egl_d + rnd, e_out + egl_d + rnd
+    w1d = 0.0 if full else -1.0
+    return w1d + s + t_in, s + t_out, e_in + egl_d + rnd, e_out + egl_d + rnd
 
 

@@ -15,6 +15,8 @@ from .bessel import X_ASYM
 from .tail import TAIL_PAIRS, U_MIN
 
 U_C_MAX = 1e5  # U0 >= min(2C, U_C_MAX): the rotated tail starts beyond the pole u = -C's scale
+C_FULL = 1.0  # C >= C_FULL: the real axis carries the whole kernel k (no closed-form subtraction of 1/u)
+U_FULL_MAX = 2e3  # with the whole kernel: U0 >= min(2C, U_FULL_MAX) (beyond, the slow tail goes to log(1 + t/U0))
 U0_MAX = 1e6  # largest real-axis length U0 = x_h rho / h served (~3e6 nodes for the points up to 3 rho)
 N_REAL = (32, 40)  # Gauss-Legendre points per real-axis panel at refinement level 0, 1
 
@@ -68,7 +70,8 @@ class Problem:
         self.gfac = 2.0 * scene.shear_modulus * self.rho / scene.gamma_s
         self.cc = self.gfac * ginf
         self.pref = scene.gamma_l * math.sin(scene.contact_angle) * self.rho / scene.gamma_s
-        self.u_floor = max(U_MIN, min(2.0 * self.cc, U_C_MAX))
+        self.full = bool(self.cc >= C_FULL)
+        self.u_floor = max(U_MIN, min(2.0 * self.cc, U_FULL_MAX if self.full else U_C_MAX))
         if self.half:
             self.eta = math.inf
             self.u0 = self.u_floor
@@ -110,7 +113,8 @@ class Problem:
         eta = self.eta if not self.half else 1.0
         # tol = 0 (the tip): no panel length meets a zero bound (egl > 0), so take the shortest at once
         for periods in (panels.PANEL_PERIODS if tol > 0.0 else panels.PANEL_PERIODS[-1:]):
-            out = panels.real_nodes(self.u0, xmax, self.cc, self.gfac, eta, self.lam, self.half, gx, gw, periods)
+            out = panels.real_nodes(self.u0, xmax, self.cc, self.gfac, eta, self.lam, self.half, gx, gw, periods,
+                                    self.full)
             if out[2] <= 0.25 * tol:
                 break
         return out
@@ -137,7 +141,7 @@ def _run(prob, x, sel, xmax, level, tol, z, err, tol_tail=None):
     ee = np.empty(sel.size)
     kernel = points.profile_z if sel.size >= 64 else points.profile_z_serial
     kernel(np.ascontiguousarray(x[sel]), u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, prob.u0,
-           prob.cc, prob.etrunc, rx, rw, rn, tol if tol_tail is None else tol_tail, zz, ee)
+           prob.cc, prob.etrunc, rx, rw, rn, tol if tol_tail is None else tol_tail, prob.full, zz, ee)
     z[sel] = zz
     err[sel] = ee
     return u.size
@@ -183,10 +187,10 @@ def _tip(prob: Problem, level: int, slopes: bool = True):
     zt = np.empty(1)
     et = np.empty(1)
     points.profile_z_serial(np.array([1.0]), u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, prob.u0, prob.cc,
-                            prob.etrunc, rx, rw, rn, 0.0, zt, et)
+                            prob.etrunc, rx, rw, rn, 0.0, prob.full, zt, et)
     if not slopes:
         return zt[0], et[0], math.nan, math.nan, math.nan
-    si, so, ei, eo = points.tip_slopes_z(u, f, egl * prob.u0, prob.u0, prob.cc, rx, rw, rn)
+    si, so, ei, eo = points.tip_slopes_z(u, f, egl * prob.u0, prob.u0, prob.cc, rx, rw, rn, prob.full)
     return zt[0], et[0], si, so, max(ei, eo)
 
 
@@ -274,8 +278,7 @@ def solve_profile(scene, x: np.ndarray, rtol: float, half_space: bool) -> dict:
         raise RuntimeError(
             f"profile: estimated error {worst * prob.pref:.3e} m exceeds rtol * max|zeta| = "
             f"{rtol * scale * prob.pref:.3e} m after refinement (C = rho g_inf / l_s = {prob.cc:.4g}, "
-            f"U0 = {prob.u0:.4g}): the closed-form subtraction cancels ~log10(C / log C) digits, so a large C "
-            f"(stiff layer, small gamma_s) limits the accuracy; ask rtol >= {2.0 * worst / scale:.1e}")
+            f"U0 = {prob.u0:.4g}); ask rtol >= {2.0 * worst / scale:.1e}")
     return {"z": z, "err": ez, "z_tip": zt, "err_tip": et, "slope_in": si, "slope_out": so, "slope_err": es,
             "pref": prob.pref, "half": prob.half, "C": prob.cc, "U0": bulk.u0, "U0_tip": prob.u0,
             "eta": prob.eta, "x_h": prob.xh, "real_nodes": nnodes, "refinement_level": level}
