@@ -32,7 +32,7 @@ def main(argv=None):
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args(argv)
     rng = np.random.default_rng(args.seed)
-    worst, where, ok, points, refused, unreachable = 0.0, None, 0, 0, [], []
+    worst, where, ok, points, refused, unreachable, no_ref, cmax = 0.0, None, 0, 0, [], [], 0, 0.0
     t0 = time.perf_counter()
     for i in range(args.scenes):
         scene = scene_from_unit(rng.random(8))
@@ -47,11 +47,16 @@ def main(argv=None):
             continue
         ok += 1
         points += n
+        no_ref += n == 0
+        cmax = max(cmax, cc)
         if ratio > worst:
             worst, where = ratio, (x, scene)
     print(f"{ok} scenes, {points} points: worst |error| / estimate = {worst:.3g} at r'/rho = {where[0]:g} of {where[1]}")
+    print(f"largest C = rho g_inf / l_s served: {cmax:.3g}; scenes without a tighter reference: {no_ref}")
     print(f"refused (too thin): {len(refused)}; default rtol not reached: {len(unreachable)} "
           f"(C = {', '.join(f'{c:.3g}' for c in sorted(unreachable))}); {time.perf_counter() - t0:.0f} s")
+    for msg in sorted(set(refused)):
+        print("  refusal:", msg)
 
 
 if __name__ == "__main__":

@@ -156,19 +156,21 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
     rtol : float
         Target accuracy relative to max |zeta| (over the points and the tip), in [1e-12, 1e-2].  If the
         error estimate exceeds the target the quadrature is refined once, and if it still does a
-        RuntimeError is raised.  The floor of the estimate is rounding through the cancellation between
-        the closed-form part w1 and the remainder, ~1e-16 C / ln C relative (C = rho g_inf / l_s): the
-        paper's scene reaches 1e-12; the default 1e-9 holds for C <= ~2e5 (e.g. mu = 576 kPa, rho =
-        0.74 mm, gamma_s = 10.5 mN/m), not for the stiffest scenes (C ~ 3e5 and more on thin layers, 6e5 on thick ones).
+        RuntimeError is raised.  Every rtol in the range is reached on the scenes of the physical domain
+        (mu <= 1 MPa, H >= 0.1 l_s, rho >= l_s, any lam above the Biot point, any alpha) that are not
+        refused below: for C = rho g_inf / l_s >= 1 the whole kernel is integrated (no cancellation;
+        checked up to C = 1e10, i.e. gamma_s -> 0), below it the closed-form part w1 is subtracted.
     half_space : bool
         Use the half-space kernel g_inf(lam) whatever the thickness.
 
     The error estimate (``error``) bounds |zeta - zeta_exact| at each point.  Its terms: the Gauss-
     Legendre remainder bound on the real axis (rigorous for the oscillation of the integrand); the
     rotated tail's |I_n - I_(n/2)| of two Gauss rules (n and n/2 points: the n-point error is far
-    below the n/2-point one); the truncation of g - g_inf beyond U0 (a bound on its exponential tail);
+    below the n/2-point one), per panel in log(1 + t/U0) for a stiff scene's slow part near the tip,
+    plus a bound on the rest beyond the last panel; the truncation of g - g_inf beyond U0 (a bound on its exponential tail);
     rounding bounded linearly (sums, products, Bessel and kernel accuracy), except the rounding of the
-    node positions and of u x, estimated as 10 times its root-sum-square (random signs); points beyond
+    node positions and of u x, estimated as 10 times its root-sum-square (random signs, with
+    |J0(y)| <= min(1, sqrt(2/(pi y))) and |J1(y)| <= 0.9/sqrt(y)); points beyond
     the layer's decay length: zero with the bound of three sampled points (finite layer) or the
     half-space asymptotic series with twice its next term.  Checked against the mpmath table and tighter
     runs on random scenes (tests/test_hard_cases.py).  A scene with a surface law (``shuttleworth``) adds
@@ -190,8 +192,8 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
         Bad scene, r (real, finite and >= 0; bool and str refused), rtol or half_space (a bool), or a layer
         thinner than the limit above.
     RuntimeError
-        If the estimated error stays above rtol * max|zeta| (e.g. gamma_s so small that the ridge's
-        logarithmic tip singularity is not resolved in double precision).
+        If the estimated error stays above rtol * max|zeta| (not met on the physical domain above; the
+        message names the rtol reached).
     """
     rtol = _validate(scene, rtol)
     half_space = _validate_flag(half_space)
@@ -212,8 +214,9 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
                              and not scene.half_space else ())
     meta = MappingProxyType({
         "equation": "eq. (solution), normal load only",
-        "method": "Weber-Schafheitlin closed form for the 1/s part; Gauss-Legendre on the "
-                  "real axis up to U0; half-space tail on the rotated line U0 + i t (softridge._hankel)",
+        "method": ("whole kernel" if sol["full"] else "Weber-Schafheitlin closed form for the 1/s part; remainder")
+                  + " by Gauss-Legendre on the real axis up to U0; half-space tail on the rotated line U0 + i t "
+                    "(softridge._hankel)",
         **{k: sol[k] for k in ("C", "U0", "U0_tip", "eta", "x_h", "real_nodes", "refinement_level")},
         "g_inf": g_inf(scene.stretch), "angle_scale": "linear theory: at the tip",
         "tangential_load_neglected": scene.gamma_l * math.cos(scene.contact_angle),

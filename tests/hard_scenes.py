@@ -47,7 +47,9 @@ def bound_ratio(scene: Scene, rtol: float = 1e-9, tight: float = 1e-11, xs=POINT
     |zeta - zeta_tight| / (error + error_tight) over all points (> 1: the estimates cannot both be
     bounds) and of |zeta - zeta_tight| / (error - error_tight) over the points where the tight run's
     estimate is below a tenth of the other's (> 1: the estimate of the rtol run is not a bound, the tight
-    run being the reference).  A refused scene raises ValueError, an rtol not reachable RuntimeError
+    run being the reference), and of |zeta(rho) - height| / (error(rho) + height_error) for both runs
+    where the points include r' = rho (the height comes from the tip evaluation on the finest panels, an
+    independent set of nodes: it catches an error both runs' real axes share).  A refused scene raises ValueError, an rtol not reachable RuntimeError
     (no reference reachable below rtol: ratio 0 on 0 points)."""
     r = xs * scene.drop_radius
     a = profile(scene, r, rtol=rtol)  # RuntimeError here: rtol not reachable for this scene
@@ -64,5 +66,9 @@ def bound_ratio(scene: Scene, rtol: float = 1e-9, tight: float = 1e-11, xs=POINT
     sharp = b.error <= 0.1 * a.error
     ref = np.where(sharp, d / np.maximum(a.error - b.error, 1e-300), 0.0)
     ratio = np.maximum(both, ref)
+    for res in (a, b):
+        tip = xs == 1.0
+        ratio = np.where(tip, np.maximum(ratio, np.abs(res.zeta - res.height)
+                                         / np.maximum(res.error + res.height_error, 1e-300)), ratio)
     i = int(np.argmax(ratio))
     return float(ratio[i]), float(xs[i]), int(xs.size)

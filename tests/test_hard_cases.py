@@ -103,6 +103,21 @@ def test_estimate_bounds_the_error_on_many_random_scenes(u):
     _check_random_scene(u)
 
 
+# a strongly stretched layer: g dips far below g_inf, and k = 1/(u + G) has poles at ~11.6 exp(i pi/4), where
+# the first real-axis panel of length 1/(2 eta) = 29 had an error 20 times its Gauss bound (found by
+# benchmarks/profile_error_bound.py: 12 times the estimate at r' = rho, shared by the tighter run)
+STRETCHED_LAYER = Scene(shear_modulus=164.34, thickness=3.2343e-05, gamma_s=1.1194e-3, gamma_l=20.7e-3,
+                        drop_radius=9.0858e-05, stretch=4.5418, contact_angle=2.5757)
+
+
+@pytest.mark.parametrize("rtol", [1e-9, 1e-11])
+def test_profile_at_the_tip_matches_the_tip_evaluation(rtol):
+    """Reference: the tip evaluation (``height``: the finest real-axis panels and tail rules, no relaxed
+    U0), against zeta(rho) of the profile's bulk nodes, on the strongly stretched layer above."""
+    res = profile(STRETCHED_LAYER, STRETCHED_LAYER.drop_radius * np.array([0.5, 1.0, 1.5]), rtol=rtol)
+    assert abs(res.zeta[1] - res.height) <= res.error[1] + res.height_error
+
+
 @pytest.mark.parametrize("name", sorted(LARGE_C))
 def test_estimate_bounds_the_error_at_large_c(name):
     """Reference: a run at rtol 1e-11 of the same scene on 59 points (tests/hard_scenes.py); the default

@@ -36,9 +36,14 @@ def gl_exp_error(sigma, n):
 
 
 @njit(cache=True)
-def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods, full=False):
+def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods, full=False, ell0=math.inf):
     """Nodes u_j, weights F_j = w_j J2(u_j) Rh(u_j) (or w_j J2(u_j) k(u_j), ``full``) on [0, u0]; also
     the GL error estimate and sums.
+
+    Near u = 0 the panels are graded geometrically from the smallest of lmax, C/2, 1/(2 eta) and ell0
+    (``problem.Problem``: half of |u| at the poles u_c exp(+-i pi/4) of k = 1/(u + G) with the thin-layer
+    G ~ u^-3; for a strongly stretched layer u_c << 1/eta, and exp(2 |Im u|) of J0 J2 there amplifies
+    the Gauss error of a long panel near the pole).
 
     Returns (u, F, egl, sum |F|, (sum F^2 u)^(1/2), (sum F^2 u^2)^(1/2), panel mids, panel
     half-widths) (they scale the rounding errors estimated in ``points._point``); the
@@ -52,6 +57,8 @@ def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods, full=False):
         ell = 0.5 * cc
     if not half and 0.5 / eta < ell:
         ell = 0.5 / eta
+    if ell0 < ell:
+        ell = ell0
     # breakpoints
     nb = 1
     b = 0.0

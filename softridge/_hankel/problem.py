@@ -77,6 +77,7 @@ class Problem:
             self.u0 = self.u_floor
             self.etrunc = 0.0
             self.xh = math.inf
+            self.u_cross = self.cc
         else:
             self.eta = scene.prestretched_thickness / self.rho
             # smallest x = h s beyond which g(x) = g_inf to rounding (g - g_inf ~ x^2 exp(-2 m x))
@@ -97,6 +98,10 @@ class Problem:
                     f"{self.rho:.3g} m (h/rho >= {x / U0_MAX:.2g}: the real axis runs to U0 = {x:.3g} rho/h "
                     f"<= {U0_MAX:g})")
             self.u0 = max(self.u_floor, x / self.eta)
+            # |u| where u + G(u) = 0 with the thin-layer limit G ~ gfac 3 / (2 lam^4 (eta u)^3): poles of k at
+            # u_cross exp(i pi/4), where exp(2 |Im u|) amplifies the Gauss error of J0 J2 (strong stretch:
+            # g dips far below g_inf, and u_cross << 1/eta)
+            self.u_cross = (1.5 * self.gfac / (lam**4 * self.eta**3)) ** 0.25
             self.etrunc = self.trunc_bound(self.u0) + 1e-300
 
     def trunc_bound(self, u):
@@ -114,7 +119,7 @@ class Problem:
         # tol = 0 (the tip): no panel length meets a zero bound (egl > 0), so take the shortest at once
         for periods in (panels.PANEL_PERIODS if tol > 0.0 else panels.PANEL_PERIODS[-1:]):
             out = panels.real_nodes(self.u0, xmax, self.cc, self.gfac, eta, self.lam, self.half, gx, gw, periods,
-                                    self.full)
+                                    self.full, 0.5 * self.u_cross)
             if out[2] <= 0.25 * tol:
                 break
         return out
@@ -280,7 +285,7 @@ def solve_profile(scene, x: np.ndarray, rtol: float, half_space: bool) -> dict:
             f"{rtol * scale * prob.pref:.3e} m after refinement (C = rho g_inf / l_s = {prob.cc:.4g}, "
             f"U0 = {prob.u0:.4g}); ask rtol >= {2.0 * worst / scale:.1e}")
     return {"z": z, "err": ez, "z_tip": zt, "err_tip": et, "slope_in": si, "slope_out": so, "slope_err": es,
-            "pref": prob.pref, "half": prob.half, "C": prob.cc, "U0": bulk.u0, "U0_tip": prob.u0,
+            "pref": prob.pref, "half": prob.half, "full": prob.full, "C": prob.cc, "U0": bulk.u0, "U0_tip": prob.u0,
             "eta": prob.eta, "x_h": prob.xh, "real_nodes": nnodes, "refinement_level": level}
 
 
