@@ -4,10 +4,13 @@ For N scenes drawn from the physical domain of tests/hard_scenes.py (numpy seed)
 59 points (49 on [0, 3 rho], the tip neighbourhood, 5, 10, 100 rho) is compared with a run at rtol 1e-11
 (1e-10 if that is not reachable); the ratio is |difference| / (estimate + tight estimate) at every point,
 and |difference| / (estimate - tight estimate) where the tight estimate is below a tenth of the other
-(tests/hard_scenes.py:bound_ratio).  Prints the worst ratio, the number of scenes and points, and the
+(tests/hard_scenes.py:bound_ratio), and zeta(rho) with the tip evaluation (height) of both runs.  Prints the worst ratio, the number of scenes and points, and the
 scenes refused (too thin) or not reachable at the default rtol (with C = rho g_inf / l_s).
 
-Usage:  .venv/bin/python benchmarks/profile_error_bound.py [--scenes 300] [--seed 0]
+With --reach RTOL every scene is also run at that rtol (the bottom of the documented range, 1e-12) and the
+scenes that raise are listed.
+
+Usage:  .venv/bin/python benchmarks/profile_error_bound.py [--scenes 300] [--seed 0] [--reach 1e-12]
 """
 
 from __future__ import annotations
@@ -30,7 +33,10 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scenes", type=int, default=300)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--reach", type=float, default=None,
+                    help="also run every scene at this rtol (e.g. 1e-12) and list those that raise")
     args = ap.parse_args(argv)
+    not_reached = []
     rng = np.random.default_rng(args.seed)
     worst, where, ok, points, refused, unreachable, no_ref, cmax = 0.0, None, 0, 0, [], [], 0, 0.0
     t0 = time.perf_counter()
@@ -45,6 +51,15 @@ def main(argv=None):
         except RuntimeError:
             unreachable.append(cc)
             continue
+        if args.reach is not None:
+            from hard_scenes import POINTS_X
+
+            from softridge.incremental import profile
+
+            try:
+                profile(scene, POINTS_X * scene.drop_radius, rtol=args.reach)
+            except RuntimeError as exc:
+                not_reached.append((cc, str(exc).rsplit("ask ", 1)[-1]))
         ok += 1
         points += n
         no_ref += n == 0
@@ -55,6 +70,9 @@ def main(argv=None):
     print(f"largest C = rho g_inf / l_s served: {cmax:.3g}; scenes without a tighter reference: {no_ref}")
     print(f"refused (too thin): {len(refused)}; default rtol not reached: {len(unreachable)} "
           f"(C = {', '.join(f'{c:.3g}' for c in sorted(unreachable))}); {time.perf_counter() - t0:.0f} s")
+    if args.reach is not None:
+        print(f"rtol {args.reach:g} not reached on {len(not_reached)} of {ok} scenes"
+              + "".join(f"\n  C = {c:.3g}: {m}" for c, m in sorted(not_reached)))
     for msg in sorted(set(refused)):
         print("  refusal:", msg)
 

@@ -178,8 +178,12 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
     (``CORRECTION_RTOL``, ten times the largest change measured in that correction).
 
     Limits (refused at once with ValueError): the prestretched thickness h = H/lam^2 must be >= x_h rho
-    / 1e6 (x_h ~ 20: where g = g_inf to rounding; the real axis runs to U0 = x_h rho / h <= 1e6),
-    i.e. h/rho >= ~2e-5; stretch <= 1e6 (:class:`Scene`).
+    / 1e6, where x_h(lam) is where g(x, lam) = g_inf to rounding (the real axis runs to U0 = x_h rho / h
+    <= 1e6): x_h = 22.7 at lam = 1, 18.7-19.6 for lam in [1.5, 5], 30 at 0.9, 73 next to the Biot point,
+    i.e. h/rho >= 1.9e-5 ... 7.3e-5 (2.3e-5 at lam = 1: H = 10 nm under a 1 mm drop is refused, 23 nm
+    served).  Thinner layers exist within the physical domain (H >= 0.1 l_s) but are not served: at
+    h/rho = 1e-5 the same quadrature (U0 = 1.6e6, 4e6 nodes) reaches 6.5e-10 and no tighter rtol, in 8 s
+    for 59 points.  stretch <= 1e6 (:class:`Scene`).
 
     Returns
     -------

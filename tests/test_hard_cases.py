@@ -108,13 +108,19 @@ def test_estimate_bounds_the_error_on_many_random_scenes(u):
 # benchmarks/profile_error_bound.py: 12 times the estimate at r' = rho, shared by the tighter run)
 STRETCHED_LAYER = Scene(shear_modulus=164.34, thickness=3.2343e-05, gamma_s=1.1194e-3, gamma_l=20.7e-3,
                         drop_radius=9.0858e-05, stretch=4.5418, contact_angle=2.5757)
+# the same on a stiff one (C = 1.5e6, lam = 4): poles of k at Im u ~ pi / ((1 + lam^3) eta) = 2.4 (zeros of
+# the numerator of g) made the first panel of length 1/(2 eta) = 25 err 5e-12 of the height, 4 times
+# the estimate at rtol 1e-11 (found by the slow random-scene test)
+STRETCHED_STIFF = Scene(shear_modulus=244688.27, thickness=8.53785e-4, gamma_s=6.928006e-3, gamma_l=35.05e-3,
+                        drop_radius=2.6735169e-3, stretch=4.0135038, contact_angle=2.6256)
 
 
 @pytest.mark.parametrize("rtol", [1e-9, 1e-11])
-def test_profile_at_the_tip_matches_the_tip_evaluation(rtol):
+@pytest.mark.parametrize("scene", [STRETCHED_LAYER, STRETCHED_STIFF], ids=["lam4.5-soft", "lam4-stiff"])
+def test_profile_at_the_tip_matches_the_tip_evaluation(scene, rtol):
     """Reference: the tip evaluation (``height``: the finest real-axis panels and tail rules, no relaxed
-    U0), against zeta(rho) of the profile's bulk nodes, on the strongly stretched layer above."""
-    res = profile(STRETCHED_LAYER, STRETCHED_LAYER.drop_radius * np.array([0.5, 1.0, 1.5]), rtol=rtol)
+    U0), against zeta(rho) of the profile's bulk nodes, on the strongly stretched layers above."""
+    res = profile(scene, scene.drop_radius * np.array([0.5, 1.0, 1.5]), rtol=rtol)
     assert abs(res.zeta[1] - res.height) <= res.error[1] + res.height_error
 
 

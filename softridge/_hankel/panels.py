@@ -40,7 +40,8 @@ def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods, full=False, 
     """Nodes u_j, weights F_j = w_j J2(u_j) Rh(u_j) (or w_j J2(u_j) k(u_j), ``full``) on [0, u0]; also
     the GL error estimate and sums.
 
-    Near u = 0 the panels are graded geometrically from the smallest of lmax, C/2, 1/(2 eta) and ell0
+    Near u = 0 the panels are graded geometrically from the smallest of lmax, C/2, 1/(2 eta max(1, lam^3))
+    and ell0
     (``problem.Problem``: half of |u| at the poles u_c exp(+-i pi/4) of k = 1/(u + G) with the thin-layer
     G ~ u^-3; for a strongly stretched layer u_c << 1/eta, and exp(2 |Im u|) of J0 J2 there amplifies
     the Gauss error of a long panel near the pole).
@@ -55,8 +56,11 @@ def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods, full=False, 
     ell = lmax
     if 0.5 * cc < ell:
         ell = 0.5 * cc
-    if not half and 0.5 / eta < ell:
-        ell = 0.5 / eta
+    # poles of k near u = 0 at Im u ~ m pi / ((1 + lam^3) eta) (zeros of the numerator of g): 1/eta is the
+    # scale for lam <= 1, 1/(lam^3 eta) for a stretched layer
+    c3 = max(1.0, lam * lam * lam)
+    if not half and 0.5 / (eta * c3) < ell:
+        ell = 0.5 / (eta * c3)
     if ell0 < ell:
         ell = ell0
     # breakpoints
