@@ -38,8 +38,8 @@ SOFT_HALF_SPACE = Scene(shear_modulus=21.0, thickness=math.inf, gamma_s=3.6e-3, 
                         stretch=2.5, contact_angle=math.radians(102))
 STIFF_HALF_SPACE = Scene(shear_modulus=576e3, thickness=math.inf, gamma_s=10.5e-3, gamma_l=48e-3, drop_radius=0.74e-3,
                          stretch=1.25, contact_angle=math.radians(17))
-# stiff scenes (C = rho g_inf / l_s from 2e5 to 2.5e8) where the closed-form subtraction of 1/u had cost the
-# default rtol: now the whole kernel is on the real axis (found by benchmarks/profile_error_bound.py, seed 0)
+# stiff scenes (C = rho g_inf / l_s from 6e5 to 2.5e8, the largest of the physical domain), where subtracting 1/u
+# in closed form would cancel ~log10(C / log C) digits (the whole kernel is on the real axis for C >= 1)
 LARGE_C = {
     "C=6e5-half-space": Scene(shear_modulus=4.1e5, thickness=math.inf, gamma_s=2.4e-3, gamma_l=5e-3,
                               drop_radius=1.5e-3, stretch=1.4, contact_angle=math.radians(40)),
@@ -103,14 +103,14 @@ def test_estimate_bounds_the_error_on_many_random_scenes(u):
     _check_random_scene(u)
 
 
-# a strongly stretched layer: g dips far below g_inf, and k = 1/(u + G) has poles at ~11.6 exp(i pi/4), where
-# the first real-axis panel of length 1/(2 eta) = 29 had an error 20 times its Gauss bound (found by
-# benchmarks/profile_error_bound.py: 12 times the estimate at r' = rho, shared by the tighter run)
+# a strongly stretched layer: g dips far below g_inf, and k = 1/(u + G) has poles near the real axis, where a
+# first real-axis panel of length 1/(2 eta) = 29 errs 20 times its Gauss bound (12 times the estimate at
+# r' = rho, and the same in a tighter run: only the tip evaluation's own nodes tell)
 STRETCHED_LAYER = Scene(shear_modulus=164.34, thickness=3.2343e-05, gamma_s=1.1194e-3, gamma_l=20.7e-3,
                         drop_radius=9.0858e-05, stretch=4.5418, contact_angle=2.5757)
 # the same on a stiff one (C = 1.5e6, lam = 4): poles of k at Im u ~ pi / ((1 + lam^3) eta) = 2.4 (zeros of
-# the numerator of g) made the first panel of length 1/(2 eta) = 25 err 5e-12 of the height, 4 times
-# the estimate at rtol 1e-11 (found by the slow random-scene test)
+# the numerator of g) make a first panel of length 1/(2 eta) = 25 err 5e-12 of the height, 4 times the
+# estimate at rtol 1e-11
 STRETCHED_STIFF = Scene(shear_modulus=244688.27, thickness=8.53785e-4, gamma_s=6.928006e-3, gamma_l=35.05e-3,
                         drop_radius=2.6735169e-3, stretch=4.0135038, contact_angle=2.6256)
 

@@ -58,6 +58,37 @@ def test_cosine_integral_and_beat_closed_form_vs_mpmath():
     mp.mp.dps = 15
 
 
+def test_sine_integral_and_full_kernel_beat_closed_form_vs_mpmath():
+    """Reference: mpmath.si, and mpmath quadrature of -(1/(pi sqrt x)) Re int_U^inf exp(i eps u)
+    (1/u^2 + (i beta - C)/u^3) du (the leading beat terms of the whole kernel 1/(u + C) that the rotated
+    tail removes and adds back in closed form)."""
+    from softridge._hankel import closed_form as pk
+
+    mp.mp.dps = 20
+    for a in (1e-9, 0.1, 1.0, 1.999, 2.0, 2.001, 3.7, 10.0, 47.0, 1e3):
+        ci, si = pk.sin_cos_integral(a)
+        assert abs(si - float(mp.si(a))) <= 1e-15 * max(1.0, abs(float(mp.si(a)))), a
+        assert abs(ci - float(mp.ci(a))) <= 1e-15 * max(1.0, abs(math.log(a))), a
+    for eps, u0, cc, x, form in ((0.0, 30.0, 1.0, 1.0, 0), (1e-6, 178.2, 89.1, 1.0 - 1e-6, 0),
+                                 (0.004, 2000.0, 900.0, 1.004, 1), (0.1, 60.0, 30.0, 0.9, 0)):
+        beta = pk.beat_beta(x, form)
+
+        def f(u):
+            return mp.re(mp.exp(1j * eps * u) * (1 / u**2 + (1j * beta - cc) / u**3))
+
+        if eps > 0:  # doubling panels up to ~20 periods, then quadosc
+            top = u0 * 2 ** math.ceil(math.log2(max(2.0, 40 * math.pi / (eps * u0))))
+            edges = [u0 * 2**k for k in range(int(round(math.log2(top / u0))) + 1)]
+            ref = mp.quad(f, edges) + mp.quadosc(f, [top, mp.inf], omega=eps)
+        else:
+            ref = mp.quad(f, [u0, mp.inf])
+        ref = -ref / (mp.pi * mp.sqrt(x))
+        val, bound = pk.beat_lead_full(eps, u0, cc, x, beta)
+        assert abs(val - float(ref)) <= max(1e-14 * abs(float(ref)), bound), (eps, u0, val, float(ref))
+        assert bound <= 1e-13 / u0
+    mp.mp.dps = 15
+
+
 # ---- the mpmath reference table ---------------------------------------------------------------------
 @pytest.mark.parametrize("name", sorted(REF["cases"]))
 def test_profile_vs_mpmath_reference(name):

@@ -15,14 +15,17 @@ Two forms of the same integral, chosen by C:
   is ~log(C)/C at the tip, and so is every term: no cancellation, whatever C (tested to C = 1e10).
 * C < 1: Z = w1 + int J0(ux) J2(u) Rh(u) du, with the Weber-Schafheitlin closed form
   w1(x) = int J0(ux) J2(u)/u du = (1 - x^2)/2 (x < 1), 0 (x >= 1) (``closed_form``); Rh is then the
-  small part.  (At large C this form cancels: Rh ~ -1/u up to u ~ C, and w1 + remainder ~ log(C)/C lost
-  ~log10(C / log C) digits, which had limited the default rtol to C <~ 2e5.)
+  small part.  (At large C this form cancels: Rh ~ -1/u up to u ~ C, and w1 + remainder ~ log(C)/C
+  loses ~log10(C / log C) digits.)
 
 Below, "the kernel" K is k or Rh accordingly.  The integral is split at U0:
 
 * [0, U0] on the real axis (``panels``): composite Gauss-Legendre (32 points), panels graded
-  geometrically from min(C, 1/eta)/2 near u = 0, then of fixed length: the longest of PANEL_PERIODS
-  periods of the fastest beat (frequency 1 + x_max per class of points) whose Gauss remainder bound
+  geometrically from min(C, 1/(eta max(1, lam^3)), u_c)/2 near u = 0 (k's poles nearest the real axis:
+  u = -C; Im u ~ pi/((1 + lam^3) eta) from the zeros of g's numerator; u_c exp(+-i pi/4), u_c =
+  (1.5 C / (g_inf lam^4 eta^3))^(1/4), from u + G = 0 with the thin-layer G ~ u^-3 -- there exp(2 |Im u|)
+  of J0 J2 multiplies the Gauss error of a panel that reaches too close), then of fixed length: the
+  longest of PANEL_PERIODS periods of the fastest beat (frequency 1 + x_max per class of points) whose Gauss remainder bound
   meets the tolerance.  The nodes do not depend on x, so w_j J2(u_j) K(u_j) is computed once per class
   and each point costs one J0(u_j x) per node (``points``: plain 32-term panel sums, compensated across
   panels).
