@@ -46,10 +46,7 @@ def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods, full=False, 
     G ~ u^-3; for a strongly stretched layer u_c << 1/eta, and exp(2 |Im u|) of J0 J2 there amplifies
     the Gauss error of a long panel near the pole).
 
-    F_j is corrected to first order for the rounding of the node mid + hw t_k (exact by Fast2Sum), so the
-    node positions are off only by the rounding of hw t_k (<= 1.1e-16 hw, not ~1e-16 u).
-
-    Returns (u, F, egl, sum |F|, (sum F^2 u)^(1/2), (sum F^2 hw^2)^(1/2), panel mids, panel
+    Returns (u, F, egl, sum |F|, (sum F^2 u)^(1/2), (sum F^2 u^2)^(1/2), panel mids, panel
     half-widths) (they scale the rounding errors estimated in ``points._point``); the
     full-length
     panels all have the half-width lmax/2 exactly (``points.profile_z`` reuses cos/sin of hw t_k x for
@@ -104,21 +101,15 @@ def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods, full=False, 
         hws[p] = half_w
         amp = 0.0
         for k in range(n):
-            pk = half_w * gx[k]
-            uk = mid + pk
-            ulo = (mid - uk) + pk  # the rounding of the node (Fast2Sum: mid >= |pk|), exact
-            _, jj1, jj2 = j012(uk)
+            uk = mid + half_w * gx[k]
+            _, _, jj2 = j012(uk)
             rr = rhat(uk, cc, gfac, eta, lam, half, full)
-            # first-order correction of J2 K to the exact node uk + ulo: (J2 K)' = (J1 - 2 J2/u) K + J2 K',
-            # K' by a central difference (relative error ~1e-10, times ulo ~ 1e-16 u: negligible)
-            hs = 1e-6 * uk
-            dk = (rhat(uk + hs, cc, gfac, eta, lam, half, full) - rhat(uk - hs, cc, gfac, eta, lam, half, full)) / (2.0 * hs)
-            v = gw[k] * half_w * (jj2 * rr + ((jj1 - 2.0 * jj2 / uk) * rr + jj2 * dk) * ulo)
+            v = gw[k] * half_w * jj2 * rr
             u[p * n + k] = uk
             f[p * n + k] = v
             sabs += abs(v)
             sabs_u += v * v * uk
-            sabs_uu += (v * half_w) * (v * half_w)
+            sabs_uu += (v * uk) * (v * uk)
             env = abs(rr) * min(0.125 * uk * uk, math.sqrt(2.0 / (math.pi * uk)))  # |J2(u)| bound
             if env > amp:
                 amp = env

@@ -81,10 +81,13 @@ def _point(xi, u, f, iu, fs, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0
     # final additions.  The rounding of u x in J0 (~2e-16 sqrt(u x) |F|) and of the node positions
     # (~2e-16 u |F|) has a pseudo-random sign from node to node and grows with u, where there are
     # 1e3-1e6 nodes: estimated as RND_SAFETY times its root-sum-square (the linear sum is ~sqrt(N)
-    # times larger than the actual error).  The nodes' own rounding is corrected in F_j
-    # (``panels.real_nodes``) up to that of hw t_k (<= 1.1e-16 hw): fabs_uu = (sum F^2 hw^2)^(1/2)
+    # times larger than the actual error).  The node positions enter through J2'(u) J0(u x): with
+    # |J0(y)| <= min(1, sqrt(2 / (pi y))) their root-sum-square is <= min(fabs_uu, sqrt(2/(pi x)) fabs_u)
+    node = fabs_uu
+    if xi > 0.0:
+        node = min(fabs_uu, math.sqrt(2.0 / (math.pi * xi)) * fabs_u)
     rnd = (1.2e-16 * sa + 1.2e-15 * fabs + 3e-16 * abs(s) + 4e-16 * abs(tv) + 1e-16 * abs(a1)
-           + RND_SAFETY * 2e-16 * (math.sqrt(xi) * fabs_u + fabs_uu))
+           + RND_SAFETY * 2e-16 * (math.sqrt(xi) * fabs_u + node))
     return a1 + s + tv, te + egl + rnd + etrunc
 
 
