@@ -156,10 +156,13 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
     rtol : float
         Target accuracy relative to max |zeta| (over the points and the tip), in [1e-12, 1e-2].  If the
         error estimate exceeds the target the quadrature is refined once, and if it still does a
-        RuntimeError is raised.  Every rtol in the range is reached on the scenes of the physical domain
-        (mu <= 1 MPa, H >= 0.1 l_s, rho >= l_s, any lam above the Biot point, any alpha) that are not
-        refused below: for C = rho g_inf / l_s >= 1 the whole kernel is integrated (no cancellation;
-        checked up to C = 1e10, i.e. gamma_s -> 0), below it the closed-form part w1 is subtracted.
+        RuntimeError is raised.  Every rtol >= 1e-9 (the default) is reached on the scenes of the
+        physical domain (mu <= 1 MPa, H >= 0.1 l_s, rho >= l_s, any lam above the Biot point, any alpha)
+        that are not refused below: for C = rho g_inf / l_s >= 1 the whole kernel is integrated (no
+        cancellation; checked up to C = 1e10, i.e. gamma_s -> 0), below it the closed-form part w1 is
+        subtracted.  Below 1e-9 the floor is the rounding of the real-axis node positions (~1e-16 u over
+        up to 1e6 nodes), largest on thin layers at the axis: 1e-12 is reached on the paper's scene and
+        on 253 of 300 random physical scenes, the worst of them reaching 3.8e-10 (h/rho = 3e-5).
     half_space : bool
         Use the half-space kernel g_inf(lam) whatever the thickness.
 
@@ -196,8 +199,8 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
         Bad scene, r (real, finite and >= 0; bool and str refused), rtol or half_space (a bool), or a layer
         thinner than the limit above.
     RuntimeError
-        If the estimated error stays above rtol * max|zeta| (not met on the physical domain above; the
-        message names the rtol reached).
+        If the estimated error stays above rtol * max|zeta| (only for rtol < 1e-9 on the physical domain
+        above); the message names the rtol reached.
     """
     rtol = _validate(scene, rtol)
     half_space = _validate_flag(half_space)
