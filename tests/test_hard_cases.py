@@ -38,7 +38,16 @@ SOFT_HALF_SPACE = Scene(shear_modulus=21.0, thickness=math.inf, gamma_s=3.6e-3, 
                         stretch=2.5, contact_angle=math.radians(102))
 STIFF_HALF_SPACE = Scene(shear_modulus=576e3, thickness=math.inf, gamma_s=10.5e-3, gamma_l=48e-3, drop_radius=0.74e-3,
                          stretch=1.25, contact_angle=math.radians(17))
-C_DEFAULT_MAX = 2e5  # rho g_inf / l_s up to which the default rtol is reachable (profile's docstring)
+# stiff scenes (C = rho g_inf / l_s from 6e5 to 2.5e8, the largest of the physical domain), where subtracting 1/u
+# in closed form would cancel ~log10(C / log C) digits (the whole kernel is on the real axis for C >= 1)
+LARGE_C = {
+    "C=6e5-half-space": Scene(shear_modulus=4.1e5, thickness=math.inf, gamma_s=2.4e-3, gamma_l=5e-3,
+                              drop_radius=1.5e-3, stretch=1.4, contact_angle=math.radians(40)),
+    "C=8e5-layer": Scene(shear_modulus=1e6, thickness=2e-4, gamma_s=5e-3, gamma_l=20e-3, drop_radius=2e-3,
+                         stretch=1.1, contact_angle=math.radians(120)),
+    "C=2.5e8-max": Scene(shear_modulus=1e6, thickness=math.inf, gamma_s=1e-3, gamma_l=1e-3, drop_radius=1e-2,
+                         stretch=5.0, contact_angle=math.radians(90)),
+}
 
 
 # ---- the estimate is a bound -----------------------------------------------------------------------
@@ -66,6 +75,8 @@ def test_estimate_bounds_the_error_on_the_issue_scenes(scene):
 
 
 def _check_random_scene(u):
+    """The default rtol must be reached on every physical scene (no RuntimeError); only a layer thinner
+    than the documented limit is refused."""
     scene = scene_from_unit(u)
     cc = 2 * scene.shear_modulus * g_inf(scene.stretch) * scene.drop_radius / scene.gamma_s
     try:
@@ -73,10 +84,7 @@ def _check_random_scene(u):
     except ValueError as exc:  # the documented refusal of a too thin layer
         assert str(exc).startswith("thickness: the prestretched thickness"), exc
         return
-    except RuntimeError:
-        assert cc > C_DEFAULT_MAX, (scene, cc)
-        return
-    assert ratio <= 1.0, (scene, ratio, x)
+    assert ratio <= 1.0, (scene, cc, ratio, x)
 
 
 @settings(max_examples=20, derandomize=True, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -93,6 +101,38 @@ def test_estimate_bounds_the_error_on_random_scenes(u):
 def test_estimate_bounds_the_error_on_many_random_scenes(u):
     """As above on 300 scenes (run with -m slow)."""
     _check_random_scene(u)
+
+
+# a strongly stretched layer: g dips far below g_inf, and k = 1/(u + G) has poles near the real axis, where a
+# first real-axis panel of length 1/(2 eta) = 29 errs 20 times its Gauss bound (12 times the estimate at
+# r' = rho, and the same in a tighter run: only the tip evaluation's own nodes tell)
+STRETCHED_LAYER = Scene(shear_modulus=164.34, thickness=3.2343e-05, gamma_s=1.1194e-3, gamma_l=20.7e-3,
+                        drop_radius=9.0858e-05, stretch=4.5418, contact_angle=2.5757)
+# the same on a stiff one (C = 1.5e6, lam = 4): poles of k at Im u ~ pi / ((1 + lam^3) eta) = 2.4 (zeros of
+# the numerator of g) make a first panel of length 1/(2 eta) = 25 err 5e-12 of the height, 4 times the
+# estimate at rtol 1e-11
+STRETCHED_STIFF = Scene(shear_modulus=244688.27, thickness=8.53785e-4, gamma_s=6.928006e-3, gamma_l=35.05e-3,
+                        drop_radius=2.6735169e-3, stretch=4.0135038, contact_angle=2.6256)
+
+
+@pytest.mark.parametrize("rtol", [1e-9, 1e-11])
+@pytest.mark.parametrize("scene", [STRETCHED_LAYER, STRETCHED_STIFF], ids=["lam4.5-soft", "lam4-stiff"])
+def test_profile_at_the_tip_matches_the_tip_evaluation(scene, rtol):
+    """Reference: the tip evaluation (``height``: the finest real-axis panels and tail rules, no relaxed
+    U0), against zeta(rho) of the profile's bulk nodes, on the strongly stretched layers above."""
+    res = profile(scene, scene.drop_radius * np.array([0.5, 1.0, 1.5]), rtol=rtol)
+    assert abs(res.zeta[1] - res.height) <= res.error[1] + res.height_error
+
+
+@pytest.mark.parametrize("name", sorted(LARGE_C))
+def test_estimate_bounds_the_error_at_large_c(name):
+    """Reference: a run at rtol 1e-11 of the same scene on 59 points (tests/hard_scenes.py); the default
+    rtol and the smallest documented rtol 1e-12 are both reached."""
+    scene = LARGE_C[name]
+    ratio, x, _ = bound_ratio(scene)
+    assert ratio <= 1.0, (ratio, x)
+    res = profile(scene, np.linspace(0.0, 3.0, 31) * scene.drop_radius, rtol=1e-12)
+    assert res.max_error <= 1e-12 * abs(res.height)
 
 
 # ---- hard scenes answer within their estimate ------------------------------------------------------

@@ -58,6 +58,37 @@ def test_cosine_integral_and_beat_closed_form_vs_mpmath():
     mp.mp.dps = 15
 
 
+def test_sine_integral_and_full_kernel_beat_closed_form_vs_mpmath():
+    """Reference: mpmath.si, and mpmath quadrature of -(1/(pi sqrt x)) Re int_U^inf exp(i eps u)
+    (1/u^2 + (i beta - C)/u^3) du (the leading beat terms of the whole kernel 1/(u + C) that the rotated
+    tail removes and adds back in closed form)."""
+    from softridge._hankel import closed_form as pk
+
+    mp.mp.dps = 20
+    for a in (1e-9, 0.1, 1.0, 1.999, 2.0, 2.001, 3.7, 10.0, 47.0, 1e3):
+        ci, si = pk.sin_cos_integral(a)
+        assert abs(si - float(mp.si(a))) <= 1e-15 * max(1.0, abs(float(mp.si(a)))), a
+        assert abs(ci - float(mp.ci(a))) <= 1e-15 * max(1.0, abs(math.log(a))), a
+    for eps, u0, cc, x, form in ((0.0, 30.0, 1.0, 1.0, 0), (1e-6, 178.2, 89.1, 1.0 - 1e-6, 0),
+                                 (0.004, 2000.0, 900.0, 1.004, 1), (0.1, 60.0, 30.0, 0.9, 0)):
+        beta = pk.beat_beta(x, form)
+
+        def f(u):
+            return mp.re(mp.exp(1j * eps * u) * (1 / u**2 + (1j * beta - cc) / u**3))
+
+        if eps > 0:  # doubling panels up to ~20 periods, then quadosc
+            top = u0 * 2 ** math.ceil(math.log2(max(2.0, 40 * math.pi / (eps * u0))))
+            edges = [u0 * 2**k for k in range(int(round(math.log2(top / u0))) + 1)]
+            ref = mp.quad(f, edges) + mp.quadosc(f, [top, mp.inf], omega=eps)
+        else:
+            ref = mp.quad(f, [u0, mp.inf])
+        ref = -ref / (mp.pi * mp.sqrt(x))
+        val, bound = pk.beat_lead_full(eps, u0, cc, x, beta)
+        assert abs(val - float(ref)) <= max(1e-14 * abs(float(ref)), bound), (eps, u0, val, float(ref))
+        assert bound <= 1e-13 / u0
+    mp.mp.dps = 15
+
+
 # ---- the mpmath reference table ---------------------------------------------------------------------
 @pytest.mark.parametrize("name", sorted(REF["cases"]))
 def test_profile_vs_mpmath_reference(name):
@@ -229,9 +260,21 @@ def test_light_import():
     assert out.stdout.strip() == "False"
 
 
-def test_vanishing_gamma_s_raises_instead_of_a_wrong_number():
-    """Reference: the error estimate itself; for gamma_s -> 0 (C = rho/l_s ~ 1e9) double precision
-    cannot resolve the log-singular tip after the closed-form subtraction, so profile must refuse."""
-    sc = PAPER_SCENE.replace(gamma_s=3e-9)
-    with pytest.raises(RuntimeError, match="gamma_s"):
-        profile(sc, [0.5 * RHO, RHO], rtol=1e-6)
+def test_vanishing_gamma_s_tends_to_the_no_tension_half_space():
+    """Reference: the gamma_s = 0 closed form (Weber-Schafheitlin 2F1, ``_zeta_no_surface_tension``) away
+    from the tip, whose deviation falls like 1/C (measured 2.51/C), and the tip height's logarithmic
+    growth d zeta(rho) / d ln C = gamma_l / (2 pi mu g_inf), up to C = rho g_inf / l_s = 1e10 (gamma_s
+    ~ 3e-12 N/m): the whole kernel on the real axis has no cancellation to lose digits to."""
+    base = PAPER_SCENE.replace(thickness=math.inf, stretch=1.2)
+    cc0 = 2 * base.shear_modulus * g_inf(1.2) * RHO
+    xs = np.array([0.5, 2.0])
+    ref = np.array([_zeta_no_surface_tension(base, x) for x in xs])
+    heights = []
+    for cc in (1e8, 1e10):
+        res = profile(base.replace(gamma_s=cc0 / cc), np.append(xs * RHO, RHO))
+        assert np.abs(res.zeta[:2] - ref).max() <= 3.0 / cc * np.abs(ref).max()
+        assert res.max_error <= 1e-9 * res.height
+        heights.append(res.height)
+    slope = (heights[1] - heights[0]) / math.log(100.0)
+    expected = base.gamma_l / (2 * math.pi * base.shear_modulus * g_inf(1.2))
+    assert abs(slope / expected - 1) <= 1e-7  # measured 7e-9

@@ -15,9 +15,12 @@ PANEL_PERIODS = (10.0, 8.0, 6.0, 4.0, 3.0)  # real-axis panel lengths tried (per
 
 
 @njit(cache=True)
-def rhat(u, cc, gfac, eta, lam, half):
-    """Rh(u) = k(u) - 1/u = -G/(u (u + G)), u > 0 (G = C on the half-space)."""
+def rhat(u, cc, gfac, eta, lam, half, full=False):
+    """Rh(u) = k(u) - 1/u = -G/(u (u + G)), or (``full``) k(u) = 1/(u + G), u > 0 (G = C on the
+    half-space)."""
     gg = cc if half else gfac * g_scalar(eta * u, lam)
+    if full:
+        return 1.0 / (u + gg)
     return -gg / (u * (u + gg))
 
 
@@ -33,8 +36,15 @@ def gl_exp_error(sigma, n):
 
 
 @njit(cache=True)
-def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods):
-    """Nodes u_j, weights F_j = w_j J2(u_j) Rh(u_j) on [0, u0]; also the GL error estimate and sums.
+def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods, full=False, ell0=math.inf):
+    """Nodes u_j, weights F_j = w_j J2(u_j) Rh(u_j) (or w_j J2(u_j) k(u_j), ``full``) on [0, u0]; also
+    the GL error estimate and sums.
+
+    Near u = 0 the panels are graded geometrically from the smallest of lmax, C/2, 1/(2 eta max(1, lam^3))
+    and ell0
+    (``problem.Problem``: half of |u| at the poles u_c exp(+-i pi/4) of k = 1/(u + G) with the thin-layer
+    G ~ u^-3; for a strongly stretched layer u_c << 1/eta, and exp(2 |Im u|) of J0 J2 there amplifies
+    the Gauss error of a long panel near the pole).
 
     Returns (u, F, egl, sum |F|, (sum F^2 u)^(1/2), (sum F^2 u^2)^(1/2), panel mids, panel
     half-widths) (they scale the rounding errors estimated in ``points._point``); the
@@ -46,8 +56,13 @@ def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods):
     ell = lmax
     if 0.5 * cc < ell:
         ell = 0.5 * cc
-    if not half and 0.5 / eta < ell:
-        ell = 0.5 / eta
+    # poles of k near u = 0 at Im u ~ m pi / ((1 + lam^3) eta) (zeros of the numerator of g): 1/eta is the
+    # scale for lam <= 1, 1/(lam^3 eta) for a stretched layer
+    c3 = max(1.0, lam * lam * lam)
+    if not half and 0.5 / (eta * c3) < ell:
+        ell = 0.5 / (eta * c3)
+    if ell0 < ell:
+        ell = ell0
     # breakpoints
     nb = 1
     b = 0.0
@@ -88,7 +103,7 @@ def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods):
         for k in range(n):
             uk = mid + half_w * gx[k]
             _, _, jj2 = j012(uk)
-            rr = rhat(uk, cc, gfac, eta, lam, half)
+            rr = rhat(uk, cc, gfac, eta, lam, half, full)
             v = gw[k] * half_w * jj2 * rr
             u[p * n + k] = uk
             f[p * n + k] = v
