@@ -14,7 +14,7 @@ from .commands._support import SoftridgeGroup, variadic_command
 
 __all__ = ["app", "main", "build_app", "COMMANDS"]  # noqa: F822 (app: module __getattr__)
 
-COMMANDS = ("theta", "invert", "profile", "explain", "fem", "sweep")
+COMMANDS = ("theta", "invert", "profile", "explain", "fem", "sweep", "tables")
 """The commands, one module each in :mod:`softridge.commands` (function ``<name>_command``)."""
 
 

@@ -198,7 +198,7 @@ def run_dask(client, base, points, models, *, chunksize: int):
 def _failed_row(index, fields, models, reason):
     row = {"index": index, **fields}
     for spec in models:
-        row[spec.column] = None
+        row.update(dict.fromkeys(spec.value_columns))
         row[spec.error_column] = reason
     row["seconds"] = None
     return row

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import builtins
 import dataclasses
+import importlib
 import itertools
 import json
 import math
@@ -23,7 +24,8 @@ from ..inverse import ANGLE_MODELS, HEIGHT_MODELS, AngleModel
 from ..scene import FIELD_KINDS, Scene
 from ..units import format_unit, parse_quantity
 
-__all__ = ["ModelSpec", "Plan", "make_plan", "parse_values", "parse_vary", "field_name", "resolve_models"]
+__all__ = ["ModelSpec", "ColumnsTask", "Plan", "make_plan", "parse_values", "parse_vary", "field_name",
+           "resolve_models"]
 
 # other spellings of the Scene fields (the CLI flags and the paper's symbols)
 FIELD_ALIASES = {"mu": "shear_modulus", "h": "thickness", "radius": "drop_radius", "rho": "drop_radius",
@@ -107,9 +109,42 @@ def parse_vary(text: str) -> tuple[str, list[float]]:
 
 
 @dataclass(frozen=True)
+class ColumnsTask:
+    """A task of a sweep that gives several named values per point (e.g. one FEM solve and the quantities read
+    off it), passed in ``models`` instead of a registered model's name.
+
+    Attributes
+    ----------
+    name : str
+        The task's name (its options key and the ``<name>_error`` column).
+    function : str
+        ``"module:attribute"`` of ``function(scene, **options) -> {column: value}`` (SI floats; NaN or None:
+        no value in that column), imported on first use (so by the worker processes).
+    columns : tuple of (str, str)
+        (column name, SI unit) of every value, in the order of the file.
+    uses_scene : bool
+        As for a registered model: True for an expensive task (one point per pool task).
+    """
+
+    name: str
+    function: str
+    columns: tuple
+    uses_scene: bool = True
+
+    def _resolve(self, attr):
+        module, _, name = getattr(self, attr).partition(":")
+        return getattr(importlib.import_module(module), name)
+
+    def __call__(self, scene: Scene, **options) -> dict:
+        return self._resolve("function")(scene, **options)
+
+
+@dataclass(frozen=True)
 class ModelSpec:
     """One model of a sweep: its ``name`` (as asked), the registry ``entry``, the value ``column`` of the rows
-    (``theta_<name>`` in rad or ``height``/``height_<name>`` in m) and the keyword ``options`` passed to it."""
+    (``theta_<name>`` in rad or ``height``/``height_<name>`` in m) and the keyword ``options`` passed to it.
+    A :class:`ColumnsTask` has kind "columns": its values go to ``entry.columns``, its reason to
+    ``<name>_error``."""
 
     name: str
     kind: str
@@ -125,6 +160,15 @@ class ModelSpec:
     def unit(self) -> str:
         return "rad" if self.kind == "angle" else "m"
 
+    @property
+    def value_columns(self) -> list:
+        """The columns of this model's values (one, except for a ColumnsTask)."""
+        return [c for c, _ in self.entry.columns] if self.kind == "columns" else [self.column]
+
+    @property
+    def units(self) -> dict:
+        return dict(self.entry.columns) if self.kind == "columns" else {self.column: self.unit}
+
 
 def _known_models() -> list[str]:
     names = list(ANGLE_MODELS)
@@ -133,7 +177,9 @@ def _known_models() -> list[str]:
     return names
 
 
-def _resolve_one(name: str) -> ModelSpec:
+def _resolve_one(name) -> ModelSpec:
+    if isinstance(name, ColumnsTask):
+        return ModelSpec(name.name, "columns", name, name.name)
     if name in ANGLE_MODELS:
         return ModelSpec(name, "angle", ANGLE_MODELS[name], f"theta_{name}")
     height = None
@@ -161,15 +207,17 @@ def _jsonable_options(name: str, opts: Any) -> tuple:
 
 def resolve_models(models: str | Sequence[str], options: Mapping[str, Mapping] | None = None) -> list[ModelSpec]:
     """ModelSpecs for ``models`` (names or comma lists), with ``options[name]`` (keyword arguments) attached."""
-    if isinstance(models, str):
+    if isinstance(models, (str, ColumnsTask)):
         models = [models]
-    names = list(dict.fromkeys(p for m in models for p in re.split(r"[,\s]+", str(m)) if p))
+    names = list(dict.fromkeys(p for m in models
+                               for p in ([m] if isinstance(m, ColumnsTask) else re.split(r"[,\s]+", str(m))) if p))
     if not names:
         raise ValueError(f"no model given (known: {', '.join(_known_models())})")
     specs = [_resolve_one(n) for n in names]
-    columns = [s.column for s in specs]
+    names = [s.name for s in specs]
+    columns = [c for s in specs for c in (*s.value_columns, s.error_column)]
     if len(set(columns)) != len(columns):
-        raise ValueError(f"models {', '.join(names)} name the same model twice")
+        raise ValueError(f"models {', '.join(names)} name the same model (or column) twice")
     options = dict(options or {})
     unknown = set(options) - set(names)
     if unknown:
@@ -190,7 +238,7 @@ class Plan:
 
     @property
     def value_columns(self) -> list[str]:
-        return [c for m in self.models for c in (m.column, m.error_column)]
+        return [c for m in self.models for c in (*m.value_columns, m.error_column)]
 
     @property
     def columns(self) -> list[str]:
@@ -202,7 +250,7 @@ class Plan:
         out = {"index": ""}
         out.update({f: format_unit(FIELD_KINDS[f]) or "1" for f in self.fields})
         for m in self.models:
-            out[m.column] = m.unit
+            out.update(m.units)
             out[m.error_column] = ""
         out["seconds"] = "s"
         return out
@@ -252,6 +300,8 @@ def make_plan(scene: Scene, vary: Mapping[str, Any], models, *, zip: bool = Fals
         "zip": bool(zip),
         "models": [s.name for s in specs],
         "options": {s.name: dict(s.options) for s in specs if s.options},
+        **({"tasks": {s.name: {"function": s.entry.function, "columns": [list(c) for c in s.entry.columns]}
+                      for s in specs if s.kind == "columns"}} if any(s.kind == "columns" for s in specs) else {}),
     })
     return Plan(scene, fields, points, tuple(specs), definition)
 

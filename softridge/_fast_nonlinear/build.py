@@ -1,0 +1,295 @@
+"""Building the table of :mod:`softridge.fast_nonlinear`: FEM solves on the sweep machinery, then one npz.
+
+:func:`build` runs one resumable sweep (``softridge._sweep``, a zipped list of scenes, a process pool) of
+:func:`solve_row` over the training nodes (the tensor grid of :mod:`.coords`) and the held-out scenes
+(:func:`heldout_points`: drawn at random inside the domain with a fixed seed, never used to fit), into
+``DIR/solves.csv``; :func:`assemble` turns that file into ``DIR/fast_nonlinear.npz`` (the shipped table, with
+its held-out errors and provenance).  The points are ordered by stretch block (1, 1.25, 1.5, 0.75, 2) with
+the held-out scenes each block newly covers right after it, so that a build cut short still gives a table
+(over the stretch range its finished blocks span).  Imports the FEM: never imported by ``predict``.
+"""
+
+from __future__ import annotations
+
+import datetime
+import json
+import math
+import random
+import subprocess
+from pathlib import Path
+
+import numpy as np
+
+from . import coords as C
+
+__all__ = ["solve_row", "TASK", "training_points", "heldout_points", "build_points", "build", "assemble",
+           "COLUMNS", "DEFAULT_OPTIONS", "N_HELDOUT", "SEED", "LAM_ORDER"]
+
+N_HELDOUT = 48
+SEED = 11
+LAM_ORDER = (1.0, 1.25, 1.5, 0.75, 2.0)
+Q_SPLIT = 0.78
+DEFAULT_OPTIONS = {"refinement": 2, "max_time": 120.0}
+
+_DELTA_NAMES = [f"a{k:02d}" for k in range(len(C.DELTA_EXPONENTS))]
+COLUMNS = (("theta", "rad"), ("theta_err", "rad"), ("height", "m"), ("height_err", "m"),
+           *((n, "rad") for n in _DELTA_NAMES), *((f"e{n[1:]}", "rad") for n in _DELTA_NAMES),
+           ("h_min_over_ls", "1"), ("plane", "1"), ("fem_seconds", "s"))
+
+
+def solve_row(scene, refinement: int = 2, max_time: float = 120.0) -> dict:
+    """One FEM solve (``softridge.fem.solve``, its parent-mesh error estimate on) and the tabulated values:
+    tip angle, height, ``angle_at(delta)`` at delta = l_s 10**DELTA_EXPONENTS, each with its estimated error.
+    A scene with rho/H >= PLANE_RHO_OVER_H is solved as the straight contact line (plane-strain FEM)."""
+    from .. import fem
+
+    plane = scene.drop_radius >= C.PLANE_RHO_OVER_H * scene.thickness
+    res = fem.solve(scene, refinement=refinement, max_time=max_time, **({"geometry": "plane"} if plane else {}))
+    ls = scene.elastocapillary_length
+    out = {"theta": res.theta, "theta_err": res.error["theta"], "height": res.height,
+           "height_err": res.error["height"], "h_min_over_ls": res.h_min / ls, "plane": float(plane),
+           "fem_seconds": res.timings["total"]}
+    for k, e in enumerate(C.DELTA_EXPONENTS):
+        d = ls * 10.0 ** e
+        out[f"a{k:02d}"] = res.angle_at(d)
+        out[f"e{k:02d}"] = res.angle_error(d)
+    return out
+
+
+def _task():
+    from .._sweep.grid import ColumnsTask
+
+    return ColumnsTask("fem", "softridge._fast_nonlinear.build:solve_row", COLUMNS)
+
+
+TASK = None  # the ColumnsTask, made on first use (the sweep's grid module imports the model registry)
+
+
+def training_points(lam: float, qs=C.Q_NODES) -> list[tuple]:
+    """The tensor-grid nodes (q, lam, H/l_s, u) of one stretch (and the given q nodes)."""
+    return [(q, lam, h, u) for q in qs for h in C.H_NODES for u in C.U_NODES]
+
+
+def heldout_points(n: int = N_HELDOUT, seed: int = SEED) -> list[tuple]:
+    """``n`` scenes (q, lam, H/l_s, u) drawn uniformly in q, lam, log(H/l_s) and u inside the domain."""
+    rnd = random.Random(seed)
+    out = []
+    for _ in range(n):
+        q = rnd.uniform(0.0, C.Q_MAX)
+        lam = rnd.uniform(*C.LAM_RANGE)
+        h = math.exp(rnd.uniform(math.log(C.H_RANGE[0]), math.log(C.H_RANGE[1])))
+        u = rnd.uniform(0.0, 1.0)
+        out.append((round(q, 6), round(lam, 6), round(h, 6), round(u, 6)))
+    return out
+
+
+def build_points() -> list[tuple]:
+    """Every point of the build in its order: (role, (q, lam, H/l_s, u)), role "train" or "heldout".
+
+    Blocks: each stretch of :data:`LAM_ORDER` with the q nodes up to Q_SPLIT, then each stretch with the q
+    nodes above it (the hardest solves last); after each block, the held-out scenes that the finished blocks
+    now cover (inside their stretch range and q range)."""
+    held = heldout_points()
+    low = tuple(q for q in C.Q_NODES if q <= Q_SPLIT)
+    high = tuple(q for q in C.Q_NODES if q > Q_SPLIT)
+    blocks = [(lam, low) for lam in LAM_ORDER] + [(lam, high) for lam in LAM_ORDER]
+    out, placed, done_low, done_high = [], set(), [], []
+    for lam, qs in blocks:
+        out += [("train", p) for p in training_points(lam, qs)]
+        (done_low if qs == low else done_high).append(lam)
+        for i, p in enumerate(held):
+            if i in placed:
+                continue
+            ok = min(done_low) <= p[1] <= max(done_low) and (
+                p[0] <= Q_SPLIT or (done_high and min(done_high) <= p[1] <= max(done_high)))
+            if ok:
+                placed.add(i)
+                out.append(("heldout", p))
+    return out
+
+
+def _fields(points):
+    scenes = [C.scene_of(*p) for _, p in points]
+    return {"gamma_l": [s.gamma_l for s in scenes], "stretch": [s.stretch for s in scenes],
+            "thickness": [s.thickness for s in scenes], "drop_radius": [s.drop_radius for s in scenes]}
+
+
+def build(out_dir, *, workers: int | None = None, resume: bool = False, options: dict | None = None,
+          progress=None, assemble_table: bool = True) -> dict:
+    """Run (or resume) the build's FEM solves into ``out_dir/solves.csv`` and write the table
+    ``out_dir/fast_nonlinear.npz`` (:func:`assemble`).  Returns a summary dict (points, failures, seconds)."""
+    import time
+
+    from .._sweep import sweep
+
+    global TASK
+    TASK = TASK or _task()
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    points = build_points()
+    base = C.scene_of(0.5, 1.0, 5.0, 1.0)
+    t0 = time.perf_counter()
+    opts = {**DEFAULT_OPTIONS, **(options or {})}
+    with sweep(base, _fields(points), [TASK], zip=True, out=out_dir / "solves.csv", resume=resume,
+               workers=workers, executor="pool", progress=progress, options={"fem": opts}) as run:
+        for _ in run:
+            pass
+    wall = time.perf_counter() - t0
+    summary = {"points": len(points), "wall_seconds": wall, "workers": workers}
+    if assemble_table:
+        summary.update(assemble(out_dir, build_wall_seconds=wall, workers=workers))
+    return summary
+
+
+def _git_rev() -> str:
+    try:
+        here = Path(__file__).resolve().parent
+        return subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=here, capture_output=True, text=True,
+                              timeout=5).stdout.strip() or "unknown"
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+def _read(out_dir: Path):
+    from .._sweep.store import read_sweep
+
+    meta, rows = read_sweep(out_dir / "solves.csv")
+    return meta, {r["index"]: r for r in rows}
+
+
+def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int | None = None,
+             target=None, axes: dict | None = None, partial: bool = False) -> dict:
+    """``out_dir/solves.csv`` -> ``target`` (default ``out_dir/fast_nonlinear.npz``).
+
+    Arrays: ``phi`` [q, lam, H, u, 1 + n_delta] ((pi - theta)/(2 asin q): the tip then each delta), ``hn``
+    [q, lam, H, u] (height mu / gamma_l), ``phi_err``, ``hn_err`` (the FEM's estimates, same scaling),
+    ``solved`` / ``filled`` (nodes with a converged FEM solve / filled by extrapolation, see
+    ``validate.fill_holes``), the held-out scenes (``ho_*``), the node vectors and ``provenance`` (JSON:
+    package version, git revision, FEM options, date, wall time, failures with their reasons, the served
+    domain and the stated error measured on the held-out scenes).
+
+    Only the stretch blocks whose every solve has finished are kept (a build cut short serves the stretch
+    range they span; the q nodes above ``Q_SPLIT`` only if all their blocks for those stretches finished).
+    ``partial``: keep unfinished blocks too, their missing nodes filled (a provisional table, said so).
+    """
+    from .. import __version__
+    from . import validate as V
+    from .table import Table
+
+    out_dir = Path(out_dir)
+    meta, rows = _read(out_dir)
+    points = build_points()
+    finished = {}
+    for index, (role, p) in enumerate(points):
+        if role == "train":
+            key = (p[1], p[0] > Q_SPLIT)
+            finished[key] = finished.get(key, True) and index in rows
+    lam_ok = []
+    for lam in LAM_ORDER:  # contiguous from the first block
+        if not (finished.get((lam, False)) or (partial and any(r < len(points) and points[r][1][1] == lam
+                                                               for r in rows))):
+            break
+        lam_ok.append(lam)
+    if not lam_ok:
+        raise ValueError(f"{out_dir / 'solves.csv'}: no stretch block has finished yet (the first is lam = "
+                         f"{LAM_ORDER[0]}); resume the build")
+    lam_nodes = sorted(lam_ok)
+    high_ok = all(finished.get((lam, True)) for lam in lam_nodes)
+    if partial:
+        have_q = {points[r][1][0] for r in rows if points[r][0] == "train" and points[r][1][1] in lam_nodes}
+        high_ok = high_ok or any(q > Q_SPLIT for q in have_q)
+    q_nodes = [q for q in C.Q_NODES if q <= Q_SPLIT or high_ok]
+    nq, nl, nh, nu, nd = len(q_nodes), len(lam_nodes), len(C.H_NODES), len(C.U_NODES), len(C.DELTA_EXPONENTS)
+    phi = np.full((nq, nl, nh, nu, 1 + nd), np.nan)
+    phi_err = np.full_like(phi, np.nan)
+    hn = np.full((nq, nl, nh, nu), np.nan)
+    hn_err = np.full_like(hn, np.nan)
+    failures, ho = [], []
+    q_max = max(q_nodes)
+    for index, (role, p) in enumerate(points):
+        row = rows.get(index)
+        if row is None:
+            continue
+        if row.get("fem_error"):
+            failures.append({"role": role, "q": p[0], "lam": p[1], "H/l_s": p[2], "u": p[3],
+                             "reason": row["fem_error"]})
+            continue
+        vals = _values(row, p)
+        if vals is None:
+            continue
+        if role == "train":
+            if p[1] not in lam_nodes or p[0] not in q_nodes:
+                continue
+            i = (q_nodes.index(p[0]), lam_nodes.index(p[1]), C.H_NODES.index(p[2]), C.U_NODES.index(p[3]))
+            phi[i], phi_err[i], hn[i], hn_err[i] = vals
+        elif min(lam_nodes) <= p[1] <= max(lam_nodes) and p[0] <= q_max:
+            ho.append((p, vals))
+    solved = np.isfinite(phi).all(axis=-1) & np.isfinite(hn)
+    if not solved.any():
+        raise ValueError(f"{out_dir / 'solves.csv'}: no converged training solve yet")
+    vals = np.concatenate([phi, hn[..., None]], axis=-1)
+    nodes = [q_nodes, lam_nodes, list(C.H_NODES), list(C.U_NODES)]
+    vals, filled = V.fill_holes(vals, solved, nodes)
+    phi, hn = vals[..., :-1], vals[..., -1]
+    prov = {"softridge_version": __version__, "git_rev": _git_rev(), "fem_options": meta["definition"]["options"],
+            "sweep_version": meta.get("version"), "date_utc": datetime.datetime.now(datetime.timezone.utc)
+            .strftime("%Y-%m-%d %H:%M UTC"), "build_wall_seconds": build_wall_seconds, "workers": workers,
+            "training_nodes": int(solved.size), "training_solved": int(solved.sum()),
+            "filled_nodes": [dict(zip(("q", "lam", "H/l_s", "u"), (nodes[a][i[a]] for a in range(4))))
+                             for i in zip(*np.nonzero(filled))],
+            "heldout_solved": len(ho), "failures": failures, "rows_done": len(rows), "rows_total": len(points),
+            "fem_seconds_total": float(sum(r.get("fem_seconds") or 0.0 for r in rows.values())),
+            "seed": SEED, "n_heldout": N_HELDOUT, "lam_order": list(LAM_ORDER),
+            "domain": V.served_domain(lam_nodes, q_max)}
+    if partial:
+        prov["provisional"] = "built from an unfinished build: missing nodes filled by extrapolation"
+    ho_p = np.array([p for p, _ in ho], dtype=float).reshape(-1, 4)
+    arrays = dict(
+        q_nodes=np.array(q_nodes), lam_nodes=np.array(lam_nodes), h_nodes=np.array(C.H_NODES),
+        u_nodes=np.array(C.U_NODES), delta_exponents=np.array(C.DELTA_EXPONENTS),
+        phi=phi, phi_err=phi_err, hn=hn, hn_err=hn_err, solved=solved, filled=filled,
+        ho_points=ho_p,
+        ho_phi=np.array([v[0] for _, v in ho]).reshape(-1, 1 + nd),
+        ho_phi_err=np.array([v[1] for _, v in ho]).reshape(-1, 1 + nd),
+        ho_hn=np.array([v[2] for _, v in ho]), ho_hn_err=np.array([v[3] for _, v in ho]))
+    table = Table({**arrays, "provenance": np.array(json.dumps(prov))}, axes=axes)
+    errs = V.heldout_errors(table, ho_p, arrays["ho_phi"], arrays["ho_hn"])
+    prov["axes"] = {k: list(v) for k, v in table.axes_spec.items()}
+    if len(ho):
+        prov["stated_error"] = V.stated_error(errs)
+        prov["heldout_worst"] = _worst(errs)
+    else:  # a first block without held-out scenes: a placeholder bound, said to be one
+        prov["stated_error"] = V.placeholder_error(len(C.DELTA_EXPONENTS))
+        prov["provisional"] = "no held-out solve inside the finished blocks yet: the stated error is a placeholder"
+    arrays["provenance"] = np.array(json.dumps(prov))
+    target = Path(target) if target is not None else out_dir / "fast_nonlinear.npz"
+    np.savez_compressed(target, **arrays)
+    return {"table": str(target), "stretch": f"{min(lam_nodes)}-{max(lam_nodes)}", "q_max": q_max,
+            "training_solved": prov["training_solved"], "filled": int(filled.sum()), "heldout": len(ho),
+            "failures": len(failures)}
+
+
+def _worst(errs) -> dict:
+    """The largest held-out errors (deg, %) and where."""
+    ang, h, pts = errs["angle"], errs["height_rel"], errs["points"]
+    i = int(np.nanargmax(np.nanmax(ang, axis=1)))
+    j = int(np.nanargmax(h))
+    return {"angle_deg": float(np.degrees(np.nanmax(ang))), "angle_at": pts[i].tolist(),
+            "tip_deg": float(np.degrees(np.nanmax(ang[:, 0]))),
+            "height_pct": float(100 * np.nanmax(h)), "height_at": pts[j].tolist(), "n": int(len(pts))}
+
+
+def _values(row, p):
+    """(phi[1 + nd], phi_err, hn, hn_err) of one solved row, or None if a value is missing."""
+    q = p[0]
+    dn = C.neumann_deflection(q)
+    mu_over_gl = C.scene_of(*p).shear_modulus / row["gamma_l"]
+    names = ["theta"] + [f"a{k:02d}" for k in range(len(C.DELTA_EXPONENTS))]
+    enames = ["theta_err"] + [f"e{k:02d}" for k in range(len(C.DELTA_EXPONENTS))]
+    if any(row.get(n) is None for n in names) or row.get("height") is None:
+        return None
+    phi = np.array([(math.pi - row[n]) / dn for n in names])
+    perr = np.array([(row[n] if row.get(n) is not None else math.nan) / dn for n in enames])
+    hn = row["height"] * mu_over_gl
+    herr = (row["height_err"] if row.get("height_err") is not None else math.nan) * mu_over_gl
+    return phi, perr, hn, herr

@@ -1,0 +1,139 @@
+"""The shipped FEM table and its interpolation (pure numpy: no Numba, no scipy, no FEM).
+
+The table (``softridge/data/fast_nonlinear.npz``, written by :func:`softridge._fast_nonlinear.build.assemble`)
+holds, on a tensor grid of (q, lam, H/l_s, u) (:mod:`.coords`), the FEM's phi = (pi - theta)/(2 asin q) at
+the tip and at 17 distances delta/l_s = 10**(-4 ... 0) and hn = height mu / gamma_l, with the FEM's own
+estimated errors.  A value between the nodes is a tensor product of one-dimensional interpolants, each
+linear in the data (weights per axis, :func:`axis_weights`): a natural cubic spline or piecewise linear, in
+the axis coordinate of :data:`AXES`.
+"""
+
+from __future__ import annotations
+
+import json
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["Table", "load", "axis_weights", "AXES", "DATA_FILE"]
+
+DATA_FILE = Path(__file__).resolve().parent.parent / "data" / "fast_nonlinear.npz"
+
+# axis -> (coordinate, interpolation): the coordinate maps the group to the axis variable
+AXES = {"q": ("q", "cubic"), "lam": ("lam", "cubic"), "H": ("inv", "cubic"), "u": ("id", "cubic")}
+
+_COORD = {"q": lambda v: v, "q2": lambda v: v * v, "lam": lambda v: v, "loglam": np.log, "inv": lambda v: 1.0 / v,
+          "log": np.log, "id": lambda v: v}
+
+
+def _spline_matrix(t: np.ndarray) -> np.ndarray:
+    """K with M = K y: the second derivatives at the nodes ``t`` of the natural cubic spline through y."""
+    n = len(t)
+    if n < 3:
+        return np.zeros((n, n))
+    h = np.diff(t)
+    A = np.zeros((n, n))
+    B = np.zeros((n, n))
+    A[0, 0] = A[-1, -1] = 1.0
+    for i in range(1, n - 1):
+        A[i, i - 1], A[i, i], A[i, i + 1] = h[i - 1] / 6.0, (h[i - 1] + h[i]) / 3.0, h[i] / 6.0
+        B[i, i - 1], B[i, i], B[i, i + 1] = 1.0 / h[i - 1], -1.0 / h[i - 1] - 1.0 / h[i], 1.0 / h[i]
+    return np.linalg.solve(A, B)
+
+
+class Axis:
+    """One axis of the table: nodes in the axis coordinate and the interpolation weights at a value."""
+
+    def __init__(self, nodes, coord: str, kind: str):
+        self.coord, self.kind = coord, kind
+        self.f = _COORD[coord]
+        t = np.asarray(self.f(np.asarray(nodes, dtype=float)), dtype=float)
+        self.order = np.argsort(t)
+        self.t = t[self.order]
+        self.K = _spline_matrix(self.t) if kind == "cubic" else None
+        self.n = len(t)
+
+    def weights(self, value: float) -> np.ndarray:
+        """w with f(value) = sum_j w_j y_j (the nodes' original order)."""
+        t = self.t
+        if self.n == 1:
+            return np.ones(1)
+        x = float(self.f(value))
+        x = min(max(x, t[0]), t[-1])
+        i = min(max(int(np.searchsorted(t, x, side="right")) - 1, 0), self.n - 2)
+        h = t[i + 1] - t[i]
+        b = (x - t[i]) / h
+        a = 1.0 - b
+        w = np.zeros(self.n)
+        w[i] += a
+        w[i + 1] += b
+        if self.K is not None:
+            w += ((a ** 3 - a) * h * h / 6.0) * self.K[i] + ((b ** 3 - b) * h * h / 6.0) * self.K[i + 1]
+        out = np.empty(self.n)
+        out[self.order] = w
+        return out
+
+    def cell(self, value: float) -> tuple[int, int]:
+        """The indices (original order) of the two nodes around ``value``."""
+        if self.n == 1:
+            return 0, 0
+        x = min(max(float(self.f(value)), self.t[0]), self.t[-1])
+        i = min(max(int(np.searchsorted(self.t, x, side="right")) - 1, 0), self.n - 2)
+        return int(self.order[i]), int(self.order[i + 1])
+
+
+def axis_weights(nodes, value, coord="id", kind="cubic") -> np.ndarray:
+    """Interpolation weights of ``value`` on ``nodes`` (see :class:`Axis`)."""
+    return Axis(nodes, coord, kind).weights(value)
+
+
+class Table:
+    """The loaded table: node vectors, values, the FEM's estimates, the held-out data and the provenance."""
+
+    def __init__(self, data: dict, axes: dict | None = None):
+        self.data = data
+        axes = dict(AXES, **(axes or {}))
+        self.axes_spec = axes
+        self.q = Axis(data["q_nodes"], *axes["q"])
+        self.lam = Axis(data["lam_nodes"], *axes["lam"])
+        self.h = Axis(data["h_nodes"], *axes["H"])
+        self.u = Axis(data["u_nodes"], *axes["u"])
+        self.delta_exponents = np.asarray(data["delta_exponents"], dtype=float)
+        self.delta_axis = Axis(self.delta_exponents, "id", "cubic")
+        # values: phi (tip + deltas) and hn stacked on the last axis
+        self.values = np.concatenate([data["phi"], data["hn"][..., None]], axis=-1)
+        self.fem_err = np.concatenate([data["phi_err"], data["hn_err"][..., None]], axis=-1)
+        self.provenance = json.loads(str(data["provenance"]))
+        self.stated = self.provenance.get("stated_error")
+
+    def _contract(self, arr, q, lam, h, u):
+        r = np.tensordot(self.q.weights(q), arr, 1)
+        r = np.tensordot(self.lam.weights(lam), r, 1)
+        r = np.tensordot(self.h.weights(h), r, 1)
+        return np.tensordot(self.u.weights(u), r, 1)
+
+    def values_at(self, q, lam, h, u) -> np.ndarray:
+        """[phi_tip, phi(delta_0..delta_16), hn] at table coordinates (q, lam, H/l_s, u)."""
+        return self._contract(self.values, q, lam, h, u)
+
+    def fem_error_at(self, q, lam, h, u) -> np.ndarray:
+        """The largest FEM estimate (same scaling as :meth:`values_at`) over the nodes of the cell around
+        the point (the 16 corners)."""
+        cq, cl, ch, cu = self.q.cell(q), self.lam.cell(lam), self.h.cell(h), self.u.cell(u)
+        block = self.fem_err[np.ix_(cq, cl, ch, cu)]
+        return np.nanmax(block.reshape(-1, block.shape[-1]), axis=0)
+
+
+@lru_cache(maxsize=4)
+def load(path: str | None = None) -> Table:
+    """The table at ``path`` (default: the shipped :data:`DATA_FILE`), loaded once."""
+    p = Path(path) if path is not None else DATA_FILE
+    with np.load(p, allow_pickle=False) as f:
+        data = {k: f[k] for k in f.files}
+    return Table(data)
+
+
+def log_delta_weights(table: Table, exponent: float) -> np.ndarray:
+    """Weights over the tabulated deltas for delta/l_s = 10**exponent (cubic spline in log10 delta)."""
+    return table.delta_axis.weights(exponent)

@@ -1,0 +1,109 @@
+"""The table against its held-out FEM solves: errors, the stated bound, the served domain, hole filling.
+
+Pure numpy (used by the build and by benchmarks/fast_nonlinear_table.py to choose the interpolation).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import coords as C
+
+__all__ = ["heldout_errors", "stated_error", "placeholder_error", "fill_holes", "served_domain", "SAFETY", "Q_EDGES"]
+
+SAFETY = 1.5
+"""Stated interpolation error = SAFETY x the largest held-out error of the q band."""
+
+Q_EDGES = (0.0, 0.5, 0.7, 0.78, 0.9)
+"""The q bands of the stated error (the error grows steeply with q)."""
+
+
+def heldout_errors(table, points, phi, hn) -> dict:
+    """|table - FEM| at the held-out scenes: ``angle`` [n, 1 + n_delta] (rad; tip then each delta), ``height_rel``
+    [n] (relative), ``points`` [n, 4] (q, lam, H/l_s, u), ``ok`` (finite prediction)."""
+    pts = np.asarray(points, dtype=float).reshape(-1, 4)
+    n = len(pts)
+    nd1 = phi.shape[1] if n else 1 + len(table.delta_exponents)
+    ang = np.full((n, nd1), np.nan)
+    hrel = np.full(n, np.nan)
+    for i, (q, lam, h, u) in enumerate(pts):
+        v = table.values_at(q, lam, h, u)
+        dn = C.neumann_deflection(q)
+        ang[i] = np.abs(dn * (v[:nd1] - phi[i]))
+        hrel[i] = abs(v[-1] - hn[i]) / abs(hn[i]) if hn[i] else np.nan
+    return {"angle": ang, "height_rel": hrel, "points": pts, "ok": np.isfinite(ang).all(axis=1)}
+
+
+def stated_error(errs: dict, q_edges=Q_EDGES, safety: float = SAFETY) -> dict:
+    """Per q band: SAFETY x the largest held-out error (rad per observable; relative for the height), the
+    number of held-out scenes behind it and the raw maxima; a band without held-out scenes takes the largest
+    bound of the bands below and above it (and says so)."""
+    pts, ang, hrel, ok = errs["points"], errs["angle"], errs["height_rel"], errs["ok"]
+    bands = []
+    for lo, hi in zip(q_edges[:-1], q_edges[1:]):
+        m = ok & (pts[:, 0] >= lo) & (pts[:, 0] <= hi) if len(pts) else np.zeros(0, bool)
+        if m.any():
+            bands.append({"n": int(m.sum()), "angle_max": np.max(ang[m], axis=0), "height_max": float(np.max(hrel[m]))})
+        else:
+            bands.append(None)
+    filled = []
+    for k, b in enumerate(bands):
+        if b is None:
+            near = [x for x in bands if x is not None]
+            if not near:
+                raise ValueError("no held-out solve: cannot state an error")
+            b = {"n": 0, "angle_max": np.max([x["angle_max"] for x in near], axis=0),
+                 "height_max": max(x["height_max"] for x in near), "borrowed": True}
+            bands[k] = b
+            filled.append(k)
+    return {"q_edges": list(q_edges), "safety": safety,
+            "angle": [(safety * b["angle_max"]).tolist() for b in bands],
+            "height_rel": [safety * b["height_max"] for b in bands],
+            "heldout_max_angle": [b["angle_max"].tolist() for b in bands],
+            "heldout_max_height_rel": [b["height_max"] for b in bands],
+            "heldout_n": [b["n"] for b in bands], "borrowed_bands": filled}
+
+
+def placeholder_error(n_delta: int, angle: float = 0.1745, height_rel: float = 0.2) -> dict:
+    """A stated error for a provisional table without held-out solves: 10 deg and 20 %, every band."""
+    nb = len(Q_EDGES) - 1
+    return {"q_edges": list(Q_EDGES), "safety": None, "angle": [[angle] * (1 + n_delta)] * nb,
+            "height_rel": [height_rel] * nb, "heldout_n": [0] * nb, "placeholder": True}
+
+
+def fill_holes(values: np.ndarray, solved: np.ndarray, nodes) -> tuple[np.ndarray, np.ndarray]:
+    """Nodes without a converged FEM solve filled by linear extrapolation along u (from the two other u nodes),
+    else along H/l_s, else along q (from the two nodes below); returns (values, filled mask).  A filled
+    node is not a FEM value: the served domain excludes cells that touch one unless the held-out scenes
+    there say otherwise (:func:`served_domain`)."""
+    v = values.copy()
+    have = solved.copy()
+    filled = np.zeros_like(solved)
+    for _ in range(3):
+        for idx in zip(*np.nonzero(~have)):
+            for axis in (3, 2, 0):
+                n = v.shape[axis]
+                line = [tuple(list(idx[:axis]) + [j] + list(idx[axis + 1:])) for j in range(n)]
+                ok = [j for j in range(n) if have[line[j]]]
+                k = idx[axis]
+                lower = [j for j in ok if j < k]
+                upper = [j for j in ok if j > k]
+                if len(lower) >= 2:
+                    a, b = lower[-2], lower[-1]
+                elif lower and upper:
+                    a, b = lower[-1], upper[0]
+                elif len(upper) >= 2:
+                    a, b = upper[0], upper[1]
+                else:
+                    continue
+                t = np.asarray(nodes[axis], dtype=float)
+                v[idx] = v[line[b]] + (v[line[b]] - v[line[a]]) * (t[k] - t[b]) / (t[b] - t[a])
+                have[idx] = True
+                filled[idx] = True
+                break
+    return v, filled
+
+
+def served_domain(solved_lam: list, q_max: float) -> dict:
+    """The domain entries narrowed by the build: the stretch range of the finished blocks, q up to q_max."""
+    return {"stretch": [min(solved_lam), max(solved_lam)], "gamma_l/2gamma_s": [0.0, q_max]}

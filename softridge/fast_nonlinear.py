@@ -1,0 +1,224 @@
+"""The full nonlinear answer (the axisymmetric FEM of eq. 1) in well under a millisecond: an interpolated table.
+
+:func:`predict` returns, for a scene inside :data:`DOMAIN`, the FEM's tip angle (``FemResult.theta``), its
+chord angle seen at a distance delta from the tip (``FemResult.angle_at``, delta from the smallest FEM
+element 1e-4 l_s to l_s = gamma_s / 2 mu) and its ridge height (``FemResult.height``), interpolated from a
+table of axisymmetric FEM solves shipped with the package (``softridge/data/fast_nonlinear.npz``, built by
+``softridge tables build``), with a stated error.
+
+The tabulated groups (alpha = pi/2, gamma_sl = gamma_s, no Shuttleworth effect): q = gamma_l / (2 gamma_s),
+the stretch lam, H / l_s and rho / H (see ``softridge._fast_nonlinear.coords``).  The stated error of each
+quantity is a bound measured on held-out FEM solves (scenes drawn at random inside the domain, never used
+to build the table): a safety factor times the largest |table - FEM| over the held-out scenes of the same q
+band, plus the FEM's own estimated discretisation error (parent mesh, ``FemResult.error``) at the table
+nodes around the scene.  Outside the domain :class:`OutOfDomain` (a ValueError naming the parameter, its
+value and the range) is raised: fall back to ``softridge.fem.solve``.
+
+This module imports numpy and the scene only (no Numba, no scipy, no FEM): it serves the CLI's cold path.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ._fast_nonlinear import coords as _C
+from ._fast_nonlinear import table as _T
+from .scene import Scene
+
+__all__ = ["OutOfDomain", "DOMAIN", "check_domain", "predict", "Prediction", "opening_angle", "table_info"]
+
+
+class OutOfDomain(ValueError):
+    """The scene (or the observation distance) is outside what the table serves; the message names the
+    parameter, its value and the range."""
+
+
+def _table():
+    return _T.load()
+
+
+def _domain() -> dict:
+    """The served domain: the table's own (``provenance["domain"]``, narrowed to what was solved) or the
+    coordinates' defaults."""
+    dom = {"gamma_l/2gamma_s": (0.0, _C.Q_MAX), "stretch": _C.LAM_RANGE, "H/l_s": _C.H_RANGE,
+           "rho/H": (_C.RHO_OVER_H_MIN, math.inf), "rho/h": (_C.RHO_OVER_PRESTRETCHED_H_MIN, math.inf),
+           "rho/l_s": (_C.RHO_OVER_LS_MIN, math.inf), "contact_angle": (math.pi / 2, math.pi / 2),
+           "gamma_sl/gamma_s": (1.0, 1.0), "shuttleworth": (0.0, 0.0), "delta/l_s": (1e-4, 1.0)}
+    try:
+        served = _table().provenance.get("domain") or {}
+    except OSError:
+        served = {}
+    for k, v in served.items():
+        dom[k] = (float(v[0]), float(v[1]) if v[1] is not None else math.inf)
+    return dom
+
+
+DOMAIN: dict = _domain()
+"""What :func:`predict` serves: {group: (lo, hi)} (both ends included).  ``rho/h``: the drop radius over the
+prestretched thickness h = H / lam^2 (the FEM's mesh needs rho >= 2 h); ``rho/l_s``: the FEM does not
+converge on smaller drops near Neumann's limit; ``delta/l_s``: the observation distances of ``angle_at``."""
+
+_TOL = 1e-9
+
+
+def _fmt(v: float) -> str:
+    return f"{v:.6g}"
+
+
+def _range_text(lo, hi, unit=""):
+    if lo == hi:
+        return f"only {_fmt(lo)}{unit}"
+    if math.isinf(hi):
+        return f">= {_fmt(lo)}{unit}"
+    return f"[{_fmt(lo)}, {_fmt(hi)}]{unit}"
+
+
+def _check(name: str, value: float, *, unit: str = "", scale: float = 1.0, what: str = "") -> None:
+    lo, hi = DOMAIN[name]
+    tol = _TOL * max(1.0, abs(lo), abs(hi) if math.isfinite(hi) else 0.0)
+    if not (lo - tol <= value <= hi + tol):
+        raise OutOfDomain(f"{name} = {_fmt(value * scale)}{unit} is outside the fast nonlinear model's domain "
+                          f"({name} {_range_text(lo * scale, hi * scale, unit)}){what}; use the FEM "
+                          f"(softridge.fem.solve) there")
+
+
+def check_domain(scene: Scene) -> None:
+    """Raise :class:`OutOfDomain` unless ``scene`` is inside :data:`DOMAIN`."""
+    if not isinstance(scene, Scene):
+        raise ValueError(f"scene must be a softridge Scene, got {type(scene).__name__}")
+    if scene.half_space:
+        raise OutOfDomain(f"thickness = inf (half-space) is outside the fast nonlinear model's domain (H/l_s "
+                          f"{_range_text(*DOMAIN['H/l_s'])}); use the FEM (softridge.fem.solve) there")
+    _check("contact_angle", scene.contact_angle, unit=" deg", scale=180.0 / math.pi)
+    if not isinstance(scene.shuttleworth, (int, float)):
+        raise OutOfDomain("shuttleworth: a surface law is outside the fast nonlinear model's domain "
+                          "(shuttleworth only 0); use the FEM (softridge.fem.solve) there")
+    _check("shuttleworth", float(scene.shuttleworth))
+    _check("gamma_sl/gamma_s", scene.gamma_sl / scene.gamma_s)
+    g = _C.groups(scene)
+    _check("gamma_l/2gamma_s", g["q"])
+    _check("stretch", g["lam"])
+    _check("H/l_s", g["H/l_s"])
+    _check("rho/H", g["rho/H"])
+    _check("rho/h", g["rho/H"] * g["lam"] ** 2, what=" (h = H/lam^2, the prestretched thickness)")
+    _check("rho/l_s", g["rho/l_s"])
+
+
+@dataclass(frozen=True)
+class Prediction:
+    """The interpolated FEM answer for one scene (:func:`predict`).
+
+    Attributes
+    ----------
+    scene : Scene
+    theta : float
+        Tip angle (rad), the definition of ``FemResult.theta`` (P2 tangents at the tip on the smallest
+        element, 1e-4 l_s).
+    height : float
+        Ridge height zeta(tip) - zeta(far) (m), the definition of ``FemResult.height``.
+    error : dict
+        Stated errors ``{"theta": rad, "height": m}`` against the converged FEM: held-out bound plus the
+        FEM's own estimate (module docstring).
+    """
+
+    scene: Scene
+    theta: float
+    height: float
+    error: dict
+    _deflection: float = field(repr=False, default=0.0)
+    _phi: tuple = field(repr=False, default=())
+    _phi_error: tuple = field(repr=False, default=())
+
+    def _exponent(self, delta: float) -> float:
+        ls = self.scene.elastocapillary_length
+        lo, hi = DOMAIN["delta/l_s"]
+        if not (isinstance(delta, (int, float, np.floating)) and math.isfinite(delta) and delta > 0):
+            raise ValueError(f"delta must be a finite length > 0 (m), got {delta!r}")
+        r = delta / ls
+        if not (lo * (1 - _TOL) <= r <= hi * (1 + _TOL)):
+            raise OutOfDomain(f"delta = {_fmt(delta * 1e6)} um = {_fmt(r)} l_s is outside the tabulated distances "
+                              f"(delta/l_s in [{_fmt(lo)}, {_fmt(hi)}], l_s = {_fmt(ls * 1e6)} um); use the FEM "
+                              f"(softridge.fem.solve) there")
+        return min(max(math.log10(r), math.log10(lo)), math.log10(hi))
+
+    def angle_at(self, delta: float) -> float:
+        """Opening angle (rad) seen at Euclidean distance ``delta`` (m) from the deformed tip, the definition
+        of ``FemResult.angle_at`` (cubic spline in log delta between the 17 tabulated distances);
+        :class:`OutOfDomain` outside delta/l_s in DOMAIN["delta/l_s"]."""
+        w = _T.log_delta_weights(_table(), self._exponent(delta))
+        return float(math.pi - self._deflection * float(np.dot(w, self._phi)))
+
+    def angle_error(self, delta: float) -> float:
+        """Stated error (rad) of :meth:`angle_at` ``(delta)``: the larger of the stated errors at the two
+        tabulated distances around delta."""
+        e = self._exponent(delta)
+        i, j = _table().delta_axis.cell(e)
+        return float(max(self._phi_error[i], self._phi_error[j]))
+
+
+def _stated(table, q: float) -> tuple[np.ndarray, float]:
+    """(held-out bound for [tip, deltas] in rad, relative height bound) of the q band of ``q``."""
+    st = table.stated
+    if not st:
+        raise OutOfDomain("the shipped table has no stated error (provisional table); use the FEM there")
+    edges = st["q_edges"]
+    k = min(max(int(np.searchsorted(edges, q, side="right")) - 1, 0), len(edges) - 2)
+    return np.asarray(st["angle"][k], dtype=float), float(st["height_rel"][k])
+
+
+def predict(scene: Scene) -> Prediction:
+    """The FEM's tip angle, chord angles and height for ``scene``, interpolated from the shipped table.
+
+    Parameters
+    ----------
+    scene : Scene
+        Inside :data:`DOMAIN` (alpha = 90 deg, gamma_sl = gamma_s, no Shuttleworth effect).
+
+    Returns
+    -------
+    Prediction
+        ``theta``, ``height``, ``error``, ``angle_at(delta)``, ``angle_error(delta)``.
+
+    Raises
+    ------
+    OutOfDomain
+        Outside :data:`DOMAIN`; the message names the parameter, its value and the range.
+    """
+    check_domain(scene)
+    t = _table()
+    g = _C.groups(scene)
+    q, lam, h = g["q"], g["lam"], g["H/l_s"]
+    u = min(_C.to_unit(lam, h, g["rho/H"]), 1.0)
+    v = t.values_at(q, lam, h, u)
+    fe = t.fem_error_at(q, lam, h, u)
+    dn = _C.neumann_deflection(q)
+    ang_bound, h_rel = _stated(t, q)
+    nd = len(t.delta_exponents)
+    phi = v[1:1 + nd]
+    height = float(v[-1] * scene.gamma_l / scene.shear_modulus)
+    ang_err = ang_bound + dn * fe[:1 + nd]
+    h_err = h_rel * abs(height) + fe[-1] * scene.gamma_l / scene.shear_modulus
+    theta = float(math.pi - dn * v[0])
+    if not (math.isfinite(theta) and math.isfinite(height) and np.isfinite(phi).all()):
+        raise OutOfDomain(f"the table has no converged FEM solves around this scene (q = {_fmt(q)}, lam = "
+                          f"{_fmt(lam)}, H/l_s = {_fmt(h)}, rho/H = {_fmt(g['rho/H'])}); use the FEM there")
+    return Prediction(scene=scene, theta=theta, height=height,
+                      error={"theta": float(ang_err[0]), "height": float(h_err)},
+                      _deflection=dn, _phi=tuple(float(x) for x in phi),
+                      _phi_error=tuple(float(x) for x in ang_err[1:]))
+
+
+def opening_angle(scene: Scene, *, delta: float | None = None) -> float:
+    """The tip angle (rad) of :func:`predict`, or its ``angle_at(delta)`` (delta in m): the entry of the
+    "nonlinear" model of :mod:`softridge.inverse`."""
+    p = predict(scene)
+    return p.theta if delta is None else p.angle_at(delta)
+
+
+def table_info() -> dict:
+    """The shipped table's provenance (package version, git revision, FEM options, date, solves, failures,
+    stated errors)."""
+    return dict(_table().provenance)

@@ -1,0 +1,191 @@
+"""``softridge.fast_nonlinear``: the interpolated FEM table against fresh FEM solves, its domain, its data file.
+
+Reference values: ``softridge.fem.solve`` on the same scene (the model's definition: it interpolates solves of
+that FEM), with the FEM's own estimated error (``FemResult.error`` / ``angle_error``, parent mesh).  The
+check is |fast - FEM| <= the fast model's stated error + the FEM's estimate; in the default suite on
+refinement-1 meshes (whose estimate is large enough to cover their own discretisation error), in the slow
+test on the table's own refinement.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import random
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from softridge import fast_nonlinear as F
+from softridge.scene import PAPER_SCENE, Scene
+
+MU, GS = 1e3, 30e-3
+LS = GS / (2 * MU)
+
+
+def _scene(q, lam, h_over_ls, rho_over_h, **extra):
+    return Scene(shear_modulus=MU, thickness=h_over_ls * LS, gamma_s=GS, gamma_l=2 * q * GS,
+                 drop_radius=rho_over_h * h_over_ls * LS, stretch=lam, **extra)
+
+
+def _random_scenes(n, seed):
+    """Scenes drawn uniformly inside DOMAIN (q, lam, log H/l_s, H/rho between 0 and its largest value)."""
+    rnd = random.Random(seed)
+    d = F.DOMAIN
+    out = []
+    while len(out) < n:
+        q = rnd.uniform(*d["gamma_l/2gamma_s"])
+        lam = rnd.uniform(*d["stretch"])
+        h = math.exp(rnd.uniform(math.log(d["H/l_s"][0]), math.log(d["H/l_s"][1])))
+        y_max = min(1 / d["rho/H"][0], lam ** 2 / d["rho/h"][0], h / d["rho/l_s"][0])
+        y = rnd.uniform(0.02, 1.0) * y_max
+        s = _scene(q, lam, h, 1 / y)
+        F.check_domain(s)
+        out.append(s)
+    return out
+
+
+def _inside():
+    d = F.DOMAIN
+    q = 0.5 * sum(d["gamma_l/2gamma_s"])
+    lam = d["stretch"][0]
+    return _scene(q, lam, 5.0, 10.0)
+
+
+# ---- the domain -------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("change, name", [
+    (dict(gamma_l=2 * 0.95 * GS), "gamma_l/2gamma_s"),
+    (dict(stretch=0.7), "stretch"),
+    (dict(stretch=2.1), "stretch"),
+    (dict(thickness=0.5 * LS, drop_radius=20 * LS), "H/l_s"),
+    (dict(thickness=25 * LS, drop_radius=1000 * LS), "H/l_s"),
+    (dict(thickness=6 * LS, drop_radius=10.5 * LS), "rho/H"),
+    (dict(thickness=2 * LS, drop_radius=8 * LS), "rho/l_s"),
+    (dict(contact_angle=math.radians(80)), "contact_angle"),
+    (dict(shuttleworth=0.5), "shuttleworth"),
+])
+def test_out_of_domain_names_the_parameter(change, name):
+    """Each group just outside DOMAIN raises OutOfDomain (a ValueError) naming it, its value and range."""
+    s = _inside().replace(**change)
+    with pytest.raises(F.OutOfDomain, match=name.replace("/", "/")) as info:
+        F.predict(s)
+    assert isinstance(info.value, ValueError)
+    assert "outside" in str(info.value)
+
+
+def test_out_of_domain_prestretched_thickness_and_half_space():
+    """rho < 2 h (h = H/lam^2, what the FEM mesh needs) and a half-space are refused."""
+    lam = max(F.DOMAIN["stretch"][0], 0.75)
+    s = _scene(0.3, lam, 10.0, 2.0 / lam ** 2 * 0.9)
+    with pytest.raises(F.OutOfDomain, match=r"rho/(h|H)"):
+        F.predict(s)
+    with pytest.raises(F.OutOfDomain, match="half-space"):
+        F.predict(_inside().replace(thickness=math.inf))
+
+
+def test_out_of_domain_delta():
+    """angle_at outside the tabulated distances raises OutOfDomain naming delta."""
+    p = F.predict(_inside())
+    with pytest.raises(F.OutOfDomain, match="delta"):
+        p.angle_at(2 * LS)
+    with pytest.raises(F.OutOfDomain, match="delta"):
+        p.angle_at(0.5e-4 * LS)
+    assert math.isfinite(p.angle_at(LS)) and math.isfinite(p.angle_at(1e-4 * LS))
+
+
+def test_gamma_sl_other_than_gamma_s_is_refused():
+    """gamma_sl != gamma_s happens only off alpha = 90 deg (Young), which is refused first."""
+    s = _inside().replace(contact_angle=math.radians(100))
+    with pytest.raises(F.OutOfDomain, match="contact_angle"):
+        F.predict(s)
+
+
+# ---- the prediction ---------------------------------------------------------------------------------------
+def test_prediction_fields_and_limits():
+    """Finite values, positive stated errors; q -> 0 gives the flat layer (theta = pi, no height)."""
+    p = F.predict(_inside())
+    assert 0 < p.theta < math.pi and p.height > 0
+    assert p.error["theta"] > 0 and p.error["height"] > 0
+    assert p.angle_error(1e-6) > 0
+    flat = F.predict(_inside().replace(gamma_l=0.0))
+    assert flat.theta == pytest.approx(math.pi, abs=1e-12) and flat.height == 0.0
+    assert F.opening_angle(_inside()) == p.theta
+    assert F.opening_angle(_inside(), delta=1e-6) == p.angle_at(1e-6)
+
+
+def test_scale_invariance():
+    """Only the groups matter: the same groups with another material give the same angles, heights x l_s."""
+    s = _inside()
+    t = Scene(shear_modulus=4 * MU, thickness=s.thickness * 2, gamma_s=GS * 8, gamma_l=s.gamma_l * 8,
+              drop_radius=s.drop_radius * 2, stretch=s.stretch)
+    a, b = F.predict(s), F.predict(t)
+    assert b.theta == pytest.approx(a.theta, abs=1e-12)
+    assert b.height == pytest.approx(2 * a.height, rel=1e-12)
+    assert b.angle_at(2e-6) == pytest.approx(a.angle_at(1e-6), abs=1e-12)
+
+
+def test_predict_imports_neither_numba_nor_scipy_nor_the_fem():
+    """The CLI's cold path: predict loads numpy and the table only."""
+    code = ("import sys, softridge.fast_nonlinear as f\n"
+            "from softridge.scene import Scene\n"
+            f"s = Scene(shear_modulus=1e3, thickness={5 * LS!r}, gamma_s=0.03, gamma_l=0.012, "
+            f"drop_radius={50 * LS!r}, stretch={F.DOMAIN['stretch'][0]!r})\n"
+            "p = f.predict(s); p.angle_at(1e-6)\n"
+            "bad = [m for m in sys.modules if m.split('.')[0] in ('numba', 'scipy') or m.startswith('softridge.fem')]\n"
+            "assert not bad, bad\n")
+    subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_table_provenance():
+    """The data file says how it was built: version, git revision, FEM options, date, solves, failures,
+    the held-out statistics behind the stated error."""
+    info = F.table_info()
+    for key in ("softridge_version", "git_rev", "fem_options", "date_utc", "training_solved", "failures",
+                "stated_error", "domain"):
+        assert key in info, key
+    assert info["fem_options"]["fem"]["refinement"] >= 2
+    json.dumps(info)
+
+
+# ---- against the FEM ---------------------------------------------------------------------------------------
+DELTAS = (1e-4, 1e-3, 0.0667, 0.3, 1.0)  # in l_s (0.0667 l_s = 1 um on the paper's material)
+
+
+def _compare(scene, refinement):
+    from softridge import fem
+
+    p = F.predict(scene)
+    r = fem.solve(scene, refinement=refinement)
+    ls = scene.elastocapillary_length
+    rows = [("theta", p.theta, r.theta, p.error["theta"], r.error["theta"])]
+    for d in DELTAS:
+        rows.append((f"angle_at({d:g} l_s)", p.angle_at(d * ls), r.angle_at(d * ls), p.angle_error(d * ls),
+                     r.angle_error(d * ls)))
+    rows.append(("height", p.height, r.height, p.error["height"], r.error["height"]))
+    bad = [(n, a, b, e1, e2) for n, a, b, e1, e2 in rows if not abs(a - b) <= e1 + e2]
+    return bad
+
+
+@pytest.mark.parametrize("scene", _random_scenes(3, seed=2026), ids=lambda s: f"q{s.gamma_l / 2 / GS:.2f}")
+def test_random_scenes_against_coarse_fem(scene):
+    """Three scenes drawn inside DOMAIN (seed 2026): |fast - FEM(refinement 1)| <= stated + FEM estimate."""
+    assert _compare(scene, 1) == []
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("scene", _random_scenes(24, seed=7), ids=lambda s: f"q{s.gamma_l / 2 / GS:.2f}")
+def test_random_scenes_against_fem(scene):
+    """24 scenes drawn inside DOMAIN (seed 7): |fast - FEM(refinement 2)| <= stated + FEM estimate."""
+    assert _compare(scene, 2) == []
+
+
+def test_paper_scene_inside_or_named():
+    """The paper's scene (q = 0.8) is served, or refused with the reason."""
+    try:
+        p = F.predict(PAPER_SCENE)
+    except F.OutOfDomain as exc:
+        assert "gamma_l/2gamma_s" in str(exc) or "stretch" in str(exc)
+    else:
+        assert np.isfinite(p.theta)
