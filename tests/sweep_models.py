@@ -17,3 +17,28 @@ def slow_angle(scene):
             fh.write(f"{os.getpid()}\n")
     time.sleep(float(os.environ.get("SWEEP_TEST_DELAY", "0.05")))
     return na.opening_angle(scene)
+
+
+def two_columns(scene, scale=1.0):
+    """A ColumnsTask function: two named values per point (the Peach-Koehler angle and gamma_l x scale), and
+    the native thread counts of the process (OpenBLAS copies loaded, via their getters); NaN for q > 0.6."""
+    q = scene.gamma_l / (2 * scene.gamma_s)
+    return {"angle": na.opening_angle(scene), "scaled": scene.gamma_l * scale if q <= 0.6 else float("nan"),
+            "blas_threads": float(max(_blas_threads() or [0]))}
+
+
+def _blas_threads():
+    import ctypes
+
+    out = []
+    with open("/proc/self/maps") as fh:
+        libs = {line.split()[-1] for line in fh if "openblas" in line.lower() and ".so" in line}
+    for lib in libs:
+        h = ctypes.CDLL(lib)
+        for sym in ("scipy_openblas_get_num_threads64_", "scipy_openblas_get_num_threads", "openblas_get_num_threads",
+                    "openblas_get_num_threads64_"):
+            f = getattr(h, sym, None)
+            if f is not None:
+                out.append(f())
+                break
+    return out

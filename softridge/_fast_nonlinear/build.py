@@ -4,7 +4,7 @@
 :func:`solve_row` over the training nodes (the tensor grid of :mod:`.coords`) and the held-out scenes
 (:func:`heldout_points`: drawn at random inside the domain with a fixed seed, never used to fit), into
 ``DIR/solves.csv``; :func:`assemble` turns that file into ``DIR/fast_nonlinear.npz`` (the shipped table, with
-its held-out errors and provenance).  The points are ordered by stretch block (1, 1.25, 1.5, 0.75, 2) with
+its held-out errors and provenance).  The points are ordered by stretch block (1, 1.5, 0.75, 2, 1.25) with
 the held-out scenes each block newly covers right after it, so that a build cut short still gives a table
 (over the stretch range its finished blocks span).  Imports the FEM: never imported by ``predict``.
 """
@@ -27,9 +27,9 @@ __all__ = ["solve_row", "TASK", "training_points", "heldout_points", "build_poin
 
 N_HELDOUT = 48
 SEED = 11
-LAM_ORDER = (1.0, 1.25, 1.5, 0.75, 2.0)
-Q_SPLIT = 0.78
-DEFAULT_OPTIONS = {"refinement": 2, "max_time": 120.0}
+LAM_ORDER = (1.0, 1.5, 0.75, 2.0, 1.25)
+Q_SPLIT = 0.8
+DEFAULT_OPTIONS = {"refinement": 2, "max_time": 600.0}
 
 _DELTA_NAMES = [f"a{k:02d}" for k in range(len(C.DELTA_EXPONENTS))]
 COLUMNS = (("theta", "rad"), ("theta_err", "rad"), ("height", "m"), ("height_err", "m"),
@@ -37,7 +37,7 @@ COLUMNS = (("theta", "rad"), ("theta_err", "rad"), ("height", "m"), ("height_err
            ("h_min_over_ls", "1"), ("plane", "1"), ("fem_seconds", "s"))
 
 
-def solve_row(scene, refinement: int = 2, max_time: float = 120.0) -> dict:
+def solve_row(scene, refinement: int = 2, max_time: float = 600.0) -> dict:
     """One FEM solve (``softridge.fem.solve``, its parent-mesh error estimate on) and the tabulated values:
     tip angle, height, ``angle_at(delta)`` at delta = l_s 10**DELTA_EXPONENTS, each with its estimated error.
     A scene with rho/H >= PLANE_RHO_OVER_H is solved as the straight contact line (plane-strain FEM)."""
@@ -86,7 +86,7 @@ def heldout_points(n: int = N_HELDOUT, seed: int = SEED) -> list[tuple]:
 def build_points() -> list[tuple]:
     """Every point of the build in its order: (role, (q, lam, H/l_s, u)), role "train" or "heldout".
 
-    Blocks: each stretch of :data:`LAM_ORDER` with the q nodes up to Q_SPLIT, then each stretch with the q
+    Blocks: each stretch of :data:`LAM_ORDER` (widest stretch range first, then the inner node) with the q nodes up to Q_SPLIT, then each stretch with the q
     nodes above it (the hardest solves last); after each block, the held-out scenes that the finished blocks
     now cover (inside their stretch range and q range)."""
     held = heldout_points()

@@ -30,7 +30,7 @@ RHO_OVER_H_MIN = 2.0
 RHO_OVER_PRESTRETCHED_H_MIN = 2.0     # rho >= 2 h, h = H / lam^2: what the FEM mesh needs
 RHO_OVER_LS_MIN = 10.0                # the FEM does not converge on smaller drops at q = 0.8 (rho/l_s <= 5)
 
-Q_NODES = (0.05, 0.3, 0.5, 0.65, 0.78, 0.9)
+Q_NODES = (0.05, 0.3, 0.5, 0.65, 0.8, 0.9)
 LAM_NODES = (0.75, 1.0, 1.25, 1.5, 2.0)
 H_NODES = (1.0, 2.5, 7.0, 20.0)       # H / l_s
 U_NODES = (0.0, 0.5, 1.0)

@@ -14,7 +14,7 @@ __all__ = ["heldout_errors", "stated_error", "placeholder_error", "fill_holes", 
 SAFETY = 1.5
 """Stated interpolation error = SAFETY x the largest held-out error of the q band."""
 
-Q_EDGES = (0.0, 0.5, 0.7, 0.78, 0.9)
+Q_EDGES = (0.0, 0.5, 0.7, 0.8, 0.9)
 """The q bands of the stated error (the error grows steeply with q)."""
 
 

@@ -29,7 +29,7 @@ def tables_command(
     workers: Annotated[Optional[str], typer.Option("--workers", help="Worker processes (default: the cores).")] = None,
     resume: Annotated[bool, typer.Option("--resume", help="Keep the solves already in DIR/solves.csv.")] = False,
     refinement: Annotated[Optional[str], typer.Option("--refinement", help="FEM mesh level (default 2).")] = None,
-    max_time: Annotated[Optional[str], typer.Option("--max-time", help="FEM time budget per solve, s (default 120).")] = None,
+    max_time: Annotated[Optional[str], typer.Option("--max-time", help="FEM time budget per solve, s (default 600: wall time, generous for a shared machine).")] = None,
     assemble_only: Annotated[bool, typer.Option("--assemble-only", help="No solves: write the table from "
                                                 "DIR/solves.csv as it is.")] = False,
     quiet: QuietOpt = False,

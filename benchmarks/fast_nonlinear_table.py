@@ -1,0 +1,99 @@
+"""Which interpolation of the FEM table is best?  Held-out errors of several choices, side by side.
+
+For a build directory (``softridge tables build --out DIR``; its ``solves.csv``), assembles the table with
+each choice of axis coordinates and interpolation (``softridge._fast_nonlinear.table.AXES``) and prints, over
+the held-out FEM solves (never used to fit), the largest |table - FEM| of the tip angle, of angle_at(delta)
+over delta/l_s in [1e-4, 1] and of the height, per q band.  Also: the error of the cubic spline in
+log10(delta) between the 17 tabulated distances (each inner distance left out in turn, on the held-out
+FEM rows themselves), and the worst held-out scenes of the chosen table.
+
+    PYTHONPATH=$PWD .venv/bin/python benchmarks/fast_nonlinear_table.py DIR [--partial]
+"""
+
+from __future__ import annotations
+
+import argparse
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from softridge._fast_nonlinear import build as B
+from softridge._fast_nonlinear import coords as C
+from softridge._fast_nonlinear import validate as V
+from softridge._fast_nonlinear.table import AXES, Table, axis_weights
+
+CHOICES = {
+    "cubic: q, lam, l_s/H, u (default)": AXES,
+    "linear: q, lam, l_s/H, u": {"q": ("q", "linear"), "lam": ("lam", "linear"), "H": ("inv", "linear"),
+                                 "u": ("id", "linear")},
+    "cubic: q^2, lam, l_s/H, u": {"q": ("q2", "cubic")},
+    "cubic: q, log lam, l_s/H, u": {"lam": ("loglam", "cubic")},
+    "cubic: q, lam, log H/l_s, u": {"H": ("log", "cubic")},
+    "cubic, u linear": {"u": ("id", "linear")},
+}
+
+
+def _load(path):
+    with np.load(path, allow_pickle=False) as f:
+        return {k: f[k] for k in f.files}
+
+
+def _report(name, data, axes):
+    t = Table(data, axes=axes)
+    e = V.heldout_errors(t, data["ho_points"], data["ho_phi"], data["ho_hn"])
+    ang, hr, pts = np.degrees(e["angle"]), 100 * e["height_rel"], e["points"]
+    line = [f"{name:36s}"]
+    for lo, hi in zip(V.Q_EDGES[:-1], V.Q_EDGES[1:]):
+        m = (pts[:, 0] >= lo) & (pts[:, 0] <= hi)
+        if m.any():
+            line.append(f"{m.sum():3d} {ang[m, 0].max():6.3f} {ang[m, 1:].max():6.3f} {hr[m].max():6.3f}")
+        else:
+            line.append(f"{'-':>24s}")
+    line.append(f"| all {len(pts):3d} {ang[:, 0].max():6.3f} {ang[:, 1:].max():6.3f} {hr.max():6.3f}")
+    print(" ".join(line))
+    return e
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("dir", type=Path)
+    ap.add_argument("--partial", action="store_true", help="assemble an unfinished build (missing nodes filled)")
+    a = ap.parse_args()
+    print("# held-out |table - FEM|: per q band: n, tip [deg], worst angle_at over delta [deg], height [%]")
+    print("# bands " + ", ".join(f"q in [{lo}, {hi}]" for lo, hi in zip(V.Q_EDGES[:-1], V.Q_EDGES[1:])))
+    with tempfile.TemporaryDirectory() as tmp:
+        target = Path(tmp) / "t.npz"
+        summary = B.assemble(a.dir, target=target, partial=a.partial)
+        print(f"# table: {summary}")
+        data = _load(target)
+    for name, axes in CHOICES.items():
+        _report(name, data, axes)
+
+    # the spline in log10(delta): leave each inner tabulated distance out, on the held-out FEM rows
+    ex = np.asarray(C.DELTA_EXPONENTS)
+    phi = data["ho_phi"][:, 1:]
+    dn = np.array([C.neumann_deflection(p[0]) for p in data["ho_points"]])
+    worst = 0.0
+    for k in range(1, len(ex) - 1):
+        keep = [j for j in range(len(ex)) if j != k]
+        w = axis_weights(ex[keep], ex[k], "id", "cubic")
+        err = np.abs(dn * (phi[:, keep] @ w - phi[:, k]))
+        worst = max(worst, float(np.degrees(err.max())))
+    print(f"# cubic spline in log10(delta), each inner node left out (spacing 0.5 decade instead of 0.25): "
+          f"worst {worst:.4f} deg over {len(phi)} held-out rows")
+
+    e = V.heldout_errors(Table(data), data["ho_points"], data["ho_phi"], data["ho_hn"])
+    order = np.argsort(-np.nanmax(e["angle"], axis=1))[:8]
+    print("# worst held-out scenes (default table): q, lam, H/l_s, u | tip, worst delta [deg] | height [%] | "
+          "FEM's own estimate there: worst angle [deg], height [%]")
+    for i in order:
+        p = e["points"][i]
+        fe = np.degrees(np.nanmax(data["ho_phi_err"][i] * C.neumann_deflection(p[0])))
+        he = 100 * data["ho_hn_err"][i] / data["ho_hn"][i]
+        print(f"  {p[0]:.3f} {p[1]:.3f} {p[2]:6.2f} {p[3]:.2f} | {np.degrees(e['angle'][i, 0]):6.3f} "
+              f"{np.degrees(e['angle'][i, 1:].max()):6.3f} | {100 * e['height_rel'][i]:6.3f} | {fe:6.3f} {he:6.3f}")
+
+
+if __name__ == "__main__":
+    main()
