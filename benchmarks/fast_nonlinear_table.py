@@ -21,16 +21,18 @@ import numpy as np
 from softridge._fast_nonlinear import build as B
 from softridge._fast_nonlinear import coords as C
 from softridge._fast_nonlinear import validate as V
-from softridge._fast_nonlinear.table import AXES, Table, axis_weights
+from softridge._fast_nonlinear.table import Table, axis_weights
 
-CHOICES = {
-    "cubic: q, lam, l_s/H, u (default)": AXES,
-    "linear: q, lam, l_s/H, u": {"q": ("q", "linear"), "lam": ("lam", "linear"), "H": ("inv", "linear"),
-                                 "u": ("id", "linear")},
-    "cubic: q^2, lam, l_s/H, u": {"q": ("q2", "cubic")},
-    "cubic: q, log lam, l_s/H, u": {"lam": ("loglam", "cubic")},
-    "cubic: q, lam, log H/l_s, u": {"H": ("log", "cubic")},
-    "cubic, u linear": {"u": ("id", "linear")},
+CHOICES = {  # (angle axes, height axes) overrides
+    "cubic: q, lam, l_s/H (height: log H), u (default)": ({}, {}),
+    "cubic, height also in l_s/H": ({}, {"H": ("inv", "cubic")}),
+    "linear everywhere": ({"q": ("q", "linear"), "lam": ("lam", "linear"), "H": ("inv", "linear"),
+                           "u": ("id", "linear")}, {"q": ("q", "linear"), "lam": ("lam", "linear"),
+                                                    "H": ("log", "linear"), "u": ("id", "linear")}),
+    "cubic: q^2 instead of q": ({"q": ("q2", "cubic")}, {}),
+    "cubic: log lam instead of lam": ({"lam": ("loglam", "cubic")}, {}),
+    "cubic: angles in log H": ({"H": ("log", "cubic")}, {}),
+    "cubic, u linear": ({"u": ("id", "linear")}, {"u": ("id", "linear")}),
 }
 
 
@@ -40,7 +42,7 @@ def _load(path):
 
 
 def _report(name, data, axes):
-    t = Table(data, axes=axes)
+    t = Table(data, axes=axes[0], height_axes=axes[1])
     e = V.heldout_errors(t, data["ho_points"], data["ho_phi"], data["ho_hn"])
     ang, hr, pts = np.degrees(e["angle"]), 100 * e["height_rel"], e["points"]
     line = [f"{name:36s}"]

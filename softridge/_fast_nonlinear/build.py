@@ -4,7 +4,7 @@
 :func:`solve_row` over the training nodes (the tensor grid of :mod:`.coords`) and the held-out scenes
 (:func:`heldout_points`: drawn at random inside the domain with a fixed seed, never used to fit), into
 ``DIR/solves.csv``; :func:`assemble` turns that file into ``DIR/fast_nonlinear.npz`` (the shipped table, with
-its held-out errors and provenance).  The points are ordered by stretch block (1, 1.5, 0.75, 2, 1.25) with
+its held-out errors and provenance).  The points are ordered by stretch block (1, 1.5, 1.25, 0.75, 2) with
 the held-out scenes each block newly covers right after it, so that a build cut short still gives a table
 (over the stretch range its finished blocks span).  Imports the FEM: never imported by ``predict``.
 """
@@ -27,7 +27,7 @@ __all__ = ["solve_row", "TASK", "training_points", "heldout_points", "build_poin
 
 N_HELDOUT = 48
 SEED = 11
-LAM_ORDER = (1.0, 1.5, 0.75, 2.0, 1.25)
+LAM_ORDER = (1.0, 1.5, 1.25, 0.75, 2.0)
 Q_SPLIT = 0.8
 DEFAULT_OPTIONS = {"refinement": 2, "max_time": 600.0}
 
@@ -86,7 +86,7 @@ def heldout_points(n: int = N_HELDOUT, seed: int = SEED) -> list[tuple]:
 def build_points() -> list[tuple]:
     """Every point of the build in its order: (role, (q, lam, H/l_s, u)), role "train" or "heldout".
 
-    Blocks: each stretch of :data:`LAM_ORDER` (widest stretch range first, then the inner node) with the q nodes up to Q_SPLIT, then each stretch with the q
+    Blocks: each stretch of :data:`LAM_ORDER` (the paper's range 1-1.5 first) with the q nodes up to Q_SPLIT, then each stretch with the q
     nodes above it (the hardest solves last); after each block, the held-out scenes that the finished blocks
     now cover (inside their stretch range and q range)."""
     held = heldout_points()
@@ -158,7 +158,8 @@ def _read(out_dir: Path):
 
 
 def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int | None = None,
-             target=None, axes: dict | None = None, partial: bool = False) -> dict:
+             target=None, axes: dict | None = None, height_axes: dict | None = None,
+             partial: bool = False) -> dict:
     """``out_dir/solves.csv`` -> ``target`` (default ``out_dir/fast_nonlinear.npz``).
 
     Arrays: ``phi`` [q, lam, H, u, 1 + n_delta] ((pi - theta)/(2 asin q): the tip then each delta), ``hn``
@@ -252,9 +253,10 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
         ho_phi=np.array([v[0] for _, v in ho]).reshape(-1, 1 + nd),
         ho_phi_err=np.array([v[1] for _, v in ho]).reshape(-1, 1 + nd),
         ho_hn=np.array([v[2] for _, v in ho]), ho_hn_err=np.array([v[3] for _, v in ho]))
-    table = Table({**arrays, "provenance": np.array(json.dumps(prov))}, axes=axes)
+    table = Table({**arrays, "provenance": np.array(json.dumps(prov))}, axes=axes, height_axes=height_axes)
     errs = V.heldout_errors(table, ho_p, arrays["ho_phi"], arrays["ho_hn"])
     prov["axes"] = {k: list(v) for k, v in table.axes_spec.items()}
+    prov["height_axes"] = {k: list(v) for k, v in table.height_axes_spec.items()}
     if len(ho):
         prov["stated_error"] = V.stated_error(errs)
         prov["heldout_worst"] = _worst(errs)

@@ -20,8 +20,11 @@ __all__ = ["Table", "load", "axis_weights", "AXES", "DATA_FILE"]
 
 DATA_FILE = Path(__file__).resolve().parent.parent / "data" / "fast_nonlinear.npz"
 
-# axis -> (coordinate, interpolation): the coordinate maps the group to the axis variable
+# axis -> (coordinate, interpolation): the coordinate maps the group to the axis variable.  The angles are
+# interpolated in l_s/H (they level off for thick layers), the height in log(H/l_s) (it grows like log H);
+# benchmarks/fast_nonlinear_table.py compares the choices on the held-out solves.
 AXES = {"q": ("q", "cubic"), "lam": ("lam", "cubic"), "H": ("inv", "cubic"), "u": ("id", "cubic")}
+HEIGHT_AXES = {"H": ("log", "cubic")}
 
 _COORD = {"q": lambda v: v, "q2": lambda v: v * v, "lam": lambda v: v, "loglam": np.log, "inv": lambda v: 1.0 / v,
           "log": np.log, "id": lambda v: v}
@@ -91,14 +94,14 @@ def axis_weights(nodes, value, coord="id", kind="cubic") -> np.ndarray:
 class Table:
     """The loaded table: node vectors, values, the FEM's estimates, the held-out data and the provenance."""
 
-    def __init__(self, data: dict, axes: dict | None = None):
+    def __init__(self, data: dict, axes: dict | None = None, height_axes: dict | None = None):
         self.data = data
         axes = dict(AXES, **(axes or {}))
-        self.axes_spec = axes
-        self.q = Axis(data["q_nodes"], *axes["q"])
-        self.lam = Axis(data["lam_nodes"], *axes["lam"])
-        self.h = Axis(data["h_nodes"], *axes["H"])
-        self.u = Axis(data["u_nodes"], *axes["u"])
+        haxes = dict(axes, **HEIGHT_AXES, **(height_axes or {}))
+        self.axes_spec, self.height_axes_spec = axes, haxes
+        names = (("q", "q_nodes"), ("lam", "lam_nodes"), ("H", "h_nodes"), ("u", "u_nodes"))
+        self.q, self.lam, self.h, self.u = (Axis(data[k], *axes[a]) for a, k in names)
+        self.height_axes = [Axis(data[k], *haxes[a]) for a, k in names]
         self.delta_exponents = np.asarray(data["delta_exponents"], dtype=float)
         self.delta_axis = Axis(self.delta_exponents, "id", "cubic")
         # values: phi (tip + deltas) and hn stacked on the last axis
@@ -107,15 +110,19 @@ class Table:
         self.provenance = json.loads(str(data["provenance"]))
         self.stated = self.provenance.get("stated_error")
 
-    def _contract(self, arr, q, lam, h, u):
-        r = np.tensordot(self.q.weights(q), arr, 1)
-        r = np.tensordot(self.lam.weights(lam), r, 1)
-        r = np.tensordot(self.h.weights(h), r, 1)
-        return np.tensordot(self.u.weights(u), r, 1)
+    @staticmethod
+    def _contract(axes, arr, point):
+        r = arr
+        for axis, value in zip(axes, point):
+            r = np.tensordot(axis.weights(value), r, 1)
+        return r
 
     def values_at(self, q, lam, h, u) -> np.ndarray:
         """[phi_tip, phi(delta_0..delta_16), hn] at table coordinates (q, lam, H/l_s, u)."""
-        return self._contract(self.values, q, lam, h, u)
+        point = (q, lam, h, u)
+        angles = self._contract((self.q, self.lam, self.h, self.u), self.values[..., :-1], point)
+        height = self._contract(self.height_axes, self.values[..., -1], point)
+        return np.append(angles, height)
 
     def fem_error_at(self, q, lam, h, u) -> np.ndarray:
         """The largest FEM estimate (same scaling as :meth:`values_at`) over the nodes of the cell around
@@ -131,7 +138,9 @@ def load(path: str | None = None) -> Table:
     p = Path(path) if path is not None else DATA_FILE
     with np.load(p, allow_pickle=False) as f:
         data = {k: f[k] for k in f.files}
-    return Table(data)
+    prov = json.loads(str(data["provenance"]))
+    tup = lambda d: {k: tuple(v) for k, v in (d or {}).items()}  # noqa: E731
+    return Table(data, axes=tup(prov.get("axes")), height_axes=tup(prov.get("height_axes")))
 
 
 def log_delta_weights(table: Table, exponent: float) -> np.ndarray:
