@@ -25,7 +25,7 @@ from . import coords as C
 __all__ = ["solve_row", "TASK", "training_points", "heldout_points", "build_points", "build", "assemble",
            "COLUMNS", "DEFAULT_OPTIONS", "N_HELDOUT", "SEED", "LAM_ORDER"]
 
-N_HELDOUT = 48
+N_HELDOUT = 64
 SEED = 11
 LAM_ORDER = (1.0, 1.5, 1.25, 0.75, 2.0)
 Q_SPLIT = 0.8
@@ -71,11 +71,17 @@ def training_points(lam: float, qs=C.Q_NODES) -> list[tuple]:
 
 
 def heldout_points(n: int = N_HELDOUT, seed: int = SEED) -> list[tuple]:
-    """``n`` scenes (q, lam, H/l_s, u) drawn uniformly in q, lam, log(H/l_s) and u inside the domain."""
+    """``n`` scenes (q, lam, H/l_s, u) drawn at random inside the domain, stratified in q (the same number in
+    each band of ``validate.Q_EDGES``: the error grows steeply with q), uniform within a band and in lam,
+    log(H/l_s) and u."""
+    from .validate import Q_EDGES
+
     rnd = random.Random(seed)
+    bands = list(zip(Q_EDGES[:-1], Q_EDGES[1:]))
     out = []
-    for _ in range(n):
-        q = rnd.uniform(0.0, C.Q_MAX)
+    for i in range(n):
+        lo, hi = bands[i % len(bands)]
+        q = rnd.uniform(lo, hi)
         lam = rnd.uniform(*C.LAM_RANGE)
         h = math.exp(rnd.uniform(math.log(C.H_RANGE[0]), math.log(C.H_RANGE[1])))
         u = rnd.uniform(0.0, 1.0)
