@@ -260,7 +260,7 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
         ho_phi_err=np.array([v[1] for _, v in ho]).reshape(-1, 1 + nd),
         ho_hn=np.array([v[2] for _, v in ho]), ho_hn_err=np.array([v[3] for _, v in ho]))
     table = Table({**arrays, "provenance": np.array(json.dumps(prov))}, axes=axes, height_axes=height_axes)
-    errs = V.heldout_errors(table, ho_p, arrays["ho_phi"], arrays["ho_hn"])
+    errs = V.heldout_errors(table, ho_p, arrays["ho_phi"], arrays["ho_hn"], arrays["ho_phi_err"], arrays["ho_hn_err"])
     prov["axes"] = {k: list(v) for k, v in table.axes_spec.items()}
     prov["height_axes"] = {k: list(v) for k, v in table.height_axes_spec.items()}
     if len(ho):

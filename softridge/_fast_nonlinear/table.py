@@ -97,7 +97,7 @@ class Table:
     def __init__(self, data: dict, axes: dict | None = None, height_axes: dict | None = None):
         self.data = data
         axes = dict(AXES, **(axes or {}))
-        haxes = dict(axes, **HEIGHT_AXES, **(height_axes or {}))
+        haxes = {**axes, **HEIGHT_AXES, **(height_axes or {})}
         self.axes_spec, self.height_axes_spec = axes, haxes
         names = (("q", "q_nodes"), ("lam", "lam_nodes"), ("H", "h_nodes"), ("u", "u_nodes"))
         self.q, self.lam, self.h, self.u = (Axis(data[k], *axes[a]) for a, k in names)
@@ -107,6 +107,7 @@ class Table:
         # values: phi (tip + deltas) and hn stacked on the last axis
         self.values = np.concatenate([data["phi"], data["hn"][..., None]], axis=-1)
         self.fem_err = np.concatenate([data["phi_err"], data["hn_err"][..., None]], axis=-1)
+        self.fem_err_max = np.nanmax(self.fem_err.reshape(-1, self.fem_err.shape[-1]), axis=0)
         self.provenance = json.loads(str(data["provenance"]))
         self.stated = self.provenance.get("stated_error")
 
@@ -128,8 +129,10 @@ class Table:
         """The largest FEM estimate (same scaling as :meth:`values_at`) over the nodes of the cell around
         the point (the 16 corners)."""
         cq, cl, ch, cu = self.q.cell(q), self.lam.cell(lam), self.h.cell(h), self.u.cell(u)
-        block = self.fem_err[np.ix_(cq, cl, ch, cu)]
-        return np.nanmax(block.reshape(-1, block.shape[-1]), axis=0)
+        block = self.fem_err[np.ix_(cq, cl, ch, cu)].reshape(-1, self.fem_err.shape[-1])
+        ok = np.isfinite(block)
+        # a corner without an estimate (a filled node, a parent solve that failed): the table's largest one
+        return np.where(ok.any(axis=0), np.max(np.where(ok, block, -np.inf), axis=0), self.fem_err_max)
 
 
 @lru_cache(maxsize=4)

@@ -18,9 +18,10 @@ Q_EDGES = (0.0, 0.5, 0.7, 0.8, 0.9)
 """The q bands of the stated error (the error grows steeply with q)."""
 
 
-def heldout_errors(table, points, phi, hn) -> dict:
+def heldout_errors(table, points, phi, hn, phi_err=None, hn_err=None) -> dict:
     """|table - FEM| at the held-out scenes: ``angle`` [n, 1 + n_delta] (rad; tip then each delta), ``height_rel``
-    [n] (relative), ``points`` [n, 4] (q, lam, H/l_s, u), ``ok`` (finite prediction)."""
+    [n] (relative), ``points`` [n, 4] (q, lam, H/l_s, u), ``ok`` (finite prediction); with the held-out FEM's
+    own estimates (same scaling as ``phi``, ``hn``), also ``angle_fem`` and ``height_rel_fem``."""
     pts = np.asarray(points, dtype=float).reshape(-1, 4)
     n = len(pts)
     nd1 = phi.shape[1] if n else 1 + len(table.delta_exponents)
@@ -31,14 +32,22 @@ def heldout_errors(table, points, phi, hn) -> dict:
         dn = C.neumann_deflection(q)
         ang[i] = np.abs(dn * (v[:nd1] - phi[i]))
         hrel[i] = abs(v[-1] - hn[i]) / abs(hn[i]) if hn[i] else np.nan
-    return {"angle": ang, "height_rel": hrel, "points": pts, "ok": np.isfinite(ang).all(axis=1)}
+    out = {"angle": ang, "height_rel": hrel, "points": pts, "ok": np.isfinite(ang).all(axis=1)}
+    if phi_err is not None and n:
+        dn = np.array([C.neumann_deflection(p[0]) for p in pts])
+        out["angle_fem"] = np.nan_to_num(np.abs(dn[:, None] * np.asarray(phi_err)[:, :nd1]), nan=0.0)
+        out["height_rel_fem"] = np.nan_to_num(np.abs(np.asarray(hn_err)) / np.abs(hn), nan=0.0)
+    return out
 
 
 def stated_error(errs: dict, q_edges=Q_EDGES, safety: float = SAFETY) -> dict:
-    """Per q band: SAFETY x the largest held-out error (rad per observable; relative for the height), the
-    number of held-out scenes behind it and the raw maxima; a band without held-out scenes takes the largest
-    bound of the bands below and above it (and says so)."""
-    pts, ang, hrel, ok = errs["points"], errs["angle"], errs["height_rel"], errs["ok"]
+    """Per q band: SAFETY x the largest held-out error (rad per observable; relative for the height) plus,
+    scene by scene, the held-out FEM's own estimate (the held-out value is itself off the converged FEM by up
+    to that), the number of held-out scenes behind it and the raw maxima; a band without held-out scenes
+    takes the largest bound of the other bands (and says so)."""
+    pts, ok = errs["points"], errs["ok"]
+    ang = errs["angle"] + errs.get("angle_fem", 0.0)
+    hrel = errs["height_rel"] + errs.get("height_rel_fem", 0.0)
     bands = []
     for lo, hi in zip(q_edges[:-1], q_edges[1:]):
         m = ok & (pts[:, 0] >= lo) & (pts[:, 0] <= hi) if len(pts) else np.zeros(0, bool)
