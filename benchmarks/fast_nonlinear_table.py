@@ -33,6 +33,10 @@ CHOICES = {  # (angle axes, height axes) overrides
     "cubic: log lam instead of lam": ({"lam": ("loglam", "cubic")}, {}),
     "cubic: angles in log H": ({"H": ("log", "cubic")}, {}),
     "cubic, u linear": ({"u": ("id", "linear")}, {"u": ("id", "linear")}),
+    "not-a-knot cubic in q, lam, H": ({"q": ("q", "cubic-nak"), "lam": ("lam", "cubic-nak"),
+                                       "H": ("inv", "cubic-nak")},
+                                      {"q": ("q", "cubic-nak"), "lam": ("lam", "cubic-nak"),
+                                       "H": ("log", "cubic-nak")}),
 }
 
 
@@ -76,14 +80,15 @@ def main():
     ex = np.asarray(C.DELTA_EXPONENTS)
     phi = data["ho_phi"][:, 1:]
     dn = np.array([C.neumann_deflection(p[0]) for p in data["ho_points"]])
-    worst = 0.0
-    for k in range(1, len(ex) - 1):
-        keep = [j for j in range(len(ex)) if j != k]
-        w = axis_weights(ex[keep], ex[k], "id", "cubic")
-        err = np.abs(dn * (phi[:, keep] @ w - phi[:, k]))
-        worst = max(worst, float(np.degrees(err.max())))
-    print(f"# cubic spline in log10(delta), each inner node left out (spacing 0.5 decade instead of 0.25): "
-          f"worst {worst:.4f} deg over {len(phi)} held-out rows")
+    for kind in ("cubic", "cubic-nak"):
+        worst = []
+        for k in range(1, len(ex) - 1):
+            keep = [j for j in range(len(ex)) if j != k]
+            w = axis_weights(ex[keep], ex[k], "id", kind)
+            worst.append(float(np.degrees(np.abs(dn * (phi[:, keep] @ w - phi[:, k])).max())))
+        print(f"# spline in log10(delta) ({'natural' if kind == 'cubic' else 'not-a-knot'}), each inner distance "
+              f"left out (spacing 0.5 decade instead of 0.25), worst over {len(phi)} held-out rows [deg], "
+              f"delta/l_s = 10^-3.75 ... 10^-0.25: " + " ".join(f"{w:.4f}" for w in worst))
 
     e = V.heldout_errors(Table(data), data["ho_points"], data["ho_phi"], data["ho_hn"])
     order = np.argsort(-np.nanmax(e["angle"], axis=1))[:8]

@@ -153,10 +153,15 @@ class Prediction:
 
     def angle_error(self, delta: float) -> float:
         """Stated error (rad) of :meth:`angle_at` ``(delta)``: the larger of the stated errors at the two
-        tabulated distances around delta."""
+        tabulated distances around delta, plus (between them) the bound of the spline in log delta."""
+        t = _table()
         e = self._exponent(delta)
-        i, j = _table().delta_axis.cell(e)
-        return float(max(self._phi_error[i], self._phi_error[j]))
+        i, j = t.delta_axis.cell(e)
+        extra = 0.0
+        if not np.isclose(e, t.delta_exponents).any():
+            k = min(i, j)
+            extra = float((t.stated or {}).get("delta_interpolation", [0.0] * len(t.delta_exponents))[k])
+        return float(max(self._phi_error[i], self._phi_error[j])) + extra
 
 
 def _stated(table, q: float) -> tuple[np.ndarray, float]:

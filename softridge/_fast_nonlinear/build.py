@@ -265,6 +265,8 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
     prov["height_axes"] = {k: list(v) for k, v in table.height_axes_spec.items()}
     if len(ho):
         prov["stated_error"] = V.stated_error(errs)
+        prov["stated_error"]["delta_interpolation"] = V.delta_interpolation_error(
+            C.DELTA_EXPONENTS, ho_p, arrays["ho_phi"][:, 1:])
         prov["heldout_worst"] = _worst(errs)
     else:  # a first block without held-out scenes: a placeholder bound, said to be one
         prov["stated_error"] = V.placeholder_error(len(C.DELTA_EXPONENTS))

@@ -25,13 +25,17 @@ DATA_FILE = Path(__file__).resolve().parent.parent / "data" / "fast_nonlinear.np
 # benchmarks/fast_nonlinear_table.py compares the choices on the held-out solves.
 AXES = {"q": ("q", "cubic"), "lam": ("lam", "cubic"), "H": ("inv", "cubic"), "u": ("id", "cubic")}
 HEIGHT_AXES = {"H": ("log", "cubic")}
+DELTA_KIND = "cubic-nak"
+"""Interpolation in log10(delta) between the tabulated distances: a not-a-knot cubic spline (the natural end
+condition M = 0 is wrong at delta = l_s, where theta(delta) curves most: benchmarks/fast_nonlinear_table.py)."""
 
 _COORD = {"q": lambda v: v, "q2": lambda v: v * v, "lam": lambda v: v, "loglam": np.log, "inv": lambda v: 1.0 / v,
           "log": np.log, "id": lambda v: v}
 
 
-def _spline_matrix(t: np.ndarray) -> np.ndarray:
-    """K with M = K y: the second derivatives at the nodes ``t`` of the natural cubic spline through y."""
+def _spline_matrix(t: np.ndarray, end: str = "natural") -> np.ndarray:
+    """K with M = K y: the second derivatives at the nodes ``t`` of the cubic spline through y, with natural
+    (M = 0) or not-a-knot (third derivative continuous at the second and last-but-one nodes) ends."""
     n = len(t)
     if n < 3:
         return np.zeros((n, n))
@@ -39,6 +43,9 @@ def _spline_matrix(t: np.ndarray) -> np.ndarray:
     A = np.zeros((n, n))
     B = np.zeros((n, n))
     A[0, 0] = A[-1, -1] = 1.0
+    if end == "not-a-knot" and n >= 4:
+        A[0, :3] = 1.0 / h[0], -1.0 / h[0] - 1.0 / h[1], 1.0 / h[1]
+        A[-1, -3:] = 1.0 / h[-2], -1.0 / h[-2] - 1.0 / h[-1], 1.0 / h[-1]
     for i in range(1, n - 1):
         A[i, i - 1], A[i, i], A[i, i + 1] = h[i - 1] / 6.0, (h[i - 1] + h[i]) / 3.0, h[i] / 6.0
         B[i, i - 1], B[i, i], B[i, i + 1] = 1.0 / h[i - 1], -1.0 / h[i - 1] - 1.0 / h[i], 1.0 / h[i]
@@ -54,7 +61,8 @@ class Axis:
         t = np.asarray(self.f(np.asarray(nodes, dtype=float)), dtype=float)
         self.order = np.argsort(t)
         self.t = t[self.order]
-        self.K = _spline_matrix(self.t) if kind == "cubic" else None
+        self.K = (_spline_matrix(self.t, "not-a-knot" if kind == "cubic-nak" else "natural")
+                  if kind in ("cubic", "cubic-nak") else None)
         self.n = len(t)
 
     def weights(self, value: float) -> np.ndarray:
@@ -103,7 +111,7 @@ class Table:
         self.q, self.lam, self.h, self.u = (Axis(data[k], *axes[a]) for a, k in names)
         self.height_axes = [Axis(data[k], *haxes[a]) for a, k in names]
         self.delta_exponents = np.asarray(data["delta_exponents"], dtype=float)
-        self.delta_axis = Axis(self.delta_exponents, "id", "cubic")
+        self.delta_axis = Axis(self.delta_exponents, "id", DELTA_KIND)
         # values: phi (tip + deltas) and hn stacked on the last axis
         self.values = np.concatenate([data["phi"], data["hn"][..., None]], axis=-1)
         self.fem_err = np.concatenate([data["phi_err"], data["hn_err"][..., None]], axis=-1)
@@ -147,5 +155,6 @@ def load(path: str | None = None) -> Table:
 
 
 def log_delta_weights(table: Table, exponent: float) -> np.ndarray:
-    """Weights over the tabulated deltas for delta/l_s = 10**exponent (cubic spline in log10 delta)."""
+    """Weights over the tabulated deltas for delta/l_s = 10**exponent (not-a-knot cubic spline in log10
+    delta)."""
     return table.delta_axis.weights(exponent)

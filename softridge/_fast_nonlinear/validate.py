@@ -73,6 +73,28 @@ def stated_error(errs: dict, q_edges=Q_EDGES, safety: float = SAFETY) -> dict:
             "heldout_n": [b["n"] for b in bands], "borrowed_bands": filled}
 
 
+def delta_interpolation_error(exponents, points, phi) -> list:
+    """Per interval of the tabulated distances: an error bound (rad) of the spline in log10(delta) between two
+    tabulated distances, from the held-out FEM rows: each inner distance left out in turn (the spline on
+    twice the spacing) gives its error there; divided by 4 (the error of a cubic spline falls at least like
+    the spacing squared; 16 for smooth data), the larger of the two ends of each interval, the largest over
+    the rows.  The end intervals take their inner neighbour's value x 2."""
+    from .table import DELTA_KIND, axis_weights
+
+    ex = np.asarray(exponents, dtype=float)
+    pts = np.asarray(points, dtype=float).reshape(-1, 4)
+    if not len(pts):
+        return [0.0] * (len(ex) - 1)
+    dn = np.array([C.neumann_deflection(p[0]) for p in pts])
+    node = np.zeros(len(ex))
+    for k in range(1, len(ex) - 1):
+        keep = [j for j in range(len(ex)) if j != k]
+        w = axis_weights(ex[keep], ex[k], "id", DELTA_KIND)
+        node[k] = float(np.nanmax(np.abs(dn * (phi[:, keep] @ w - phi[:, k])))) / 4.0
+    node[0], node[-1] = 2 * node[1], 2 * node[-2]
+    return [float(max(node[i], node[i + 1])) for i in range(len(ex) - 1)]
+
+
 def placeholder_error(n_delta: int, angle: float = 0.1745, height_rel: float = 0.2) -> dict:
     """A stated error for a provisional table without held-out solves: 10 deg and 20 %, every band."""
     nb = len(Q_EDGES) - 1
