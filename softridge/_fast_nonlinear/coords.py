@@ -61,8 +61,12 @@ def scene_of(q: float, lam: float, h_over_ls: float, u: float, *, shear_modulus:
     ls = gamma_s / (2.0 * shear_modulus)
     H = h_over_ls * ls
     rho_over_h = PLANE_RHO_OVER_H if u <= 0.0 else 1.0 / (u * y_max(lam, h_over_ls))
+    rho = rho_over_h * H
+    rho_fem = RHO_OVER_PRESTRETCHED_H_MIN * H / lam ** 2  # the FEM's smallest drop: rounding must not go below
+    if rho < rho_fem * (1.0 + 1e-12):
+        rho = rho_fem * (1.0 + 1e-12) if rho > rho_fem * (1.0 - 1e-9) else rho
     return Scene(shear_modulus=shear_modulus, thickness=H, gamma_s=gamma_s, gamma_l=2.0 * q * gamma_s,
-                 drop_radius=rho_over_h * H, stretch=lam)
+                 drop_radius=rho, stretch=lam)
 
 
 def to_unit(lam: float, h_over_ls: float, rho_over_h: float) -> float:
