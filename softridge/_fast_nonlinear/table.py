@@ -119,18 +119,18 @@ class Table:
         self.provenance = json.loads(str(data["provenance"]))
         self.stated = self.provenance.get("stated_error")
 
-    @staticmethod
-    def _contract(axes, arr, point):
-        r = arr
-        for axis, value in zip(axes, point):
-            r = np.tensordot(axis.weights(value), r, 1)
-        return r
-
     def values_at(self, q, lam, h, u) -> np.ndarray:
         """[phi_tip, phi(delta_0..delta_16), hn] at table coordinates (q, lam, H/l_s, u)."""
         point = (q, lam, h, u)
-        angles = self._contract((self.q, self.lam, self.h, self.u), self.values[..., :-1], point)
-        height = self._contract(self.height_axes, self.values[..., -1], point)
+        wa = [a.weights(v) for a, v in zip((self.q, self.lam, self.h, self.u), point)]
+        wh = [w if (b.coord, b.kind) == (a.coord, a.kind) else b.weights(v)
+              for w, a, b, v in zip(wa, (self.q, self.lam, self.h, self.u), self.height_axes, point)]
+        angles = self.values[..., :-1]
+        height = self.values[..., -1]
+        for w in wa:
+            angles = np.tensordot(w, angles, 1)
+        for w in wh:
+            height = np.tensordot(w, height, 1)
         return np.append(angles, height)
 
     def fem_error_at(self, q, lam, h, u) -> np.ndarray:
