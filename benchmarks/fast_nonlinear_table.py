@@ -24,18 +24,18 @@ from softridge._fast_nonlinear import validate as V
 from softridge._fast_nonlinear.table import Table, axis_weights
 
 CHOICES = {  # (angle axes, height axes) overrides
-    "cubic: q, lam, l_s/H (height: log H), u (default)": ({}, {}),
+    "cubic: q, log lam, l_s/H (height: log H), u (default)": ({}, {}),
     "cubic, height also in l_s/H": ({}, {"H": ("inv", "cubic")}),
-    "linear everywhere": ({"q": ("q", "linear"), "lam": ("lam", "linear"), "H": ("inv", "linear"),
-                           "u": ("id", "linear")}, {"q": ("q", "linear"), "lam": ("lam", "linear"),
+    "linear everywhere": ({"q": ("q", "linear"), "lam": ("loglam", "linear"), "H": ("inv", "linear"),
+                           "u": ("id", "linear")}, {"q": ("q", "linear"), "lam": ("loglam", "linear"),
                                                     "H": ("log", "linear"), "u": ("id", "linear")}),
     "cubic: q^2 instead of q": ({"q": ("q2", "cubic")}, {}),
-    "cubic: log lam instead of lam": ({"lam": ("loglam", "cubic")}, {}),
+    "cubic: lam instead of log lam": ({"lam": ("lam", "cubic")}, {}),
     "cubic: angles in log H": ({"H": ("log", "cubic")}, {}),
     "cubic, u linear": ({"u": ("id", "linear")}, {"u": ("id", "linear")}),
-    "not-a-knot cubic in q, lam, H": ({"q": ("q", "cubic-nak"), "lam": ("lam", "cubic-nak"),
+    "not-a-knot cubic in q, lam, H": ({"q": ("q", "cubic-nak"), "lam": ("loglam", "cubic-nak"),
                                        "H": ("inv", "cubic-nak")},
-                                      {"q": ("q", "cubic-nak"), "lam": ("lam", "cubic-nak"),
+                                      {"q": ("q", "cubic-nak"), "lam": ("loglam", "cubic-nak"),
                                        "H": ("log", "cubic-nak")}),
 }
 
@@ -48,7 +48,8 @@ def _load(path):
 def _report(name, data, axes):
     t = Table(data, axes=axes[0], height_axes=axes[1])
     e = V.heldout_errors(t, data["ho_points"], data["ho_phi"], data["ho_hn"])
-    ang, hr, pts = np.degrees(e["angle"]), 100 * e["height_rel"], e["points"]
+    ok = e["ok"]  # served scenes (not next to a node the FEM could not solve)
+    ang, hr, pts = np.degrees(e["angle"][ok]), 100 * e["height_rel"][ok], e["points"][ok]
     line = [f"{name:36s}"]
     for lo, hi in zip(V.Q_EDGES[:-1], V.Q_EDGES[1:]):
         m = (pts[:, 0] >= lo) & (pts[:, 0] <= hi)
@@ -56,7 +57,8 @@ def _report(name, data, axes):
             line.append(f"{m.sum():3d} {ang[m, 0].max():6.3f} {ang[m, 1:].max():6.3f} {hr[m].max():6.3f}")
         else:
             line.append(f"{'-':>24s}")
-    line.append(f"| all {len(pts):3d} {ang[:, 0].max():6.3f} {ang[:, 1:].max():6.3f} {hr.max():6.3f}")
+    line.append(f"| all {len(pts):3d} {ang[:, 0].max():6.3f} {ang[:, 1:].max():6.3f} {hr.max():6.3f}"
+                f" (refused {int((~ok).sum())})")
     print(" ".join(line))
     return e
 
@@ -67,6 +69,7 @@ def main():
     ap.add_argument("--partial", action="store_true", help="assemble an unfinished build (missing nodes filled)")
     a = ap.parse_args()
     print("# held-out |table - FEM|: per q band: n, tip [deg], worst angle_at over delta [deg], height [%]")
+    print("# (an estimate 'nan' below: the held-out solve's parent mesh did not converge)")
     print("# bands " + ", ".join(f"q in [{lo}, {hi}]" for lo, hi in zip(V.Q_EDGES[:-1], V.Q_EDGES[1:])))
     with tempfile.TemporaryDirectory() as tmp:
         target = Path(tmp) / "t.npz"
@@ -91,12 +94,12 @@ def main():
               f"delta/l_s = 10^-3.75 ... 10^-0.25: " + " ".join(f"{w:.4f}" for w in worst))
 
     e = V.heldout_errors(Table(data), data["ho_points"], data["ho_phi"], data["ho_hn"])
-    order = np.argsort(-np.nanmax(e["angle"], axis=1))[:8]
+    order = [i for i in np.argsort(-np.nan_to_num(np.max(e["angle"], axis=1), nan=-1.0)) if e["ok"][i]][:8]
     print("# worst held-out scenes (default table): q, lam, H/l_s, u | tip, worst delta [deg] | height [%] | "
           "FEM's own estimate there: worst angle [deg], height [%]")
     for i in order:
         p = e["points"][i]
-        fe = np.degrees(np.nanmax(data["ho_phi_err"][i] * C.neumann_deflection(p[0])))
+        fe = np.degrees(np.max(data["ho_phi_err"][i] * C.neumann_deflection(p[0])))  # nan: no estimate
         he = 100 * data["ho_hn_err"][i] / data["ho_hn"][i]
         print(f"  {p[0]:.3f} {p[1]:.3f} {p[2]:6.2f} {p[3]:.2f} | {np.degrees(e['angle'][i, 0]):6.3f} "
               f"{np.degrees(e['angle'][i, 1:].max()):6.3f} | {100 * e['height_rel'][i]:6.3f} | {fe:6.3f} {he:6.3f}")

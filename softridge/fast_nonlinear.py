@@ -12,7 +12,9 @@ quantity is a bound measured on held-out FEM solves (scenes drawn at random insi
 to build the table): a safety factor times the largest |table - FEM| over the held-out scenes of the same q
 band, plus the FEM's own estimated discretisation error (parent mesh, ``FemResult.error``) at the table
 nodes around the scene.  Outside the domain :class:`OutOfDomain` (a ValueError naming the parameter, its
-value and the range) is raised: fall back to ``softridge.fem.solve``.
+value and the range) is raised: fall back to ``softridge.fem.solve``.  It is also raised inside the ranges
+of :data:`DOMAIN` next to a table node where the FEM itself did not converge (small drops, rho/l_s ~ 10, at
+large q and stretch: ``table_info()["filled_nodes"]`` lists them).
 
 This module imports numpy and the scene only (no Numba, no scipy, no FEM): it serves the CLI's cold path.
 """
@@ -197,6 +199,11 @@ def predict(scene: Scene) -> Prediction:
     g = _C.groups(scene)
     q, lam, h = g["q"], g["lam"], g["H/l_s"]
     u = min(_C.to_unit(lam, h, g["rho/H"]), 1.0)
+    if t.cell_filled(q, lam, h, u):
+        raise OutOfDomain(f"the FEM did not converge at a table node next to this scene (q = {_fmt(q)}, lam = "
+                          f"{_fmt(lam)}, H/l_s = {_fmt(h)}, rho/l_s = {_fmt(g['rho/l_s'])}; the unsolved nodes: "
+                          f"softridge.fast_nonlinear.table_info()['filled_nodes']), so the table does not serve it: "
+                          f"use the FEM (softridge.fem.solve) there")
     v = t.values_at(q, lam, h, u)
     fe = t.fem_error_at(q, lam, h, u)
     dn = _C.neumann_deflection(q)

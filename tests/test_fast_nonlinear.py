@@ -43,6 +43,11 @@ def _random_scenes(n, seed):
         y = rnd.uniform(0.02, 1.0) * y_max
         s = _scene(q, lam, h, 1 / y)
         F.check_domain(s)
+        try:
+            F.predict(s)
+        except F.OutOfDomain as exc:  # next to a table node the FEM could not solve (said so)
+            assert "did not converge" in str(exc)
+            continue
         out.append(s)
     return out
 
@@ -189,3 +194,17 @@ def test_paper_scene_inside_or_named():
         assert "gamma_l/2gamma_s" in str(exc) or "stretch" in str(exc)
     else:
         assert np.isfinite(p.theta)
+
+
+def test_scene_next_to_an_unsolved_node_is_refused():
+    """A table node where the FEM did not converge (filled by extrapolation) is not served: a scene at it
+    raises OutOfDomain saying so."""
+    from softridge._fast_nonlinear import coords as C
+
+    holes = F.table_info().get("filled_nodes", [])
+    if not holes:
+        pytest.skip("every node of the shipped table converged")
+    n = holes[0]
+    s = C.scene_of(n["q"], n["lam"], n["H/l_s"], min(n["u"], 0.999))
+    with pytest.raises(F.OutOfDomain, match="did not converge"):
+        F.predict(s)

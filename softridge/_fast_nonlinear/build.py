@@ -281,12 +281,14 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
 
 def _worst(errs) -> dict:
     """The largest held-out errors (deg, %) and where."""
-    ang, h, pts = errs["angle"], errs["height_rel"], errs["points"]
-    i = int(np.nanargmax(np.nanmax(ang, axis=1)))
-    j = int(np.nanargmax(h))
-    return {"angle_deg": float(np.degrees(np.nanmax(ang))), "angle_at": pts[i].tolist(),
-            "tip_deg": float(np.degrees(np.nanmax(ang[:, 0]))),
-            "height_pct": float(100 * np.nanmax(h)), "height_at": pts[j].tolist(), "n": int(len(pts))}
+    ok = errs["ok"]
+    ang, h, pts = errs["angle"][ok], errs["height_rel"][ok], errs["points"][ok]
+    i = int(np.argmax(np.max(ang, axis=1)))
+    j = int(np.argmax(h))
+    return {"angle_deg": float(np.degrees(np.max(ang))), "angle_at": pts[i].tolist(),
+            "tip_deg": float(np.degrees(np.max(ang[:, 0]))),
+            "height_pct": float(100 * np.max(h)), "height_at": pts[j].tolist(), "n": int(len(pts)),
+            "refused": int((~ok).sum())}
 
 
 def _values(row, p):

@@ -21,9 +21,9 @@ __all__ = ["Table", "load", "axis_weights", "AXES", "DATA_FILE"]
 DATA_FILE = Path(__file__).resolve().parent.parent / "data" / "fast_nonlinear.npz"
 
 # axis -> (coordinate, interpolation): the coordinate maps the group to the axis variable.  The angles are
-# interpolated in l_s/H (they level off for thick layers), the height in log(H/l_s) (it grows like log H);
-# benchmarks/fast_nonlinear_table.py compares the choices on the held-out solves.
-AXES = {"q": ("q", "cubic"), "lam": ("lam", "cubic"), "H": ("inv", "cubic"), "u": ("id", "cubic")}
+# interpolated in l_s/H (they level off for thick layers), the height in log(H/l_s) (it grows like log H),
+# both in log(lam); benchmarks/fast_nonlinear_table.py compares the choices on the held-out solves.
+AXES = {"q": ("q", "cubic"), "lam": ("loglam", "cubic"), "H": ("inv", "cubic"), "u": ("id", "cubic")}
 HEIGHT_AXES = {"H": ("log", "cubic")}
 DELTA_KIND = "cubic-nak"
 """Interpolation in log10(delta) between the tabulated distances: a not-a-knot cubic spline (the natural end
@@ -132,6 +132,14 @@ class Table:
         for w in wh:
             height = np.tensordot(w, height, 1)
         return np.append(angles, height)
+
+    def cell_filled(self, q, lam, h, u) -> bool:
+        """Whether a corner of the cell around the point is a filled node (no converged FEM solve there)."""
+        filled = self.data.get("filled")
+        if filled is None or not np.any(filled):
+            return False
+        cq, cl, ch, cu = self.q.cell(q), self.lam.cell(lam), self.h.cell(h), self.u.cell(u)
+        return bool(np.asarray(filled)[np.ix_(cq, cl, ch, cu)].any())
 
     def fem_error_at(self, q, lam, h, u) -> np.ndarray:
         """The largest FEM estimate (same scaling as :meth:`values_at`) over the nodes of the cell around

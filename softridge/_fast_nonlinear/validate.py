@@ -20,7 +20,8 @@ Q_EDGES = (0.0, 0.5, 0.7, 0.8, 0.9)
 
 def heldout_errors(table, points, phi, hn, phi_err=None, hn_err=None) -> dict:
     """|table - FEM| at the held-out scenes: ``angle`` [n, 1 + n_delta] (rad; tip then each delta), ``height_rel``
-    [n] (relative), ``points`` [n, 4] (q, lam, H/l_s, u), ``ok`` (finite prediction); with the held-out FEM's
+    [n] (relative), ``points`` [n, 4] (q, lam, H/l_s, u), ``ok`` (served: finite, no unsolved node in its
+    cell); with the held-out FEM's
     own estimates (same scaling as ``phi``, ``hn``), also ``angle_fem`` and ``height_rel_fem``."""
     pts = np.asarray(points, dtype=float).reshape(-1, 4)
     n = len(pts)
@@ -28,6 +29,8 @@ def heldout_errors(table, points, phi, hn, phi_err=None, hn_err=None) -> dict:
     ang = np.full((n, nd1), np.nan)
     hrel = np.full(n, np.nan)
     for i, (q, lam, h, u) in enumerate(pts):
+        if table.cell_filled(q, lam, h, u):  # predict refuses these scenes
+            continue
         v = table.values_at(q, lam, h, u)
         dn = C.neumann_deflection(q)
         ang[i] = np.abs(dn * (v[:nd1] - phi[i]))
