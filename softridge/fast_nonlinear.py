@@ -158,12 +158,11 @@ class Prediction:
         tabulated distances around delta, plus (between them) the bound of the spline in log delta."""
         t = _table()
         e = self._exponent(delta)
-        i, j = t.delta_axis.cell(e)
+        cell = t.delta_axis.cell(e)
         extra = 0.0
-        if not np.isclose(e, t.delta_exponents).any():
-            k = min(i, j)
-            extra = float((t.stated or {}).get("delta_interpolation", [0.0] * len(t.delta_exponents))[k])
-        return float(max(self._phi_error[i], self._phi_error[j])) + extra
+        if len(cell) == 2:  # between two tabulated distances: the spline's own bound there
+            extra = float((t.stated or {}).get("delta_interpolation", [0.0] * len(t.delta_exponents))[min(cell)])
+        return float(max(self._phi_error[k] for k in cell)) + extra
 
 
 def _stated(table, q: float) -> tuple[np.ndarray, float]:

@@ -85,12 +85,18 @@ class Axis:
         out[self.order] = w
         return out
 
-    def cell(self, value: float) -> tuple[int, int]:
-        """The indices (original order) of the two nodes around ``value``."""
+    def cell(self, value: float) -> tuple:
+        """The indices (original order) of the nodes around ``value``: the two ends of its interval, or the
+        node itself when ``value`` is one."""
         if self.n == 1:
-            return 0, 0
+            return (0,)
         x = min(max(float(self.f(value)), self.t[0]), self.t[-1])
         i = min(max(int(np.searchsorted(self.t, x, side="right")) - 1, 0), self.n - 2)
+        tol = 1e-12 * max(1.0, abs(self.t[i]), abs(self.t[i + 1]))
+        if abs(x - self.t[i]) <= tol:
+            return (int(self.order[i]),)
+        if abs(x - self.t[i + 1]) <= tol:
+            return (int(self.order[i + 1]),)
         return int(self.order[i]), int(self.order[i + 1])
 
 
@@ -143,7 +149,7 @@ class Table:
 
     def fem_error_at(self, q, lam, h, u) -> np.ndarray:
         """The largest FEM estimate (same scaling as :meth:`values_at`) over the nodes of the cell around
-        the point (the 16 corners)."""
+        the point (its 16 corners; fewer on a face of the grid)."""
         cq, cl, ch, cu = self.q.cell(q), self.lam.cell(lam), self.h.cell(h), self.u.cell(u)
         block = self.fem_err[np.ix_(cq, cl, ch, cu)].reshape(-1, self.fem_err.shape[-1])
         ok = np.isfinite(block)
