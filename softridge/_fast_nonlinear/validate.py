@@ -44,7 +44,8 @@ def heldout_errors(table, points, phi, hn, phi_err=None, hn_err=None) -> dict:
 
 
 def stated_error(errs: dict, q_edges=Q_EDGES, safety: float = SAFETY) -> dict:
-    """Per q band: SAFETY x the largest held-out error (rad per observable; relative for the height) plus,
+    """Per q band: SAFETY x the largest held-out error (rad, one bound for the tip and every distance;
+    relative for the height) plus,
     scene by scene, the held-out FEM's own estimate (the held-out value is itself off the converged FEM by up
     to that), the number of held-out scenes behind it and the raw maxima; a band without held-out scenes
     takes the largest bound of the other bands (and says so)."""
@@ -68,8 +69,12 @@ def stated_error(errs: dict, q_edges=Q_EDGES, safety: float = SAFETY) -> dict:
                  "height_max": max(x["height_max"] for x in near), "borrowed": True}
             bands[k] = b
             filled.append(k)
+    # one angle bound per band, the largest over the tip and every distance: ~16 held-out scenes per band do
+    # not resolve the error by distance (a separate check, 24 random scenes against refinement-2 solves, found
+    # one angle at 1e-4 l_s 17 % above a per-distance bound: a small drop of the low-q band, where the
+    # held-out scenes near the tip had been drawn on larger drops)
     return {"q_edges": list(q_edges), "safety": safety,
-            "angle": [(safety * b["angle_max"]).tolist() for b in bands],
+            "angle": [[safety * float(np.max(b["angle_max"]))] * len(b["angle_max"]) for b in bands],
             "height_rel": [safety * b["height_max"] for b in bands],
             "heldout_max_angle": [b["angle_max"].tolist() for b in bands],
             "heldout_max_height_rel": [b["height_max"] for b in bands],
