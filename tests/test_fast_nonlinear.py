@@ -169,7 +169,10 @@ def _compare(scene, refinement):
         rows.append((f"angle_at({d:g} l_s)", p.angle_at(d * ls), r.angle_at(d * ls), p.angle_error(d * ls),
                      r.angle_error(d * ls)))
     rows.append(("height", p.height, r.height, p.error["height"], r.error["height"]))
-    bad = [(n, a, b, e1, e2) for n, a, b, e1, e2 in rows if not abs(a - b) <= e1 + e2]
+    # a FEM solve whose parent mesh did not converge has no estimate (NaN): compare against the stated error
+    # alone there (stricter)
+    bad = [(n, a, b, e1, e2) for n, a, b, e1, e2 in rows
+           if not abs(a - b) <= e1 + (e2 if math.isfinite(e2) else 0.0)]
     return bad
 
 
