@@ -1,0 +1,174 @@
+"""The shipped FEM table and its interpolation (pure numpy: no Numba, no scipy, no FEM).
+
+The table (``softridge/data/fast_nonlinear.npz``, written by :func:`softridge._fast_nonlinear.build.assemble`)
+holds, on a tensor grid of (q, lam, H/l_s, u) (:mod:`.coords`), the FEM's phi = (pi - theta)/(2 asin q) at
+the tip and at 17 distances delta/l_s = 10**(-4 ... 0) and hn = height mu / gamma_l, with the FEM's own
+estimated errors.  A value between the nodes is a tensor product of one-dimensional interpolants, each
+linear in the data (weights per axis, :func:`axis_weights`): a natural cubic spline or piecewise linear, in
+the axis coordinate of :data:`AXES`.
+"""
+
+from __future__ import annotations
+
+import json
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["Table", "load", "axis_weights", "AXES", "DATA_FILE"]
+
+DATA_FILE = Path(__file__).resolve().parent.parent / "data" / "fast_nonlinear.npz"
+
+# axis -> (coordinate, interpolation): the coordinate maps the group to the axis variable.  The angles are
+# interpolated in l_s/H (they level off for thick layers), the height in log(H/l_s) (it grows like log H),
+# both in log(lam); benchmarks/fast_nonlinear_table.py compares the choices on the held-out solves.
+AXES = {"q": ("q", "cubic"), "lam": ("loglam", "cubic"), "H": ("inv", "cubic"), "u": ("id", "cubic")}
+HEIGHT_AXES = {"H": ("log", "cubic")}
+DELTA_KIND = "cubic-nak"
+"""Interpolation in log10(delta) between the tabulated distances: a not-a-knot cubic spline (the natural end
+condition M = 0 is wrong at delta = l_s, where theta(delta) curves most: benchmarks/fast_nonlinear_table.py)."""
+
+_COORD = {"q": lambda v: v, "q2": lambda v: v * v, "lam": lambda v: v, "loglam": np.log, "inv": lambda v: 1.0 / v,
+          "log": np.log, "id": lambda v: v}
+
+
+def _spline_matrix(t: np.ndarray, end: str = "natural") -> np.ndarray:
+    """K with M = K y: the second derivatives at the nodes ``t`` of the cubic spline through y, with natural
+    (M = 0) or not-a-knot (third derivative continuous at the second and last-but-one nodes) ends."""
+    n = len(t)
+    if n < 3:
+        return np.zeros((n, n))
+    h = np.diff(t)
+    A = np.zeros((n, n))
+    B = np.zeros((n, n))
+    A[0, 0] = A[-1, -1] = 1.0
+    if end == "not-a-knot" and n >= 4:
+        A[0, :3] = 1.0 / h[0], -1.0 / h[0] - 1.0 / h[1], 1.0 / h[1]
+        A[-1, -3:] = 1.0 / h[-2], -1.0 / h[-2] - 1.0 / h[-1], 1.0 / h[-1]
+    for i in range(1, n - 1):
+        A[i, i - 1], A[i, i], A[i, i + 1] = h[i - 1] / 6.0, (h[i - 1] + h[i]) / 3.0, h[i] / 6.0
+        B[i, i - 1], B[i, i], B[i, i + 1] = 1.0 / h[i - 1], -1.0 / h[i - 1] - 1.0 / h[i], 1.0 / h[i]
+    return np.linalg.solve(A, B)
+
+
+class Axis:
+    """One axis of the table: nodes in the axis coordinate and the interpolation weights at a value."""
+
+    def __init__(self, nodes, coord: str, kind: str):
+        self.coord, self.kind = coord, kind
+        self.f = _COORD[coord]
+        t = np.asarray(self.f(np.asarray(nodes, dtype=float)), dtype=float)
+        self.order = np.argsort(t)
+        self.t = t[self.order]
+        self.K = (_spline_matrix(self.t, "not-a-knot" if kind == "cubic-nak" else "natural")
+                  if kind in ("cubic", "cubic-nak") else None)
+        self.n = len(t)
+
+    def weights(self, value: float) -> np.ndarray:
+        """w with f(value) = sum_j w_j y_j (the nodes' original order)."""
+        t = self.t
+        if self.n == 1:
+            return np.ones(1)
+        x = float(self.f(value))
+        x = min(max(x, t[0]), t[-1])
+        i = min(max(int(np.searchsorted(t, x, side="right")) - 1, 0), self.n - 2)
+        h = t[i + 1] - t[i]
+        b = (x - t[i]) / h
+        a = 1.0 - b
+        w = np.zeros(self.n)
+        w[i] += a
+        w[i + 1] += b
+        if self.K is not None:
+            w += ((a ** 3 - a) * h * h / 6.0) * self.K[i] + ((b ** 3 - b) * h * h / 6.0) * self.K[i + 1]
+        out = np.empty(self.n)
+        out[self.order] = w
+        return out
+
+    def cell(self, value: float) -> tuple:
+        """The indices (original order) of the nodes around ``value``: the two ends of its interval, or the
+        node itself when ``value`` is one."""
+        if self.n == 1:
+            return (0,)
+        x = min(max(float(self.f(value)), self.t[0]), self.t[-1])
+        i = min(max(int(np.searchsorted(self.t, x, side="right")) - 1, 0), self.n - 2)
+        tol = 1e-12 * max(1.0, abs(self.t[i]), abs(self.t[i + 1]))
+        if abs(x - self.t[i]) <= tol:
+            return (int(self.order[i]),)
+        if abs(x - self.t[i + 1]) <= tol:
+            return (int(self.order[i + 1]),)
+        return int(self.order[i]), int(self.order[i + 1])
+
+
+def axis_weights(nodes, value, coord="id", kind="cubic") -> np.ndarray:
+    """Interpolation weights of ``value`` on ``nodes`` (see :class:`Axis`)."""
+    return Axis(nodes, coord, kind).weights(value)
+
+
+class Table:
+    """The loaded table: node vectors, values, the FEM's estimates, the held-out data and the provenance."""
+
+    def __init__(self, data: dict, axes: dict | None = None, height_axes: dict | None = None):
+        self.data = data
+        axes = dict(AXES, **(axes or {}))
+        haxes = {**axes, **HEIGHT_AXES, **(height_axes or {})}
+        self.axes_spec, self.height_axes_spec = axes, haxes
+        names = (("q", "q_nodes"), ("lam", "lam_nodes"), ("H", "h_nodes"), ("u", "u_nodes"))
+        self.q, self.lam, self.h, self.u = (Axis(data[k], *axes[a]) for a, k in names)
+        self.height_axes = [Axis(data[k], *haxes[a]) for a, k in names]
+        self.delta_exponents = np.asarray(data["delta_exponents"], dtype=float)
+        self.delta_axis = Axis(self.delta_exponents, "id", DELTA_KIND)
+        # values: phi (tip + deltas) and hn stacked on the last axis
+        self.values = np.concatenate([data["phi"], data["hn"][..., None]], axis=-1)
+        self.fem_err = np.concatenate([data["phi_err"], data["hn_err"][..., None]], axis=-1)
+        self.fem_err_max = np.nanmax(self.fem_err.reshape(-1, self.fem_err.shape[-1]), axis=0)
+        self.provenance = json.loads(str(data["provenance"]))
+        self.stated = self.provenance.get("stated_error")
+
+    def values_at(self, q, lam, h, u) -> np.ndarray:
+        """[phi_tip, phi(delta_0..delta_16), hn] at table coordinates (q, lam, H/l_s, u)."""
+        point = (q, lam, h, u)
+        wa = [a.weights(v) for a, v in zip((self.q, self.lam, self.h, self.u), point)]
+        wh = [w if (b.coord, b.kind) == (a.coord, a.kind) else b.weights(v)
+              for w, a, b, v in zip(wa, (self.q, self.lam, self.h, self.u), self.height_axes, point)]
+        angles = self.values[..., :-1]
+        height = self.values[..., -1]
+        for w in wa:
+            angles = np.tensordot(w, angles, 1)
+        for w in wh:
+            height = np.tensordot(w, height, 1)
+        return np.append(angles, height)
+
+    def cell_filled(self, q, lam, h, u) -> bool:
+        """Whether a corner of the cell around the point is a filled node (no converged FEM solve there)."""
+        filled = self.data.get("filled")
+        if filled is None or not np.any(filled):
+            return False
+        cq, cl, ch, cu = self.q.cell(q), self.lam.cell(lam), self.h.cell(h), self.u.cell(u)
+        return bool(np.asarray(filled)[np.ix_(cq, cl, ch, cu)].any())
+
+    def fem_error_at(self, q, lam, h, u) -> np.ndarray:
+        """The largest FEM estimate (same scaling as :meth:`values_at`) over the nodes of the cell around
+        the point (its 16 corners; fewer on a face of the grid)."""
+        cq, cl, ch, cu = self.q.cell(q), self.lam.cell(lam), self.h.cell(h), self.u.cell(u)
+        block = self.fem_err[np.ix_(cq, cl, ch, cu)].reshape(-1, self.fem_err.shape[-1])
+        ok = np.isfinite(block)
+        # a corner without an estimate (a filled node, a parent solve that failed): the table's largest one
+        return np.where(ok.any(axis=0), np.max(np.where(ok, block, -np.inf), axis=0), self.fem_err_max)
+
+
+@lru_cache(maxsize=4)
+def load(path: str | None = None) -> Table:
+    """The table at ``path`` (default: the shipped :data:`DATA_FILE`), loaded once."""
+    p = Path(path) if path is not None else DATA_FILE
+    with np.load(p, allow_pickle=False) as f:
+        data = {k: f[k] for k in f.files}
+    prov = json.loads(str(data["provenance"]))
+    tup = lambda d: {k: tuple(v) for k, v in (d or {}).items()}  # noqa: E731
+    return Table(data, axes=tup(prov.get("axes")), height_axes=tup(prov.get("height_axes")))
+
+
+def log_delta_weights(table: Table, exponent: float) -> np.ndarray:
+    """Weights over the tabulated deltas for delta/l_s = 10**exponent (not-a-knot cubic spline in log10
+    delta)."""
+    return table.delta_axis.weights(exponent)
