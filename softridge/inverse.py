@@ -8,8 +8,11 @@ imported only then) is used, on the assumption that theta increases with gamma_s
 flattens the ridge, theta -> pi).
 
 Built-in models: ``"linear"``, ``"neumann"``, ``"approx"`` (softridge.nonlinear_approx; all three have
-closed-form inverses) and ``"fem"`` (:func:`softridge.fem.opening_angle`, the full nonlinear FEM's tip
-angle; root find, one FEM solve per evaluation, not in the default listings).  Other models join with
+closed-form inverses), ``"nonlinear"`` (:func:`softridge.fast_nonlinear.opening_angle`, the fast model of the
+full nonlinear problem: the tip angle, or with ``options={"delta": d}`` the angle seen at distance d from the
+tip; root find, milliseconds; outside its domain it raises ``OutOfDomain``, a ValueError naming the
+parameter) and ``"fem"`` (:func:`softridge.fem.opening_angle`, the full nonlinear FEM's tip angle; root
+find, one FEM solve per evaluation).  Neither of the last two is in the default listings.  Other models join with
 :func:`register_angle_model`, e.g. the FEM's own registration::
 
     register_angle_model("fem", "softridge.fem:opening_angle", uses_scene=True, default=False,
@@ -213,6 +216,8 @@ register_angle_model("neumann", na.neumann_angle, inverse=_inverse_neumann,
                      description="Neumann triangle pi - 2 arcsin(gamma_l/(2 gamma_s))")
 register_angle_model("fem", "softridge.fem:opening_angle", uses_scene=True, default=False,
                      description="full nonlinear FEM, tip angle")
+register_angle_model("nonlinear", "softridge.fast_nonlinear:opening_angle", uses_scene=True, default=False,
+                     description="fast nonlinear model (FEM table), tip angle or the angle at delta")
 
 
 # ---- generic inversion by bracketing ------------------------------------------------------------------
@@ -222,15 +227,23 @@ def invert_monotone(model: AngleModel, target: float, template: Scene, *, increa
 
     Walks geometrically (factor 2) from ``guess`` towards the target until the sign of
     ``model - target`` changes, then calls ``scipy.optimize.brentq`` (xtol 1e-14 relative).  Where the model
-    raises ValueError (outside its domain, e.g. Neumann below gamma_s = gamma_l/2), the edge of the domain is
-    located by bisection and searched too.  Raises ValueError naming the model and the range of values it
-    attained when no gamma_s reproduces ``target``.  ``options``: keyword arguments of every model call.
+    raises ValueError (outside its domain, e.g. Neumann below gamma_s = gamma_l/2, or the fast nonlinear
+    model outside its table), the edge of the domain is located by bisection, on either side of the guess,
+    and searched too.  Raises ValueError naming the model and the range of values it attained when no
+    gamma_s reproduces ``target``; when the search was stopped by the edge of the model's domain the message
+    ends with the model's own reason (e.g. the parameter and its range).  ``options``: keyword arguments of
+    every model call.
     """
     seen: list[tuple[float, float]] = []
+    refusals: list[str] = []
     options = dict(options or {})
 
     def value(gs):
-        v = model(template.replace(gamma_s=gs), **options)
+        try:
+            v = model(template.replace(gamma_s=gs), **options)
+        except ValueError as exc:
+            refusals.append(" ".join(str(exc).split()))
+            raise
         if not math.isfinite(v):
             raise ValueError(f"model {model.name!r} returned {v!r} at gamma_s = {gs:g} N/m")
         seen.append((gs, v))
@@ -242,25 +255,30 @@ def invert_monotone(model: AngleModel, target: float, template: Scene, *, increa
     def fail():
         vals = [v for _, v in seen]
         gss = [g for g, _ in seen]
+        edge = f"; the search reached the edge of the model's domain: {refusals[-1]}" if refusals else ""
         raise ValueError(f"model {model.name!r}: no gamma_s reproduces {quantity} = {fmt(target)} "
                          f"(gamma_s from {min(gss):.3g} to {max(gss):.3g} N/m gives {quantity} from "
-                         f"{fmt(min(vals))} to {fmt(max(vals))})")
+                         f"{fmt(min(vals))} to {fmt(max(vals))}){edge}")
 
     x = guess
     try:
         v = value(x)
     except ValueError:
-        # start outside the domain: try upwards first (angle models fail at small gamma_s)
-        for _ in range(60):
-            x *= 2.0
-            try:
-                v = value(x)
+        # the guess lies outside the domain: walk both ways (up first: angle models fail at small gamma_s)
+        for k in range(1, 61):
+            found = False
+            for cand in (guess * 2.0**k, guess * 0.5**k):
+                try:
+                    v = value(cand)
+                except ValueError:
+                    continue
+                x, found = cand, True
                 break
-            except ValueError:
-                continue
+            if found:
+                break
         else:
-            raise ValueError(f"model {model.name!r} has no answer for gamma_s in "
-                             f"[{guess:.3g}, {x:.3g}] N/m") from None
+            raise ValueError(f"model {model.name!r} has no answer for gamma_s in [{guess * 0.5**60:.3g}, "
+                             f"{guess * 2.0**60:.3g}] N/m: {refusals[-1]}") from None
     if v == target:
         return x
     up = below(v)
@@ -270,19 +288,19 @@ def invert_monotone(model: AngleModel, target: float, template: Scene, *, increa
         try:
             w = value(nxt)
         except ValueError:
-            if up:
-                fail()
             # bisect (geometrically) for the domain edge between nxt (invalid) and x (valid)
             bad, good = nxt, x
             for _ in range(60):
+                if abs(math.log(bad / good)) < 1e-12:
+                    fail()
                 mid = math.sqrt(bad * good)
                 try:
                     wm = value(mid)
                 except ValueError:
                     bad = mid
                     continue
-                if below(wm):
-                    lo, hi = mid, good
+                if below(wm) != up:
+                    lo, hi = (good, mid) if up else (mid, good)
                     break
                 good = mid
             else:

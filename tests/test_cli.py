@@ -44,17 +44,25 @@ def parse_table(text):
 
 
 def test_table_default_scene_agrees_with_api():
-    """Default: PAPER_SCENE, stretches 1:1.5:6, columns approx/linear/neumann in degrees (header says deg)."""
+    """Default: PAPER_SCENE, stretches 1:1.5:6, columns nonlinear (tip, +-, at 1 um, +-), then approx/linear/neumann,
+    in degrees (header says deg).  References: softridge.fast_nonlinear.predict and the closed forms."""
+    from softridge.fast_nonlinear import predict
+
     text = ok("theta")
     assert "[deg]" in text.splitlines()[1]
     header, rows = parse_table(text)
     assert header[0] == "stretch" and len(rows) == 6
+    assert " ".join(header[1:]) == ("nonlinear [deg] +- [deg] nonlinear@1um [deg] +- [deg] approx [deg] linear [deg] "
+                                    "neumann [deg]")
     names = ["approx", "linear", "neumann"]
     for row, lam in zip(rows, np.linspace(1, 1.5, 6)):
         assert float(row[0]) == pytest.approx(lam, abs=1e-4)
         ref = api_row(PAPER_SCENE, lam)
-        for name, cell in zip(names, row[1:]):
+        for name, cell in zip(names, row[5:]):
             assert float(cell) == pytest.approx(ref[name], abs=1e-4)
+        p = predict(PAPER_SCENE.replace(stretch=lam))
+        shown = [math.degrees(v) for v in (p.theta, p.error["theta"], p.angle_at(1e-6), p.angle_error(1e-6))]
+        assert [float(c) for c in row[1:5]] == pytest.approx(shown, abs=1e-4)
 
 
 def test_json_and_csv_agree_with_api_and_with_each_other():
@@ -62,7 +70,8 @@ def test_json_and_csv_agree_with_api_and_with_each_other():
     scene = PAPER_SCENE.replace(gamma_l=41e-3, gamma_s=24e-3)
     doc = check_schema(ok(*args, "--json"), "theta")
     assert doc["units"]["approx"] == "deg" and doc["scene"]["gamma_l"]["value"] == pytest.approx(41e-3)
-    assert keys(doc) == ["stretch", "approx", "linear", "neumann"]
+    assert keys(doc) == ["stretch", "nonlinear", "nonlinear_error", "nonlinear_1um", "nonlinear_1um_error", "approx",
+                         "linear", "neumann"]
     rows, _ = read_csv(ok(*args, "--csv"))
     assert len(rows) == len(doc["results"]) == 3
     for jrow, crow, lam in zip(doc["results"], rows, (0.95, 1.0, 1.37)):
@@ -71,6 +80,8 @@ def test_json_and_csv_agree_with_api_and_with_each_other():
         for name in ("approx", "linear", "neumann"):
             assert jrow[name] == pytest.approx(ref[name], rel=1e-14)
             assert float(crow[f"{name}_deg"]) == jrow[name]
+        for name in ("nonlinear", "nonlinear_error", "nonlinear_1um", "nonlinear_1um_error"):
+            assert (crow[f"{name}_deg"] == "") if jrow[name] is None else (float(crow[f"{name}_deg"]) == jrow[name])
 
 
 def test_radians_and_model_subset():

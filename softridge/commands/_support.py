@@ -13,7 +13,8 @@ belong inside the command functions.
   (PAPER_SCENE, then the TOML file, then the flags).  :func:`read_quantity` reads a flag's value: a bare
   number is SI, with a "did you mean ...?" for an angle outside (0, pi) rad (error) or a value outside its
   plausible SI range (warning; the lab unit is suggested where it makes the value plausible).
-* :func:`parse_stretches` (lists and ``start:stop:n`` ranges), :func:`parse_models`, :func:`model_option`,
+* :func:`parse_stretches` (lists and ``start:stop:n`` ranges), :func:`parse_lengths` (``--at 1um 10um``) and
+  :func:`length_label` (``1um``, the key suffix of a column at that scale), :func:`parse_models`, :func:`model_option`,
   :func:`parse_tolerance` (``1%``, ``0.5deg``, ``0.1um``), :func:`parse_positive_int`, :func:`check_plot_path`
   (suffix and writability, before any computation).
 * Output: :class:`Report` + :func:`emit` (aligned table, JSON or CSV) and :func:`json_text`, the one JSON
@@ -50,7 +51,7 @@ __all__ = [
     "parse_tolerance", "parse_positive_int", "OutputColumn", "Report", "emit", "json_text", "output_format", "jsonable",
     "scene_document", "model_table", "stretches_or_default", "model_names", "check_plot_path", "read_quantity",
     "warn", "usage_error_line", "check_thickness", "MIN_THICKNESS_OVER_LS", "DEFAULT_STRETCHES", "SCENE_UNITS",
-    "PLOT_FORMATS", "precompute_slow", "one_stretch",
+    "PLOT_FORMATS", "precompute_slow", "one_stretch", "parse_lengths", "length_label",
 ]
 
 
@@ -488,6 +489,26 @@ def parse_positive_int(text: str | None, flag: str) -> int | None:
     return n
 
 
+def parse_lengths(values: Sequence[str] | None, flag: str) -> list[float]:
+    """Lengths (m) from the tokens of a repeatable option such as ``--at 1um --at 10um`` (or ``--at 1um,10um``):
+    each with a unit (a bare number is SI, with the plausibility warning of :func:`read_quantity`), finite
+    and > 0; duplicates dropped, order kept."""
+    out: list[float] = []
+    for token in values or []:
+        for part in (q for q in re.split(r"[,\s]+", str(token)) if q):
+            value = read_quantity(part, "length", flag)
+            if not (math.isfinite(value) and value > 0.0):
+                raise ValueError(f"{flag} must be a finite length > 0 (e.g. 1um), got {part!r}")
+            if value not in out:
+                out.append(value)
+    return out
+
+
+def length_label(value: float) -> str:
+    """A length (m) as a short label in um: 1e-6 -> '1um', 5e-7 -> '0.5um', 1.5e-5 -> '15um'."""
+    return f"{value * 1e6:.6g}um"
+
+
 # H below this fraction of l_s: the quadrature of eq. (solution) cannot separate the two scales cheaply
 MIN_THICKNESS_OVER_LS = 1e-3
 
@@ -556,15 +577,17 @@ class Report:
     command-level results (units in ``summary_units``).  ``details``: raw diagnostics (JSON only).
     ``stretch_per_row``: the stretch varies per row (the scene's stretch is then not one value).
     ``unknown``: scene fields the command solves for (e.g. gamma_s in ``invert``) -> reason; they are null.
+    ``cell_text[i]``: what the table prints instead of ``n/a`` for a None of row i (e.g. ``out of domain``;
+    JSON and CSV give the reason as for every None).
     (A plain class, not a dataclass: the dataclass machinery costs ~1 ms of every cold start.)
     """
 
     def __init__(self, command: str, scene: Scene, columns: list, rows: list, *, title: str = "", notes=(),
                  reasons: list | None = None, parameters: dict | None = None, summary: dict | None = None,
                  summary_units: dict | None = None, details: dict | None = None, stretch_per_row: bool = False,
-                 unknown: dict | None = None):
+                 unknown: dict | None = None, cell_text: list | None = None):
         self.command, self.scene, self.columns, self.rows, self.title = command, scene, list(columns), list(rows), title
-        self.notes, self.reasons = list(notes), reasons
+        self.notes, self.reasons, self.cell_text = list(notes), reasons, cell_text
         self.parameters, self.summary = dict(parameters or {}), dict(summary or {})
         self.summary_units, self.details = dict(summary_units or {}), dict(details or {})
         self.stretch_per_row, self.unknown = stretch_per_row, dict(unknown or {})
@@ -616,6 +639,13 @@ def _si_text(value, unit):
     return f"{value!r} {unit}".rstrip() if isinstance(value, float) else f"{value} {unit}".rstrip()
 
 
+def _numeric(v) -> bool:
+    """A number, or a non-empty list of numbers (a parameter with a unit)."""
+    if isinstance(v, (list, tuple)):
+        return bool(v) and all(_numeric(x) for x in v)
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
 def json_text(command: str, scene: Scene, results: list, units: dict, *, title: str = "", notes=(),
               parameters: dict | None = None, summary: dict | None = None, details: dict | None = None,
               stretch_per_row: bool = False, unknown: dict | None = None) -> str:
@@ -627,8 +657,8 @@ def json_text(command: str, scene: Scene, results: list, units: dict, *, title: 
         "command": command,
         "title": title,
         "scene": scene_document(scene, stretch_per_row=stretch_per_row, unknown=unknown),
-        "parameters": {k: {"value": jsonable(v), "unit": _unit(u) if isinstance(v, (int, float)) and
-                           not isinstance(v, bool) else None} for k, (v, u) in (parameters or {}).items()},
+        "parameters": {k: {"value": jsonable(v), "unit": _unit(u) if _numeric(v) else None}
+                       for k, (v, u) in (parameters or {}).items()},
         "results": jsonable(results),
         "units": dict(units),
         "summary": jsonable(summary or {}),
@@ -698,8 +728,9 @@ def emit(report: Report, fmt: str = "table", *, file=None) -> str:
         text = buf.getvalue()
     elif fmt == "table":
         headers = [f"{c.label} [{c.unit}]" if c.unit else c.label for c in columns]
-        cells = [[("n/a" if r.get(c.key) is None else f"{r[c.key]:.{c.decimals}f}"
-                   if isinstance(r[c.key], float) else str(r[c.key])) for c in columns] for r in rows]
+        texts = report.cell_text or [{} for _ in rows]
+        cells = [[(text.get(c.key, "n/a") if r.get(c.key) is None else f"{r[c.key]:.{c.decimals}f}"
+                   if isinstance(r[c.key], float) else str(r[c.key])) for c in columns] for r, text in zip(rows, texts)]
         widths = [max([len(h)] + [len(row[i]) for row in cells]) for i, h in enumerate(headers)]
         lines = [f"# {report.title}"] if report.title else []
         lines.append("  ".join(h.rjust(w) for h, w in zip(headers, widths)))
