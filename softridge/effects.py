@@ -40,9 +40,12 @@ Effects (impacts on the ridge height zeta(rho) - zeta(inf); on theta at incremen
                   keeps a step between the two far fields, +-chi_inf tau/(4 mu g_inf) (k -> 0 limit of the
                   integral), so there the impact tends to chi_inf gamma_l cos(alpha)/(4 mu g_inf) as
                   rho -> inf (checked).  The FEM applies it with tip="material" only.
-``nonlinearity``  gamma_l/(2 gamma_s) not small, prestretch: theta: indicator = spread of the closed forms
-                  (linear, approx, Neumann); height: not estimated (the paper reports < 5 % at lam = 1 up to
-                  gamma_l/(2 gamma_s) ~ 0.9); computed against the FEM when ``fem=True``.
+``nonlinearity``  gamma_l/(2 gamma_s) not small, prestretch: computed with the fast nonlinear model
+                  (:mod:`softridge.fast_nonlinear`, a table of FEM solves with a stated error from held-out
+                  solves) inside its domain: its tip angle minus the linear one, its height minus the
+                  incremental one; computed against the FEM when ``fem=True``.  Outside the fast model's
+                  domain: theta: indicator = spread of the closed forms (linear, approx, Neumann); height: not
+                  estimated (the paper reports < 5 % at lam = 1 up to gamma_l/(2 gamma_s) ~ 0.9).
 ``shuttleworth``  a surface energy that grows with the area stretch (``Scene.shuttleworth`` = k1,
                   ``softridge.surface_law``): theta: computed at incremental order, linear theta with the base
                   surface stress Upsilon0 = gamma0 (1 + k1 (2 lam^2 - 1)) minus with gamma0; height: computed,
@@ -55,9 +58,12 @@ Effects (impacts on the ridge height zeta(rho) - zeta(inf); on theta at incremen
                   Exactly 0 at alpha = pi/2.
 
 Model ladder (by cost): closed forms linear/neumann/approx/estimate (us) < incremental, incremental on a
-half-space, incremental plane strain (ms) < FEM plane strain (s, if available) < FEM axisymmetric (tens of
-s).  A model's stated error is the sum of the |impacts| of the effects it neglects plus its own numerical
-error (a bound); unknown if any of those is unknown.
+half-space, incremental plane strain, the fast nonlinear model (ms) < FEM plane strain (s, if available) < FEM
+axisymmetric (tens of s).  A model's stated error is the sum of the |impacts| of the effects it neglects plus
+its own numerical error (a bound); unknown if any of those is unknown.  With the fast model as the reference
+(no FEM run) the nonlinearity term is |fast - model| plus the fast model's stated error.  Without a tolerance
+the assessment describes the default model: the fast nonlinear model inside its domain, else linear (theta)
+and incremental (height).
 
 The incremental tip integrals the effects need (ring-only, pressure-only, tangential parts) are in
 :mod:`softridge.incremental`.
@@ -215,8 +221,9 @@ def _read_tolerance(text: str) -> tuple[str, float]:
 
 # ---- the assessment -------------------------------------------------------------------------------------
 MODEL_LADDER = {
-    "theta": ("linear", "neumann", "approx", "fem-plane", "fem-axi"),
-    "height": ("estimate", "incremental-half-space", "incremental-plane", "incremental", "fem-plane", "fem-axi"),
+    "theta": ("linear", "neumann", "approx", "nonlinear", "fem-plane", "fem-axi"),
+    "height": ("estimate", "incremental-half-space", "incremental-plane", "incremental", "nonlinear", "fem-plane",
+               "fem-axi"),
 }
 
 _DESCRIPTIONS = {
@@ -227,6 +234,8 @@ _DESCRIPTIONS = {
     "incremental-half-space": ("eq. (solution) with g_inf (H -> inf)", "~ms"),
     "incremental-plane": ("incremental, straight contact line (plane strain)", "~ms"),
     "incremental": ("eq. (solution), axisymmetric, finite H", "~ms"),
+    "nonlinear": ("fast model of the full nonlinear problem (softridge.fast_nonlinear: a table of axisymmetric "
+                  "FEM solves)", "~1 ms"),
     "fem-plane": ("nonlinear FEM, plane strain", "~5 s-5 min"),
     "fem-axi": ("nonlinear FEM, axisymmetric (the reference)", "~10-60 s"),
 }
@@ -242,6 +251,7 @@ _NEGLECTS = {
     "incremental-half-space": ("thickness", "tangential_force", "nonlinearity", "wet_dry"),
     "incremental-plane": ("curvature", "tangential_force", "nonlinearity", "wet_dry"),
     "incremental": ("tangential_force", "nonlinearity", "wet_dry"),
+    "nonlinear": ("tangential_force",),  # its table is of the FEM's default sliding tip
     "fem-plane": ("curvature",),
     "fem-axi": (),
 }
@@ -249,6 +259,21 @@ _DEFAULT_MODEL = {"theta": "linear", "height": "incremental"}
 
 _FEM_TANGENTIAL = ("the FEM applies the ring's tangential part to the material only with tip='material'; its "
                    "default sliding tip withholds it with the other horizontal contact-line forces (eq. BCTL2)")
+
+
+def _fast(scene):
+    """(Prediction or None, why it is None, warm wall time of one prediction in s) of the fast nonlinear model."""
+    try:
+        from .fast_nonlinear import predict
+
+        pred, seconds = _timed(predict, scene, reps=5)
+    except ValueError as exc:  # OutOfDomain names the parameter and the range
+        return None, " ".join(str(exc).split()), None
+    return pred, None, seconds
+
+
+def _fast_basis(error, fmt):
+    return f"softridge.fast_nonlinear, stated error {fmt(error)} from held-out FEM solves and the FEM's own estimate"
 
 
 def _neglects(name, fem_options):
@@ -520,8 +545,14 @@ def _assess_theta(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
     theta_lin = cf["linear"]
     notes = []
     fem_result, fem_seconds = _fem_reference(scene, run_fem, fem_options, notes)
+    fast, fast_why, fast_seconds = _fast(scene)
+    fast_theta = fast_err = None
+    if fast is not None:
+        fast_theta, fast_err = float(fast.theta), float(fast.error["theta"])
+        if not (math.isfinite(fast_theta) and math.isfinite(fast_err)):
+            fast, fast_why = None, "the fast nonlinear model gave no finite tip angle here"
     # tolerance in rad
-    scale = fem_result.theta if fem_result is not None else theta_lin
+    scale = fem_result.theta if fem_result is not None else fast_theta if fast is not None else theta_lin
     tol_abs = None
     if tol_kind is not None:
         if tol_kind == "relative" and scale is None:
@@ -538,7 +569,14 @@ def _assess_theta(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
         nl_impact = fem_result.theta - theta_lin if theta_lin is not None else None
         nl_basis = (f"computed: FEM theta (tip, softridge.fem.solve {fem_options or 'defaults'}) minus the linear "
                     f"theta; the FEM's discretisation error is not included")
+    elif fast is not None and theta_lin is not None:
+        nl_impact = fast_theta - theta_lin
+        nl_basis = (f"computed: fast nonlinear tip angle {_fmt_deg(fast_theta)} minus the linear (= incremental) "
+                    f"{_fmt_deg(theta_lin)} ({_fast_basis(fast_err, _fmt_deg)})")
     else:
+        if fast_why is not None:
+            notes.append(f"the fast nonlinear model does not cover this scene ({fast_why}): the nonlinearity is "
+                         f"indicated only; the FEM computes it (softridge explain --fem, softridge fem)")
         nl_impact = spread
         if spread is None:
             nl_basis = ("not estimated: no Neumann triangle (gamma_l > 2 gamma_s) or no linear angle, so the "
@@ -587,6 +625,10 @@ def _assess_theta(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
             elif fem_result is not None:
                 err = abs(fem_result.theta - value)
                 basis = "computed: |theta_FEM - theta| (FEM at the tip; its own discretisation error not included)"
+            elif fast is not None:
+                err = abs(fast_theta - value) + fast_err
+                basis = (f"bound: |theta_fast - theta| + the fast model's stated error "
+                         f"({_fast_basis(fast_err, _fmt_deg)}), at the tip")
             else:
                 others = [v for k, v in cf.items() if k in ("linear", "neumann", "approx") and v is not None]
                 err = max(abs(value - v) for v in others) if spread is not None else None
@@ -594,6 +636,17 @@ def _assess_theta(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
                          "nonlinear theta is not computed (use --fem)") if err is not None else \
                     "not estimated: no Neumann triangle to compare with (gamma_l > 2 gamma_s); use --fem"
             models.append(ModelEstimate(name, desc, cost, value, err, basis, neg, seconds=cf.get(name + "_s")))
+        elif name == "nonlinear":
+            if fast is None:
+                models.append(ModelEstimate(name, desc, cost, None, None, f"not estimated: outside the fast model's "
+                                            f"domain ({fast_why}); use the FEM", neg, available=False))
+            else:
+                own = [effects_raw[n][1] for n in neg]
+                err = None if any(t is None for t in own) else fast_err + sum(abs(t) for t in own)
+                models.append(ModelEstimate(name, desc, cost, fast_theta, err,
+                                            "bound: " + _fast_basis(fast_err, _fmt_deg) +
+                                            (" + the |impacts| of " + ", ".join(neg) if neg else ""), neg,
+                                            seconds=fast_seconds))
         elif name == "fem-plane":
             avail = _fem_available("plane")
             models.append(ModelEstimate(name, desc, cost, None, None,
@@ -606,9 +659,17 @@ def _assess_theta(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
                                         "not estimated: discretisation error; check convergence under refinement "
                                         "(benchmarks/fem_accuracy_vs_time.py)", neg,
                                         available=_fem_available("axi"), seconds=fem_seconds))
-    choice, pick_notes, models = _pick(models, tol_abs, _DEFAULT_MODEL["theta"],
+    choice, pick_notes, models = _pick(models, tol_abs, "nonlinear" if fast is not None else _DEFAULT_MODEL["theta"],
                                        {"fem-axi": 0.0, "fem-plane": None})  # theta: nonlinear curvature unknown
     notes += pick_notes
+    if fast is not None:
+        try:
+            seen = fast.angle_at(1e-6)
+            notes.append(f"seen at 1 um from the tip the fast nonlinear angle is {_fmt_deg(seen)} (+- "
+                         f"{_fmt_deg(fast.angle_error(1e-6))}) against {_fmt_deg(fast_theta)} at the tip: the angle "
+                         f"depends on the observation scale (softridge theta --at)")
+        except ValueError:
+            pass
     notes.append("the incremental profile gives the same theta as 'linear' (pi - gamma_l sin(alpha)/gamma_s); it is "
                  "not listed separately")
     notes.append("angles: linear/approx/Neumann are tip angles of their theories; the FEM's is the tip angle "
@@ -641,7 +702,13 @@ def _assess_height(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
     if src_full != src_half or "refused" in src_full:
         notes.append(f"incremental heights from {src_full} (finite H) and {src_half} (half-space)")
     fem_result, fem_seconds = _fem_reference(scene, run_fem, fem_options, notes)
-    scale = fem_result.height if fem_result is not None else h_full
+    fast, fast_why, fast_seconds = _fast(scene)
+    fast_h = fast_err = None
+    if fast is not None:
+        fast_h, fast_err = float(fast.height), float(fast.error["height"])
+        if not (math.isfinite(fast_h) and math.isfinite(fast_err)):
+            fast, fast_why = None, "the fast nonlinear model gave no finite height here"
+    scale = fem_result.height if fem_result is not None else fast_h if fast is not None else h_full
     tol_abs = None
     if tol_kind is not None:
         tol_abs = tol_value * abs(scale) if tol_kind == "relative" else tol_value
@@ -656,7 +723,7 @@ def _assess_height(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
     times = {"estimate": _timed(na.ridge_height_estimate, scene, reps=50)[1],
              "incremental": _timed(_incremental_height, scene, False, reps=1)[1],
              "incremental-half-space": _timed(_incremental_height, scene, True, reps=1)[1],
-             "fem-axi": fem_seconds}
+             "fem-axi": fem_seconds, "nonlinear": fast_seconds}
     if not half:
         times["incremental-plane"] = _timed(plane_strain_height, scene, reps=3)[1]
 
@@ -702,6 +769,11 @@ def _assess_height(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
                                fem_result.height - h_full,
                                f"computed: FEM height minus the incremental height (softridge.fem.solve "
                                f"{fem_options or 'defaults'}; its discretisation error not included)")
+    elif fast is not None:
+        eff["nonlinearity"] = (f"gamma_l/(2 gamma_s) = {ratio:.3g}, lam = {scene.stretch:.4g}: the nonlinear ridge "
+                               f"differs from the incremental one most with prestretch", fast_h - h_full,
+                               f"computed: fast nonlinear height {_fmt_len(fast_h)} minus the incremental "
+                               f"{_fmt_len(h_full)} ({_fast_basis(fast_err, _fmt_len)})")
     elif scene.stretch == 1.0 and ratio <= 0.9:
         eff["nonlinearity"] = (f"gamma_l/(2 gamma_s) = {ratio:.3g} at lam = 1",
                                0.05 * h_full,
@@ -716,8 +788,19 @@ def _assess_height(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
     eff["shuttleworth"] = _shuttleworth_height(scene)
     eff["wet_dry"] = _wet_dry_height(scene, h_full)
 
+    if fast is None and fem_result is None:
+        notes.append(f"the fast nonlinear model does not cover this scene ({fast_why}); the FEM computes the "
+                     f"nonlinearity (softridge explain --fem, softridge fem)")
+    nl_from_fast = fem_result is None and fast is not None
+
     def impact(name):
         return eff[name][1]
+
+    def term(name):  # a neglected effect's contribution to a stated error (bound)
+        t = impact(name)
+        if t is not None and name == "nonlinearity" and nl_from_fast:
+            return abs(t) + fast_err  # the fast model is the reference: its own error counts too
+        return t
 
     models = []
     for name in MODEL_LADDER["height"]:
@@ -727,20 +810,26 @@ def _assess_height(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
         if name == "estimate":
             value = na.ridge_height_estimate(scene)
             own = abs(value - h_full)
-            terms = [own] + [impact(n) for n in ("tangential_force", "nonlinearity")]
+            terms = [own] + [term(n) for n in ("tangential_force", "nonlinearity")]
             basis0 = f"computed: |estimate - incremental| = {_fmt_len(own)}"
         elif name == "incremental-half-space":
             value = h_half
-            terms = [impact(n) for n in neg]
+            terms = [term(n) for n in neg]
             basis0 = "bound: sum of |impacts| of " + ", ".join(neg)
         elif name == "incremental-plane":
             value = h_plane
-            terms = [impact(n) for n in neg] if h_plane is not None else [None]
+            terms = [term(n) for n in neg] if h_plane is not None else [None]
             basis0 = "bound: sum of |impacts| of " + ", ".join(neg)
         elif name == "incremental":
             value = h_full
-            terms = [impact(n) for n in neg] + [1e-9 * abs(h_full)]
+            terms = [term(n) for n in neg] + [1e-9 * abs(h_full)]
             basis0 = "bound: quadrature (1e-9) + sum of |impacts| of " + ", ".join(neg)
+        elif name == "nonlinear":
+            available = fast is not None
+            value = fast_h
+            terms = [fast_err] + [term(n) for n in neg] if available else [None]
+            basis0 = ("bound: " + _fast_basis(fast_err, _fmt_len) + " + the |impacts| of " + ", ".join(neg)) \
+                if available else f"not estimated: outside the fast model's domain ({fast_why}); use the FEM"
         elif name == "fem-plane":
             value, terms = None, [None]
             available = _fem_available("plane")
@@ -750,7 +839,9 @@ def _assess_height(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
             value, terms = (fem_result.height if fem_result is not None else None), [None]
             available = _fem_available("axi") and not half
             basis0 = "not estimated: discretisation error; check convergence (benchmarks/fem_accuracy_vs_time.py)"
-        if value is None and name not in ("fem-plane", "fem-axi"):
+        if value is None and name == "nonlinear":
+            err, basis = None, basis0
+        elif value is None and name not in ("fem-plane", "fem-axi"):
             err, basis = None, "no value for this scene"
         elif any(t is None for t in terms):
             unknown = [n for n in neg if impact(n) is None]
@@ -762,13 +853,15 @@ def _assess_height(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
             basis = basis0
             if eff["nonlinearity"][2].startswith("reported") and "nonlinearity" in neg:
                 basis += " (the nonlinearity term is the paper's reported 5 %)"
+            elif nl_from_fast and "nonlinearity" in neg:
+                basis += " (the nonlinearity term: |fast nonlinear - incremental| + the fast model's stated error)"
         models.append(ModelEstimate(name, desc, cost, value, err, basis, neg, available=available,
                                     seconds=times.get(name)))
     def neglect_cost(name):
         terms = [impact(n) for n in _neglects(name, fem_options) if n != "nonlinearity"]
         return None if any(t is None for t in terms) else float(sum(abs(t) for t in terms))
 
-    choice, pick_notes, models = _pick(models, tol_abs, _DEFAULT_MODEL["height"],
+    choice, pick_notes, models = _pick(models, tol_abs, "nonlinear" if fast is not None else _DEFAULT_MODEL["height"],
                                        {n: neglect_cost(n) for n in ("fem-plane", "fem-axi")})
     notes += pick_notes
     notes.append("height = zeta(rho) - zeta(inf) in the prestretched coordinates (zeta(inf) = 0 for these loads)")

@@ -194,9 +194,21 @@ def test_plane_strain_height_thin_film_closed_form():
         plane_strain_height(S.replace(thickness=math.inf))
 
 
-def test_theta_effects_exact_zeros_and_spread_indicator():
-    """theta at incremental order depends on none of H, rho, pressure, tangential load; the nonlinearity
-    is the spread of the closed forms (computed here from nonlinear_approx), labelled an indicator."""
+@pytest.fixture
+def no_fast(monkeypatch):
+    """The fast nonlinear model refuses every scene (as outside its domain): the assessment's fallbacks."""
+    import softridge.fast_nonlinear as fn
+
+    def refuse(scene):
+        raise fn.OutOfDomain("stub: every scene is outside the fast model's domain")
+
+    monkeypatch.setattr(fn, "predict", refuse)
+
+
+def test_theta_effects_exact_zeros_and_spread_indicator(no_fast):
+    """theta at incremental order depends on none of H, rho, pressure, tangential load; outside the fast
+    model's domain the nonlinearity is the spread of the closed forms (computed here from nonlinear_approx),
+    labelled an indicator, with a note pointing to the FEM."""
     for lam in (1.0, 1.5):
         s = S.replace(stretch=lam)
         a = assess(s, "theta")
@@ -206,6 +218,8 @@ def test_theta_effects_exact_zeros_and_spread_indicator():
         e = a.effect("nonlinearity")
         assert e.impact == pytest.approx(max(vals) - min(vals), rel=1e-14)
         assert e.basis.startswith("indicator") and "not a measured error" in e.basis
+        assert a.model == "linear" and not a.model_estimate("nonlinear").available
+        assert any("fast nonlinear model does not cover" in n and "--fem" in n for n in a.notes)
         for name in ("shuttleworth", "wet_dry"):  # k1 = 0, alpha = pi/2 (tests/test_surface_law.py otherwise)
             assert a.effect(name).impact == 0.0 and a.effect(name).basis.startswith("exact")
         assert [e.name for e in a.effects] == list(EFFECT_NAMES)
@@ -223,20 +237,57 @@ def test_every_basis_is_labelled():
                 assert m.error is None or m.error >= 0
 
 
+def _check_cheapest(a, q):
+    order = [m.name for m in a.models]
+    assert order == list(MODEL_LADDER[q])
+    fitting = [m.name for m in a.models if m.fits and m.available]
+    plane_ok = (q == "height" and a.model_estimate("fem-plane").available
+                and abs(a.effect("curvature").impact) <= a.tolerance)
+    assert a.model == (fitting[0] if fitting else "fem-plane" if plane_ok else "fem-axi")
+
+
 def test_recommendation_is_the_cheapest_fitting_model():
-    """Small load at lam = 1: the closed forms agree to < 1e-3 deg, so 'linear' fits 0.01 deg; a model
-    is never picked over a cheaper one that fits; an impossible tolerance falls back to the FEM reference."""
+    """With the fast nonlinear model (the paper's scene is inside its domain): every closed form's error is
+    |fast - model| + the fast model's stated error; the recommendation is the cheapest model whose stated error
+    fits; a tolerance below the fast model's own error falls back to the FEM reference, above it the FEM is
+    never recommended.  Reference: softridge.fast_nonlinear.predict itself."""
+    from softridge.fast_nonlinear import predict
+
+    for lam in (1.0, 1.5):
+        s = S.replace(stretch=lam)
+        p = predict(s)
+        for q, tols in (("theta", ("1%", "0.5deg", "5deg")), ("height", ("10%", "0.5%", "0.1um"))):
+            for tol in tols:
+                a = assess(s, q, tol)
+                _check_cheapest(a, q)
+                fast = a.model_estimate("nonlinear")
+                own = p.error["theta" if q == "theta" else "height"]
+                assert fast.available and fast.error == pytest.approx(own, rel=1e-12)
+                if fast.fits:
+                    assert not a.model.startswith("fem")
+            a = assess(s, q, 0.5 * (p.error["theta"] if q == "theta" else p.error["height"]))
+            assert a.model.startswith("fem") or a.model_estimate(a.model).fits, a.model
+            assert a.model_estimate("nonlinear").fits is False
+        a = assess(s, "theta", "1deg")
+        for name in ("linear", "neumann", "approx"):
+            m = a.model_estimate(name)
+            assert m.error == pytest.approx(abs(p.theta - m.value) + p.error["theta"], rel=1e-12)
+            assert m.basis.startswith("bound") and "fast" in m.basis
+        nl = a.effect("nonlinearity")
+        assert nl.impact == pytest.approx(p.theta - na.linear_angle(s), rel=1e-12) and nl.basis.startswith("computed")
+        h = assess(s, "height").effect("nonlinearity")
+        assert h.impact == pytest.approx(p.height - ridge_height(s), rel=1e-9) and h.basis.startswith("computed")
+
+
+def test_recommendation_without_the_fast_model(no_fast):
+    """Outside the fast model's domain (stub refusal): small load at lam = 1: the closed forms agree to < 1e-3
+    deg, so 'linear' fits 0.01 deg; a model is never picked over a cheaper one that fits; an impossible
+    tolerance falls back to the FEM reference."""
     s = S.replace(gamma_l=0.6e-3)  # gamma_l/(2 gamma_s) = 0.01
     a = assess(s, "theta", "0.01deg")
     assert a.model == "linear" and a.model_error < math.radians(0.01)
     for q, tol in (("height", "10%"), ("height", "0.5%"), ("theta", "1%"), ("height", "0.1um")):
-        a = assess(S, q, tol)
-        order = [m.name for m in a.models]
-        assert order == list(MODEL_LADDER[q])
-        fitting = [m.name for m in a.models if m.fits and m.available]
-        plane_ok = (q == "height" and a.model_estimate("fem-plane").available
-                    and abs(a.effect("curvature").impact) <= a.tolerance)
-        assert a.model == (fitting[0] if fitting else "fem-plane" if plane_ok else "fem-axi")
+        _check_cheapest(assess(S, q, tol), q)
     assert assess(S, "height", "10%").model == "estimate"       # 2.5 % off the incremental + the paper's 5 %
     assert assess(S, "height", "0.5%").model in ("fem-plane", "fem-axi")
     assert assess(S.replace(stretch=1.5), "height", "50%").model.startswith("fem")  # nonlinearity unknown
@@ -274,7 +325,7 @@ def test_cli_explain_text_and_json():
     assert r.exit_code == 0, r.output
     doc = json.loads(r.output)
     (a,) = doc["results"]
-    assert a["quantity"] == "height" and a["recommended_model"] == "incremental"
+    assert a["quantity"] == "height" and a["recommended_model"] == "nonlinear"  # the default inside its domain
     th = {e["name"]: e for e in a["effects"]}["thickness"]
     assert a["unit"] == doc["units"]["height"] == "um"  # display units: the impact is in um
     assert th["impact"] == pytest.approx((ridge_height(S) - ridge_height(S, half_space=True)) * 1e6, rel=1e-12)
@@ -317,7 +368,7 @@ def test_fem_path_uses_the_fem_as_reference(monkeypatch):
 
     monkeypatch.setattr(fem, "solve", fail)
     a = assess(S, "theta", "0.5deg", fem=True)
-    assert a.effect("nonlinearity").basis.startswith("indicator")
+    assert a.effect("nonlinearity").basis.startswith("computed: fast nonlinear")  # the fast model instead
     assert any("did not converge" in n for n in a.notes)
 
 
@@ -362,9 +413,10 @@ def test_tangential_height_is_a_curvature_effect():
         assert d1 < 1e-2 and d2 < 2e-3 and d2 < 0.5 * d1
 
 
-def test_plane_fem_recommended_only_when_curvature_fits(monkeypatch):
+def test_plane_fem_recommended_only_when_curvature_fits(monkeypatch, no_fast):
     """If a plane-strain FEM exists, a height tolerance above the incremental curvature impact (0.02 um on the
-    paper's scene) picks it over the axisymmetric FEM once no cheaper model fits; theta always needs fem-axi."""
+    paper's scene) picks it over the axisymmetric FEM once no cheaper model fits (here the fast model refuses
+    the scene); theta always needs fem-axi."""
     import softridge.effects as eff
 
     monkeypatch.setattr(eff, "_fem_available", lambda geometry: True)

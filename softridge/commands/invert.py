@@ -2,7 +2,10 @@
 
 ``--theta``: every angle model of :data:`softridge.inverse.ANGLE_MODELS`
 (:func:`softridge.inverse.surface_energy_from_angle`); ``--height``: the incremental ridge height of
-eq. (solution) (:func:`softridge.inverse.surface_energy_from_height`).
+eq. (solution) (:func:`softridge.inverse.surface_energy_from_height`).  ``--model nonlinear`` inverts the fast
+nonlinear model (:mod:`softridge.fast_nonlinear`): the tip angle, or with ``--at 1um`` the angle seen at that
+distance from the tip; its column ``nonlinear_error`` is the gamma_s interval that the model's stated angle
+error maps to.  Where the root search leaves the model's domain the refusal names the parameter.
 """
 
 import contextlib
@@ -15,17 +18,18 @@ import typer
 from ..inverse import ANGLE_MODELS, surface_energy_from_angle, surface_energy_from_height
 from ._support import (
     precompute_slow,
-    CsvOpt, FemRefinementOpt, JsonOpt, OutputColumn, QuietOpt, Report, build_scene, cli_errors, emit, model_names,
-    model_option, model_table, output_format, parse_positive_int, read_quantity, scene_options,
+    CsvOpt, FemRefinementOpt, JsonOpt, OutputColumn, QuietOpt, Report, build_scene, cli_errors, emit, length_label,
+    model_names, model_option, model_table, output_format, parse_positive_int, read_quantity, scene_options,
     stretches_or_default,
 )
 
-__all__ = ["invert_command", "invert_height", "VARIADIC", "SUMMARY"]
+__all__ = ["invert_command", "invert_height", "nonlinear_gamma_s_error", "VARIADIC", "SUMMARY"]
 
 VARIADIC = ("--stretch", "--model")
 SUMMARY = "Solid surface energy gamma_s that reproduces a measured angle or ridge height."
 _UNKNOWN = {"gamma_s": "the unknown: see results (mN/m)"}
 _ROOT_FIND = {"fem": "fem (a root find over gamma_s: ~10-20 FEM solves)"}
+NONLINEAR = "nonlinear"
 
 
 ModelOpt = model_option(ANGLE_MODELS)
@@ -45,6 +49,10 @@ def invert_command(
         help="Equibiaxial prestretch(es): a list '1 1.1 1.2' and/or ranges start:stop:n (n points, both ends).  "
              "[default: the scene file's stretch, else 1]")] = None,
     model: ModelOpt = None,
+    at: Annotated[Optional[str], typer.Option(
+        "--at", metavar="LENGTH", help="With --model nonlinear: the distance from the tip at which --theta was "
+                                       "measured, e.g. 1um (chords to the surface points at that distance).  "
+                                       "[default: the tip angle]")] = None,
     fem_refinement: FemRefinementOpt = None,
     json: JsonOpt = False,
     csv: CsvOpt = False,
@@ -55,7 +63,8 @@ def invert_command(
     Without --stretch: the scene file's stretch if it sets one, else 1.  mu, H and rho matter only for
     models that use them (fem, and the incremental height of --height).  A gamma_s with
     gamma_l/(2 gamma_s) > 0.9 is flagged in the notes (beyond the range where the incremental theory is
-    validated; above 1 there is no Neumann triangle).
+    validated; above 1 there is no Neumann triangle).  --model nonlinear: the fast nonlinear model (tip angle,
+    or the angle at --at), milliseconds per inversion, with the gamma_s interval of its stated error.
     """
     fmt = output_format(json, csv)
     if (theta is None) == (height is None):
@@ -66,6 +75,8 @@ def invert_command(
             raise ValueError("--model applies to --theta only (--height uses the incremental profile)")
         if refinement is not None:
             raise ValueError("--fem-refinement applies to --theta with --model fem only")
+        if at is not None:
+            raise ValueError("--at applies to --theta with --model nonlinear only")
         scene = build_scene(**scene_flags)
         invert_height(height, scene, stretches_or_default(stretch, scene_flags["scene_file"], scene, ("1",)), fmt, quiet)
         return
@@ -80,15 +91,32 @@ def invert_command(
     options = {"fem": {"refinement": refinement}} if refinement is not None else {}
     if options and "fem" not in names:
         raise ValueError("--fem-refinement applies to the model fem only (add --model fem)")
+    delta = None
+    if at is not None:
+        if NONLINEAR not in names:
+            raise ValueError("--at applies to the model nonlinear (add --model nonlinear)")
+        delta = read_quantity(at, "length", "--at")
+        if not (math.isfinite(delta) and delta > 0.0):
+            raise ValueError(f"--at must be a finite length > 0 (e.g. 1um), got {at!r}")
+        options[NONLINEAR] = {"delta": delta}
     for lam in lams:
         scene.replace(stretch=lam)  # validate every stretch first (Biot)
+    errors: dict = {}  # (lam) -> gamma_s error (mN/m) or the reason it is unknown
 
     def compute(name, lam):
-        gs = solved[name, lam] if (name, lam) in solved else surface_energy_from_angle(
-            theta_rad, scene.gamma_l, lam, scene.contact_angle, model=name, scene=scene, options=options.get(name))
+        try:
+            gs = solved[name, lam] if (name, lam) in solved else surface_energy_from_angle(
+                theta_rad, scene.gamma_l, lam, scene.contact_angle, model=name, scene=scene,
+                options=options.get(name))
+        except ValueError as exc:
+            if name == NONLINEAR:
+                raise ValueError(f"{exc}; the full FEM covers it: --model fem") from None
+            raise
+        if name == NONLINEAR:
+            errors[lam] = nonlinear_gamma_s_error(theta_rad, gs, scene.replace(stretch=lam), delta)
         return gs * 1e3
 
-    slow = [n for n in names if ANGLE_MODELS[n].uses_scene]
+    slow = [n for n in names if ANGLE_MODELS[n].uses_scene and n != NONLINEAR]
     with _progress(slow, lams, quiet) as step:
         solved, step = precompute_slow({(n, lam): functools.partial(
             surface_energy_from_angle, theta_rad, scene.gamma_l, lam, scene.contact_angle, model=n, scene=scene,
@@ -97,12 +125,55 @@ def invert_command(
         values, reasons, notes = model_table(names, explicit, lams, compute, progress=step)
     rows = [{"stretch": lam, **v} for lam, v in zip(lams, values)]
     notes += _ratio_notes(scene.gamma_l, rows, names)
-    out_cols = [OutputColumn("stretch", "stretch", "", 4)] + [OutputColumn(n, n, "mN/m", 3) for n in names]
-    title = (f"gamma_s [mN/m] reproducing theta = {math.degrees(theta_rad):.6g} deg; "
+    out_cols = [OutputColumn("stretch", "stretch", "", 4)]
+    for n in names:
+        out_cols.append(OutputColumn(n, n, "mN/m", 3))
+        if n == NONLINEAR:
+            out_cols.append(OutputColumn(NONLINEAR + "_error", "+-", "mN/m", 3))
+    if NONLINEAR in names:
+        for row, why, lam in zip(rows, reasons, lams):
+            err = errors.get(lam, why.get(NONLINEAR, "no gamma_s"))
+            row[NONLINEAR + "_error"] = err if isinstance(err, float) else None
+            if not isinstance(err, float):
+                why[NONLINEAR + "_error"] = err
+        seen = "the tip angle" if delta is None else f"the angle seen at {length_label(delta)} from the tip"
+        notes.append(f"nonlinear: gamma_s for which the fast nonlinear model (softridge.fast_nonlinear) gives {seen}; "
+                     f"+-: the gamma_s interval of its stated angle error")
+    at_text = "" if delta is None else f" seen at {length_label(delta)} (nonlinear; the other models: tip angle)"
+    title = (f"gamma_s [mN/m] reproducing theta = {math.degrees(theta_rad):.6g} deg{at_text}; "
              f"gamma_l={scene.gamma_l * 1e3:.4g} mN/m, alpha={math.degrees(scene.contact_angle):.4g} deg")
+    parameters = {"theta": (math.degrees(theta_rad), "deg")}
+    if delta is not None:
+        parameters["at"] = (delta * 1e6, "um")
     report = Report("invert", scene, out_cols, rows, title=title, notes=notes, reasons=reasons, stretch_per_row=True,
-                    parameters={"theta": (math.degrees(theta_rad), "deg")}, unknown=_UNKNOWN)
+                    parameters=parameters, unknown=_UNKNOWN)
     emit(report, fmt)
+
+
+def nonlinear_gamma_s_error(theta: float, gamma_s: float, scene, delta):
+    """The gamma_s error (mN/m) that the fast model's stated angle error maps to at the inverted gamma_s: the
+    larger distance to the gamma_s that reproduce theta -+ that error; a string (the reason) if unknown."""
+    from ..fast_nonlinear import predict
+
+    at = scene.replace(gamma_s=gamma_s)
+    try:
+        pred = predict(at)
+        err = pred.error["theta"] if delta is None else pred.angle_error(delta)
+    except ValueError as exc:
+        return " ".join(str(exc).split())
+    if not (math.isfinite(err) and err >= 0.0):
+        return "the fast model states no finite error here"
+    ends, why = [], ""
+    for t in (theta - err, theta + err):
+        try:
+            ends.append(surface_energy_from_angle(t, scene.gamma_l, scene.stretch, scene.contact_angle,
+                                                  model=NONLINEAR, scene=scene,
+                                                  options=None if delta is None else {"delta": delta}))
+        except ValueError as exc:
+            why = " ".join(str(exc).split())
+    if not ends:
+        return f"the angle +- its stated error leaves the model's domain: {why}"
+    return max(abs(g - gamma_s) for g in ends) * 1e3
 
 
 def _ratio_notes(gamma_l, rows, names) -> list[str]:
