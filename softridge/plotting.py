@@ -13,7 +13,7 @@ from typing import Mapping, Sequence
 __all__ = ["new_figure", "save_figure", "plot_theta", "scene_label", "MODEL_NAMES"]
 
 # model key -> legend name
-MODEL_NAMES = {"neumann": "Neumann", "linear": "linear theory", "approx": "Masurel et al. approx.", "fem": "FEM",
+MODEL_NAMES = {"nonlinear": "nonlinear, tip", "neumann": "Neumann", "linear": "linear theory", "approx": "Masurel et al. approx.", "fem": "FEM",
                "height": "incremental theory", "incremental": "incremental theory"}
 _STYLES = {"approx": dict(ls="-", marker="o", color="C0"), "linear": dict(ls="--", marker="s", color="C1"),
            "neumann": dict(ls=":", marker="^", color="C2"), "fem": dict(ls="-", marker="D", color="C3"),
@@ -59,18 +59,40 @@ def scene_label(scene, *, stretch: bool = False) -> str:
     return ", ".join(parts)
 
 
-def _draw_series(ax, stretches, series, few):
-    for name, values in series.items():
+def _name(key: str) -> str:
+    """Legend name of a series key (``nonlinear_1um``: the fast nonlinear model's angle seen at 1 µm)."""
+    if key.startswith("nonlinear_"):
+        return f"nonlinear, seen at {key[len('nonlinear_'):].replace('um', ' µm')}"
+    return MODEL_NAMES.get(key, key)
+
+
+def _style(key: str, index: int) -> dict:
+    if key == "nonlinear":
+        return dict(ls="-", marker="*", color="k")
+    if key.startswith("nonlinear_"):
+        return dict(ls="-", marker="*", color=f"C{5 + index % 5}")
+    return _STYLES.get(key, dict(marker="d"))
+
+
+def _draw_series(ax, stretches, series, few, errors=None):
+    for i, (name, values) in enumerate(series.items()):
         xs = [x for x, v in zip(stretches, values) if v is not None]
         ys = [v for v in values if v is not None]
         if ys:
-            ax.plot(xs, ys, label=MODEL_NAMES.get(name, name), ms=5 if few else 3,
-                    **_STYLES.get(name, dict(marker="d")))
+            style = _style(name, i)
+            ax.plot(xs, ys, label=_name(name), ms=5 if few else 3, **style)
+            err = (errors or {}).get(name)
+            if err is not None:
+                pairs = [(x, v, e) for x, v, e in zip(stretches, values, err) if v is not None and e is not None]
+                if pairs:
+                    ax.fill_between([q[0] for q in pairs], [q[1] - q[2] for q in pairs],
+                                    [q[1] + q[2] for q in pairs], color=style.get("color", "k"), alpha=0.2, lw=0)
 
 
 def plot_theta(path: str | Path, stretches: Sequence[float], series: Mapping[str, Sequence[float | None]], *,
                unit: str = "deg", scene=None, heights: Mapping[str, Sequence[float | None]] | None = None,
-               markers: Mapping[str, float] | None = None, title: str | None = None) -> Path:
+               markers: Mapping[str, float] | None = None, title: str | None = None,
+               errors: Mapping[str, Sequence[float | None]] | None = None) -> Path:
     """Draw theta(lambda) for each model (and, below it, ridge heights if given) and save it to ``path``.
 
     Parameters
@@ -89,6 +111,8 @@ def plot_theta(path: str | Path, stretches: Sequence[float], series: Mapping[str
         those outside the plotted range are listed in a note instead.
     title : str, optional
         Overrides the scene title.
+    errors : mapping model key -> stated errors in ``unit``, optional
+        Drawn as a band around that series (e.g. the fast nonlinear model's stated error).
     """
     kinds = (["angle"] if series or not heights else []) + (["height"] if heights else [])
     fig, axes = new_figure(figsize=(6.4, 4.4 if len(kinds) == 1 else 6.6), nrows=len(kinds), sharex=True)
@@ -96,7 +120,7 @@ def plot_theta(path: str | Path, stretches: Sequence[float], series: Mapping[str
     few = len(stretches) <= 12
     for a, kind in zip(axes, kinds):
         if kind == "angle":
-            _draw_series(a, stretches, series, few)
+            _draw_series(a, stretches, series, few, errors)
             a.set_ylabel(r"opening angle $\theta$ " + ("(°)" if unit == "deg" else "(rad)"))
         else:
             _draw_series(a, stretches, heights, few)

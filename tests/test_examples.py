@@ -85,3 +85,29 @@ def test_invert_angle():
     assert out["neumann"] == pytest.approx(41e-3 / (2 * math.sin(gap / 2)), rel=1e-12)
     assert out["linear"] == pytest.approx(41e-3 / gap, rel=1e-12)
     assert out["approx"] == pytest.approx(out["linear"], rel=1e-9)
+
+
+# The converged FEM on the paper's scene (gamma_l/2gamma_s = 0.8), refinement 4, from benchmarks/README.md ("Every
+# model vs the finest FEM (refinement 4)", softridge.fem.solve; 1 um: FemResult.angle_at, chords at Euclidean
+# distance 1 um from the deformed tip), with the change from refinement 3 as that reference's own error.
+_FEM_REF4 = {  # lam: (tip deg, change 3->4; theta(1 um) deg, change; height m, change)
+    1.0: (73.7593, 0.0193, 84.39474, 5.91e-5, 13.275243e-6, 6.3e-11),
+    1.5: (73.69451, 0.0130, 82.74324, 1.98e-4, 11.418163e-6, 1.08e-10),
+}
+
+
+def test_nonlinear_theta():
+    """References: the converged FEM above (every value within the model's stated error plus the reference's own
+    error); the FEM's inversion of Xu et al.'s 91.2 deg at 1 um (gamma_l = 41 mN/m, lam = 1): 26.927 mN/m with a
+    check solve at 91.2063 deg, i.e. 26.925 +- 0.003 mN/m after the slope 4.2 deg per mN/m of its grid
+    (benchmarks/README.md, fem_accuracy_vs_time.py --invert, refinement 2)."""
+    predictions, gamma_s = _load("nonlinear_theta").main(stretches=(1.0, 1.5), deltas=(1e-6,))
+    for lam, (tip, e_tip, th1, e_th1, h, e_h) in _FEM_REF4.items():
+        p = predictions[lam]
+        assert abs(math.degrees(p.theta) - tip) <= math.degrees(p.error["theta"]) + e_tip
+        assert abs(math.degrees(p.angle_at(1e-6)) - th1) <= math.degrees(p.angle_error(1e-6)) + e_th1
+        assert abs(p.height - h) <= p.error["height"] + e_h
+    from softridge.commands.invert import nonlinear_gamma_s_error
+
+    err = nonlinear_gamma_s_error(math.radians(91.2), gamma_s, PAPER_SCENE.replace(gamma_l=41e-3), 1e-6) * 1e-3
+    assert abs(gamma_s - 26.925e-3) <= err + 0.003e-3

@@ -17,9 +17,11 @@ README = Path(__file__).resolve().parents[1] / "README.md"
 
 COMMANDS = [
     "softridge theta --stretch 1:1.5:11",
+    "softridge theta --stretch 1 1.5 --at 1um --at 10um",
     "softridge theta --stretch 1 1.2 --model approx,linear,neumann,height --csv",
     "softridge theta --gamma-l 41mN/m --gamma-s 24mN/m --plot theta.png",
     "softridge invert --theta 91.2deg --gamma-l 41mN/m",
+    "softridge invert --theta 91.2deg --gamma-l 41mN/m --model nonlinear --at 1um",
     "softridge invert --height 12.3um",
     "softridge profile --stretch 1.5 --plot ridge.png",
     "softridge explain --tolerance 0.5deg",

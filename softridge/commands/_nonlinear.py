@@ -14,6 +14,7 @@ scipy nor the FEM).
 from __future__ import annotations
 
 import math
+import re
 
 from ._support import OutputColumn, length_label
 
@@ -22,6 +23,7 @@ __all__ = ["NAME", "OUT_OF_DOMAIN", "value_key", "error_key", "columns", "evalua
 NAME = "nonlinear"
 OUT_OF_DOMAIN = "out of domain"
 """What a table cell says where the scene (or delta) lies outside the fast model's domain."""
+_NUMBER = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?")  # refusals that differ only in numbers: one note
 
 
 def value_key(delta: float | None) -> str:
@@ -61,7 +63,7 @@ def evaluate(scenes, deltas, *, radians: bool = False, point_label=lambda s: f"{
 
     convert = float if radians else math.degrees
     values, reasons, texts = [], [], []
-    refused: dict[str, list] = {}  # message -> stretches
+    refused: dict[str, list] = {}  # message (numbers masked) -> [first message, scenes]
     others: dict[str, list] = {}
 
     def refuse(row, why, text, delta, exc, out_of_domain):
@@ -71,9 +73,9 @@ def evaluate(scenes, deltas, *, radians: bool = False, point_label=lambda s: f"{
             why[key] = message
         if out_of_domain:
             text[value_key(delta)], text[error_key(delta)] = OUT_OF_DOMAIN, "-"
-        where = (refused if out_of_domain else others).setdefault(message, [])
-        if scene not in where:
-            where.append(scene)
+        group = (refused if out_of_domain else others).setdefault(_NUMBER.sub("#", message), [message])
+        if scene not in group[1:]:
+            group.append(scene)
 
     for scene in scenes:
         row, why, text = {}, {}, {}
@@ -107,11 +109,11 @@ def evaluate(scenes, deltas, *, radians: bool = False, point_label=lambda s: f"{
         texts.append(text)
     at = (" --delta " + " ".join(length_label(d) for d in deltas)) if deltas else ""
     notes = []
-    for message, where in refused.items():
+    for message, *where in refused.values():
         notes.append(f"{NAME} {OUT_OF_DOMAIN} at stretch {', '.join(point_label(s) for s in where)}: {message}; "
                      f"the full FEM covers it: softridge fem --stretch {where[0].stretch:g}{at} (same scene "
                      f"flags; seconds per solve)")
-    for message, where in others.items():
+    for message, *where in others.values():
         notes.append(f"{NAME} n/a at stretch {', '.join(point_label(s) for s in where)}: {message}")
     return values, reasons, texts, notes
 

@@ -171,8 +171,9 @@ def theta_command(
 
         series = {n: [r[n] for r in rows] for n in angles}
         height_series = {n: [r[n] for r in rows] for n in heights}
+        errors = {n: [r[n + "_error"] for r in rows] for n in angles if n + "_error" in rows[0]}
         plot_theta(plot, lams, series, unit=angle_unit, scene=scene, heights=height_series,
-                   markers=_markers(scene) if angles else None)
+                   markers=_markers(scene) if angles else None, errors=errors)
 
 
 def _model_table(names, explicit, scenes, display, label, step, nonlinear_values):
