@@ -46,7 +46,7 @@ def parse_table(text):
 def test_table_default_scene_agrees_with_api():
     """Default: PAPER_SCENE, stretches 1:1.5:6, columns nonlinear (tip, +-, at 1 um, +-), then approx/linear/neumann,
     in degrees (header says deg).  References: softridge.fast_nonlinear.predict and the closed forms."""
-    from softridge.fast_nonlinear import predict
+    from softridge.fast_nonlinear import OutOfDomain, predict
 
     text = ok("theta")
     assert "[deg]" in text.splitlines()[1]
@@ -58,9 +58,13 @@ def test_table_default_scene_agrees_with_api():
     for row, lam in zip(rows, np.linspace(1, 1.5, 6)):
         assert float(row[0]) == pytest.approx(lam, abs=1e-4)
         ref = api_row(PAPER_SCENE, lam)
-        for name, cell in zip(names, row[5:]):
+        for name, cell in zip(names, row[-3:]):
             assert float(cell) == pytest.approx(ref[name], abs=1e-4)
-        p = predict(PAPER_SCENE.replace(stretch=lam))
+        try:
+            p = predict(PAPER_SCENE.replace(stretch=lam))
+        except OutOfDomain:  # outside the table: the cells say so
+            assert " ".join(row[1:-3]) == "out of domain - out of domain -"
+            continue
         shown = [math.degrees(v) for v in (p.theta, p.error["theta"], p.angle_at(1e-6), p.angle_error(1e-6))]
         assert [float(c) for c in row[1:5]] == pytest.approx(shown, abs=1e-4)
 

@@ -23,6 +23,23 @@ from cli_helpers import check_schema, ok, read_csv, run
 S = PAPER_SCENE
 
 
+def _clamp(lam):
+    lo, hi = fn.DOMAIN["stretch"]
+    return min(max(lam, lo), hi)
+
+
+def _inside(lam=1.0):
+    """The paper's scene inside the fast model's domain: gamma_l/2gamma_s = 0.8 (or 0.02 below the domain's top),
+    lam clamped to the domain's stretch range."""
+    q = min(0.8, fn.DOMAIN["gamma_l/2gamma_s"][1] - 0.02)
+    return S.replace(gamma_l=2 * q * S.gamma_s, stretch=_clamp(lam))
+
+
+IN = _inside()
+IN_FLAGS = ["--gamma-l", f"{IN.gamma_l * 1e3!r}mN/m"]
+LAMS = sorted({_clamp(1.0), _clamp(1.5)})
+
+
 def _outside_stretch():
     """A stretch just beyond the fast model's stretch range (its upper end; the lower one may be below Biot)."""
     lo, hi = fn.DOMAIN["stretch"]
@@ -38,34 +55,36 @@ def _one_error_line(result):
 
 def test_theta_json_default_nonlinear_fields_agree_with_predict():
     """Default JSON: nonlinear (tip), nonlinear_error, nonlinear_1um, nonlinear_1um_error in deg, = predict."""
-    doc = check_schema(ok("theta", "--stretch", "1", "1.5", "--json"), "theta")
+    doc = check_schema(ok("theta", "--stretch", *LAMS, *IN_FLAGS, "--json"), "theta")
     assert doc["parameters"]["at"] == {"value": [1.0], "unit": "um"}
     for key in ("nonlinear", "nonlinear_error", "nonlinear_1um", "nonlinear_1um_error"):
         assert doc["units"][key] == "deg"
     for row in doc["results"]:
-        p = fn.predict(S.replace(stretch=row["stretch"]))
+        p = fn.predict(IN.replace(stretch=row["stretch"]))
         assert row["nonlinear"] == pytest.approx(math.degrees(p.theta), rel=1e-14)
         assert row["nonlinear_error"] == pytest.approx(math.degrees(p.error["theta"]), rel=1e-14)
         assert row["nonlinear_1um"] == pytest.approx(math.degrees(p.angle_at(1e-6)), rel=1e-14)
         assert row["nonlinear_1um_error"] == pytest.approx(math.degrees(p.angle_error(1e-6)), rel=1e-14)
         assert row["nonlinear_error"] > 0 and row["nonlinear_1um_error"] > 0
-        assert row["linear"] == pytest.approx(math.degrees(na.linear_angle(S)), rel=1e-14)  # kept beside it
+        assert row["linear"] == pytest.approx(math.degrees(na.linear_angle(IN)), rel=1e-14)  # kept beside it
 
 
 def test_theta_at_units_and_lists():
     """--at takes lengths with units, several (repeated, after one flag, comma lists), bare numbers in m."""
-    doc = json.loads(ok("theta", "--stretch", "1.2", "--at", "0.5um", "3um", "--at", "2e-6", "--at", "3um", "--json"))
+    lam = _clamp(1.2)
+    doc = json.loads(ok("theta", "--stretch", lam, *IN_FLAGS, "--at", "0.5um", "3um", "--at", "2e-6", "--at", "3um",
+                        "--json"))
     row = doc["results"][0]
     assert doc["parameters"]["at"]["value"] == pytest.approx([0.5, 3.0, 2.0])
-    p = fn.predict(S.replace(stretch=1.2))
+    p = fn.predict(IN.replace(stretch=lam))
     for key, d in (("nonlinear_0.5um", 5e-7), ("nonlinear_3um", 3e-6), ("nonlinear_2um", 2e-6)):
         assert row[key] == pytest.approx(math.degrees(p.angle_at(d)), rel=1e-14)
         assert row[key + "_error"] == pytest.approx(math.degrees(p.angle_error(d)), rel=1e-14)
     assert "nonlinear_1um" not in row  # --at replaces the default
-    text = ok("theta", "--stretch", "1", "--at", "1um,2um", "--radians")
+    text = ok("theta", "--stretch", IN.stretch, *IN_FLAGS, "--at", "1um,2um", "--radians")
     assert "nonlinear@1um [rad]" in text and "nonlinear@2um [rad]" in text
-    rows, comments = read_csv(ok("theta", "--stretch", "1", "--csv"))
-    assert float(rows[0]["nonlinear_1um_deg"]) == pytest.approx(math.degrees(fn.predict(S).angle_at(1e-6)), rel=1e-14)
+    rows, comments = read_csv(ok("theta", "--stretch", IN.stretch, *IN_FLAGS, "--csv"))
+    assert float(rows[0]["nonlinear_1um_deg"]) == pytest.approx(math.degrees(fn.predict(IN).angle_at(1e-6)), rel=1e-14)
     assert any("at = [1.0] um" in c for c in comments)
 
 
@@ -84,30 +103,31 @@ def test_theta_out_of_domain_cells_and_one_note():
     empty with na_reason), the closed forms still there, one note naming the parameter and pointing to the FEM."""
     lam = _outside_stretch()
     with pytest.raises(fn.OutOfDomain) as info:
-        fn.predict(S.replace(stretch=lam))
+        fn.predict(IN.replace(stretch=lam))
     message = " ".join(str(info.value).split())
-    text = ok("theta", "--stretch", "1", f"{lam:g}")
+    assert "stretch" in message
+    text = ok("theta", "--stretch", IN.stretch, f"{lam:g}", *IN_FLAGS)
     table_rows = [ln for ln in text.splitlines() if ln and not ln.startswith("#")][1:]
     assert "out of domain" not in table_rows[0] and table_rows[1].count("out of domain") == 2
     notes = [ln for ln in text.splitlines() if ln.startswith("# nonlinear out of domain")]
     assert len(notes) == 1 and message in notes[0] and "softridge fem --stretch" in notes[0]
     assert "nan" not in text.lower()
-    doc = check_schema(ok("theta", "--stretch", "1", f"{lam:g}", "--json"), "theta")
+    doc = check_schema(ok("theta", "--stretch", IN.stretch, f"{lam:g}", *IN_FLAGS, "--json"), "theta")
     bad = doc["results"][1]
     for key in ("nonlinear", "nonlinear_error", "nonlinear_1um", "nonlinear_1um_error"):
         assert bad[key] is None and bad["reasons"][key] == message
-    assert bad["linear"] == pytest.approx(math.degrees(na.linear_angle(S)), rel=1e-14)
+    assert bad["linear"] == pytest.approx(math.degrees(na.linear_angle(IN)), rel=1e-14)
     assert doc["results"][0]["nonlinear"] is not None
-    rows, _ = read_csv(ok("theta", "--stretch", f"{lam:g}", "--csv"))
+    rows, _ = read_csv(ok("theta", "--stretch", f"{lam:g}", *IN_FLAGS, "--csv"))
     assert rows[0]["nonlinear_deg"] == "" and message in rows[0]["na_reason"]
 
 
 def test_theta_delta_outside_the_table_is_its_own_cell():
     """An observation distance the table does not cover (1 mm >> l_s) is out of domain for that column only."""
-    p = fn.predict(S)
+    p = fn.predict(IN)
     with pytest.raises(fn.OutOfDomain):
         p.angle_at(1e-3)
-    doc = json.loads(ok("theta", "--stretch", "1", "--at", "1um", "--at", "1mm", "--json"))
+    doc = json.loads(ok("theta", "--stretch", IN.stretch, *IN_FLAGS, "--at", "1um", "--at", "1mm", "--json"))
     row = doc["results"][0]
     assert row["nonlinear_1um"] is not None and row["nonlinear"] is not None
     assert row["nonlinear_1000um"] is None and row["reasons"]["nonlinear_1000um"]
@@ -115,7 +135,7 @@ def test_theta_delta_outside_the_table_is_its_own_cell():
 
 
 def test_theta_only_nonlinear_outside_is_one_line_error():
-    line = _one_error_line(run("theta", "--stretch", f"{_outside_stretch():g}", "--model", "nonlinear"))
+    line = _one_error_line(run("theta", "--stretch", f"{_outside_stretch():g}", *IN_FLAGS, "--model", "nonlinear"))
     assert "stretch" in line and "softridge fem" in line
 
 
@@ -143,18 +163,19 @@ def test_theta_never_prints_nan(monkeypatch):
     assert row["nonlinear_1um"] is None and row["linear"] is not None
 
 
-@pytest.mark.parametrize("lam", [1.0, 1.5])
+@pytest.mark.parametrize("lam", LAMS)
 @pytest.mark.parametrize("at", [None, "1um"])
 def test_invert_nonlinear_round_trip(lam, at):
     """gamma_s from the model's own angle (tip, or at 1 um) is the scene's gamma_s, CLI and API alike; the +-
     column is the stated angle error divided by the model's d theta / d gamma_s (central difference)."""
     delta = None if at is None else 1e-6
-    scene = S.replace(stretch=lam)
+    scene = IN.replace(stretch=lam)
     theta = fn.opening_angle(scene, delta=delta)
     opts = None if delta is None else {"delta": delta}
-    assert surface_energy_from_angle(theta, S.gamma_l, lam, model="nonlinear", scene=S, options=opts) == \
+    assert surface_energy_from_angle(theta, IN.gamma_l, lam, model="nonlinear", scene=IN, options=opts) == \
         pytest.approx(S.gamma_s, rel=1e-9)
-    args = ["invert", "--theta", f"{math.degrees(theta)!r}deg", "--stretch", lam, "--model", "nonlinear", "--json"]
+    args = ["invert", "--theta", f"{math.degrees(theta)!r}deg", "--stretch", lam, *IN_FLAGS, "--model", "nonlinear",
+            "--json"]
     doc = check_schema(ok(*args, *(["--at", at] if at else [])), "invert")
     row = doc["results"][0]
     assert row["nonlinear"] == pytest.approx(S.gamma_s * 1e3, rel=1e-9)
@@ -172,8 +193,7 @@ def test_invert_nonlinear_round_trip(lam, at):
 def test_invert_nonlinear_refusal_names_the_parameter():
     """An angle the model reaches only beyond its gamma_l/2gamma_s range (a very open ridge needs a small gamma_s):
     one line naming the model, the parameter and the FEM fallback; exit 2."""
-    lo_ratio, hi_ratio = fn.DOMAIN["gamma_l/2gamma_s"]
-    line = _one_error_line(run("invert", "--theta", "20deg", "--model", "nonlinear"))
+    line = _one_error_line(run("invert", "--theta", "20deg", "--stretch", IN.stretch, "--model", "nonlinear"))
     assert "nonlinear" in line and "gamma_l/2gamma_s" in line and "--model fem" in line
     line = _one_error_line(run("invert", "--theta", "91.2deg", "--model", "nonlinear", "--stretch",
                                f"{_outside_stretch():g}"))
@@ -186,9 +206,10 @@ def test_invert_nonlinear_refusal_names_the_parameter():
 def test_explain_recommends_the_cheapest_fitting_model():
     """explain --json: the fast model's stated error is the one predict states; the recommended model is the first
     of the ladder whose error fits; below the fast model's error only the FEM is left."""
-    p = fn.predict(S)
+    p = fn.predict(IN)
+    flags = [*IN_FLAGS, "--stretch", IN.stretch]
     for tol, q in (("2deg", "theta"), ("0.5deg", "theta"), ("1%", "height"), ("5%", "height")):
-        doc = check_schema(ok("explain", "--quantity", q, "--tolerance", tol, "--json"), "explain")
+        doc = check_schema(ok("explain", *flags, "--quantity", q, "--tolerance", tol, "--json"), "explain")
         (a,) = doc["results"]
         models = {m["name"]: m for m in a["models"]}
         assert [m["name"] for m in a["models"]] == list(MODEL_LADDER[q])
@@ -199,7 +220,8 @@ def test_explain_recommends_the_cheapest_fitting_model():
         nl = {e["name"]: e for e in a["effects"]}["nonlinearity"]
         assert nl["basis"].startswith("computed: fast nonlinear")
     tiny = f"{0.5 * math.degrees(p.error['theta'])!r}deg"
-    (a,) = json.loads(ok("explain", "--quantity", "theta", "--tolerance", tiny, "--json"))["results"]
+    (a,) = json.loads(ok("explain", *flags, "--quantity", "theta", "--tolerance", tiny, "--json"))["results"]
     assert a["recommended_model"] == "fem-axi"
-    text = ok("explain", "--quantity", "theta", "--stretch", f"{_outside_stretch():g}", "--tolerance", "1deg")
+    text = ok("explain", *IN_FLAGS, "--quantity", "theta", "--stretch", f"{_outside_stretch():g}", "--tolerance",
+              "1deg")
     assert "outside the fast model's domain" in text and "--fem" in text

@@ -111,8 +111,7 @@ def evaluate(scenes, deltas, *, radians: bool = False, point_label=lambda s: f"{
     notes = []
     for message, *where in refused.values():
         notes.append(f"{NAME} {OUT_OF_DOMAIN} at stretch {', '.join(point_label(s) for s in where)}: {message}; "
-                     f"the full FEM covers it: softridge fem --stretch {where[0].stretch:g}{at} (same scene "
-                     f"flags; seconds per solve)")
+                     f"run: softridge fem --stretch {where[0].stretch:g}{at} (same scene flags; seconds per solve)")
     for message, *where in others.values():
         notes.append(f"{NAME} n/a at stretch {', '.join(point_label(s) for s in where)}: {message}")
     return values, reasons, texts, notes

@@ -110,7 +110,7 @@ def invert_command(
                 options=options.get(name))
         except ValueError as exc:
             if name == NONLINEAR:
-                raise ValueError(f"{exc}; the full FEM covers it: --model fem") from None
+                raise ValueError(f"{exc}; invert with --model fem there") from None
             raise
         if name == NONLINEAR:
             errors[lam] = nonlinear_gamma_s_error(theta_rad, gs, scene.replace(stretch=lam), delta)
