@@ -22,6 +22,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import subprocess
 import sys
 import time
@@ -114,8 +115,13 @@ def _median_time(fn, repeats):
     return value, statistics.median(times)
 
 
-def model_rows(lam, fem_refinements, repeats, fem_repeats):
-    """Every model's theta(1 um) (rad, None if it has none), height (m or None), stated errors, warm time."""
+CHEAP = ("linear", "neumann", "approx", "incremental", "fast nonlinear")
+
+
+def model_rows(lam, fem_refinements, repeats, fem_repeats, models=CHEAP + ("fem",)):
+    """Every model's theta(1 um) (rad, None if it has none), height (m or None), stated errors, warm time.
+
+    ``models``: the subset to run (names of :data:`CHEAP` and ``"fem"`` for the FEM rows)."""
     from softridge import fast_nonlinear as fn
     from softridge import nonlinear_approx as na
     from softridge.incremental import ridge_height
@@ -124,6 +130,8 @@ def model_rows(lam, fem_refinements, repeats, fem_repeats):
     rows = []
 
     def closed(name, angle, height=None):
+        if name not in models:
+            return
         def both():
             return angle(scene), (height(scene) if height else None)
         (both(), both())  # warm
@@ -134,23 +142,33 @@ def model_rows(lam, fem_refinements, repeats, fem_repeats):
     closed("linear", na.linear_angle)
     closed("neumann", na.neumann_angle)
     closed("approx", na.opening_angle, na.ridge_height_estimate)
-    rows[-1]["what"] += "; height: the paper's estimate a gamma_l/(mu g_inf), a = 1/4"
+    if "approx" in models:
+        rows[-1]["what"] += "; height: the paper's estimate a gamma_l/(mu g_inf), a = 1/4"
 
     def inc():
         return incremental_angle(scene, DELTA), ridge_height(scene)
-    inc()  # Numba compilation / cache load
-    (th, h), t = _median_time(inc, repeats)
-    rows.append({"model": "incremental", "theta_1um": th, "height": h, "time": t,
-                 "what": "chord angle of the incremental profile at 1 um; height zeta(rho)"})
+    if "incremental" in models:
+        inc()  # Numba compilation / cache load
+        (th, h), t = _median_time(inc, repeats)
+        rows.append({"model": "incremental", "theta_1um": th, "height": h, "time": t,
+                     "what": "chord angle of the incremental profile at 1 um; height zeta(rho)"})
 
     def fast():
         p = fn.predict(scene)
         return p.angle_at(DELTA), p.height, p.angle_error(DELTA), p.error["height"]
-    fast()
-    (th, h, e_th, e_h), t = _median_time(fast, 20 * repeats)
-    rows.append({"model": "fast nonlinear", "theta_1um": th, "height": h, "time": t, "stated_theta": e_th,
-                 "stated_height": e_h, "what": "Prediction.angle_at(1 um), Prediction.height"})
-
+    if "fast nonlinear" in models:
+        try:
+            fast()
+        except fn.OutOfDomain as exc:
+            rows.append({"model": "fast nonlinear", "theta_1um": None, "height": None, "time": None,
+                         "what": " ".join(str(exc).split())})
+        else:
+            (th, h, e_th, e_h), t = _median_time(fast, 20 * repeats)
+            rows.append({"model": "fast nonlinear", "theta_1um": th, "height": h, "time": t, "stated_theta": e_th,
+                         "stated_height": e_h, "what": "Prediction.angle_at(1 um), Prediction.height",
+                         "table": fn.table_info().get("date_utc") if hasattr(fn, "table_info") else None})
+    if "fem" not in models:
+        return rows
     from softridge import fem
 
     fem.solve(scene, refinement=1)  # warm: Numba kernels loaded
@@ -189,7 +207,7 @@ def table(lam, ref, rows, markdown=False):
                  _fmt(None if h is None else h * 1e6, ".5f"),
                  _fmt(None if h is None else 100 * (h - h_ref) / h_ref, "+.2e"),
                  _fmt(None if r.get("stated_height") is None else 100 * r["stated_height"] / h_ref, ".2e", ""),
-                 f"{r['time']:.3g}"]
+                 _fmt(r["time"], ".3g")]
         out.append("| " + " | ".join(cells) + " |" if markdown else f"{cells[0]:<16}" + "".join(
             f"{c:>17}" for c in cells[1:]))
     return "\n".join(out)
@@ -212,7 +230,7 @@ def figure(path, results):
                                                (axes[1], "height", None, ref["height"], "stated_height")):
             for r in res["rows"]:
                 v = r[key]
-                if v is None:
+                if v is None or r["time"] is None:
                     continue
                 err = abs(v - refval) * (scale if scale else 100 / refval)
                 c = colors.setdefault(r["model"], f"C{len(colors)}")
@@ -250,6 +268,8 @@ def main(argv=None) -> None:
     ap.add_argument("--json", metavar="FILE", default=str(HERE / "accuracy_vs_time.json"),
                     help="where the rows of this run are written (and read with --from-json)")
     ap.add_argument("--from-json", action="store_true", help="redraw the tables and figure from --json, no solves")
+    ap.add_argument("--models", metavar="A,B", help="run only these (linear, neumann, approx, incremental, "
+                                                    "fast nonlinear, fem) and merge their rows into --json")
     ap.add_argument("--markdown", action="store_true")
     ap.add_argument("--cache", metavar="FILE", default=str(CACHE), help="the reference cache (default: next to "
                                                                        "this script)")
@@ -263,11 +283,21 @@ def main(argv=None) -> None:
         results = json.loads(Path(opts.json).read_text())["results"]
     else:  # the timed run needs no reference: the errors are taken at print time
         fem_repeats = {int(k): int(n) for k, n in (x.split(":") for x in opts.fem_repeats.split(",") if x)}
-        results = {f"{lam:g}": {"rows": model_rows(lam, opts.fem_refinements, opts.repeats, fem_repeats)}
-                   for lam in opts.lam}
-        Path(opts.json).write_text(json.dumps({"date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
-                                               "commit": _commit(), "python": sys.version.split()[0],
-                                               "results": results}, indent=1) + "\n")
+        models = tuple(m.strip() for m in opts.models.split(",")) if opts.models else CHEAP + ("fem",)
+        stamp = {"date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "commit": _commit(),
+                 "load_average": os.getloadavg()[0]}
+        new = {f"{lam:g}": model_rows(lam, opts.fem_refinements, opts.repeats, fem_repeats, models) for lam in opts.lam}
+        old = json.loads(Path(opts.json).read_text())["results"] if Path(opts.json).exists() and opts.models else {}
+        results = {}
+        for lam_text, rows in new.items():  # rows of this run replace those of the same models, others are kept
+            for r in rows:
+                r["run"] = stamp
+            names = {r["model"] for r in rows}
+            kept = [r for r in old.get(lam_text, {}).get("rows", []) if r["model"] not in names]
+            order = {m: i for i, m in enumerate(CHEAP)}
+            results[lam_text] = {"rows": sorted(kept + rows, key=lambda r: (order.get(r["model"], 99), r["model"]))}
+        Path(opts.json).write_text(json.dumps({"python": sys.version.split()[0], "results": results}, indent=1)
+                                   + "\n")
     cache = _load_cache()
     for lam_text, res in results.items():
         key = _key(float(lam_text), opts.reference_refinement)
@@ -279,6 +309,14 @@ def main(argv=None) -> None:
         print(f"## lam = {lam_text}, gamma_l/2gamma_s = {RATIO}: errors against FEM refinement "
               f"{opts.reference_refinement}")
         print(table(float(lam_text), cache[key], res["rows"], markdown=opts.markdown))
+        runs = {}
+        for r in res["rows"]:
+            runs.setdefault(json.dumps(r.get("run"), sort_keys=True), []).append(r["model"])
+        for stamp, names in runs.items():
+            print(f"# timed in run {stamp}: {', '.join(names)}")
+        for r in res["rows"]:
+            if r["theta_1um"] is None and r["height"] is None:
+                print(f"# {r['model']}: {r['what']}")
     if opts.figure and all("reference" in r for r in results.values()):
         figure(opts.figure, results)
         print(f"\nfigure: {opts.figure}")

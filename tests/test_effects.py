@@ -35,6 +35,26 @@ from softridge.scene import PAPER_SCENE
 S = PAPER_SCENE
 
 
+def _inside_fast_domain(lam):
+    """The paper's scene inside the fast nonlinear model's served domain (softridge.fast_nonlinear.DOMAIN):
+    gamma_l/2gamma_s = 0.8 (or 0.02 below the domain's top), lam clamped to the domain's stretch range."""
+    from softridge.fast_nonlinear import DOMAIN
+
+    q = min(0.8, DOMAIN["gamma_l/2gamma_s"][1] - 0.02)
+    lo, hi = DOMAIN["stretch"]
+    return S.replace(gamma_l=2 * q * S.gamma_s, stretch=min(max(lam, lo), hi))
+
+
+def _fast_covers(scene):
+    from softridge.fast_nonlinear import OutOfDomain, check_domain
+
+    try:
+        check_domain(scene)
+    except OutOfDomain:
+        return False
+    return True
+
+
 # ---- independent reference: the incremental plane-wave problem in mpmath (cosh/sinh basis) -------------
 def _mp_response(x, lam):
     """(zeta per normal load, zeta per tangential load) of the layer, k = mu = 1, at 60 digits.
@@ -253,8 +273,8 @@ def test_recommendation_is_the_cheapest_fitting_model():
     never recommended.  Reference: softridge.fast_nonlinear.predict itself."""
     from softridge.fast_nonlinear import predict
 
-    for lam in (1.0, 1.5):
-        s = S.replace(stretch=lam)
+    for lam in sorted({_inside_fast_domain(1.0).stretch, _inside_fast_domain(1.5).stretch}):
+        s = _inside_fast_domain(lam)
         p = predict(s)
         for q, tols in (("theta", ("1%", "0.5deg", "5deg")), ("height", ("10%", "0.5%", "0.1um"))):
             for tol in tols:
@@ -325,7 +345,8 @@ def test_cli_explain_text_and_json():
     assert r.exit_code == 0, r.output
     doc = json.loads(r.output)
     (a,) = doc["results"]
-    assert a["quantity"] == "height" and a["recommended_model"] == "nonlinear"  # the default inside its domain
+    assert a["quantity"] == "height"
+    assert a["recommended_model"] == ("nonlinear" if _fast_covers(S) else "incremental")  # the default inside its domain
     th = {e["name"]: e for e in a["effects"]}["thickness"]
     assert a["unit"] == doc["units"]["height"] == "um"  # display units: the impact is in um
     assert th["impact"] == pytest.approx((ridge_height(S) - ridge_height(S, half_space=True)) * 1e6, rel=1e-12)
@@ -355,19 +376,20 @@ def test_fem_path_uses_the_fem_as_reference(monkeypatch):
 
     fake = types.SimpleNamespace(theta=math.radians(90.0), height=11e-6)
     monkeypatch.setattr(fem, "solve", lambda scene, **kw: fake)
-    a = assess(S, "theta", "0.5deg", fem=True)
+    s = _inside_fast_domain(1.0)
+    a = assess(s, "theta", "0.5deg", fem=True)
     assert a.effect("nonlinearity").basis.startswith("computed")
-    assert a.effect("nonlinearity").impact == pytest.approx(fake.theta - na.linear_angle(S))
-    assert a.model_estimate("neumann").error == pytest.approx(abs(fake.theta - na.neumann_angle(S)))
-    b = assess(S, "height", "20%", fem=True)
-    assert b.effect("nonlinearity").impact == pytest.approx(fake.height - ridge_height(S))
+    assert a.effect("nonlinearity").impact == pytest.approx(fake.theta - na.linear_angle(s))
+    assert a.model_estimate("neumann").error == pytest.approx(abs(fake.theta - na.neumann_angle(s)))
+    b = assess(s, "height", "20%", fem=True)
+    assert b.effect("nonlinearity").impact == pytest.approx(fake.height - ridge_height(s))
     assert b.model_estimate("fem-axi").value == fake.height
 
     def fail(scene, **kw):
         raise fem.FemConvergenceError("load continuation failed at 0.6", [])
 
     monkeypatch.setattr(fem, "solve", fail)
-    a = assess(S, "theta", "0.5deg", fem=True)
+    a = assess(s, "theta", "0.5deg", fem=True)
     assert a.effect("nonlinearity").basis.startswith("computed: fast nonlinear")  # the fast model instead
     assert any("did not converge" in n for n in a.notes)
 

@@ -3,7 +3,10 @@
 Prints, for the opening angle theta and/or the ridge height, every effect of :mod:`softridge.effects`
 (included in the chosen model or neglected), its impact in lab units (deg, um) with how it was obtained,
 the model ladder with each model's stated error, and the recommended model for ``--tolerance``
-(``0.5deg``, ``0.1um`` or ``1%``).  ``--json`` prints the same as JSON (SI values and display values).
+(``0.5deg``, ``0.1um`` or ``1%``).  Inside the fast nonlinear model's domain (:mod:`softridge.fast_nonlinear`)
+the nonlinearity's impact is computed with it and it is the default model; the FEM is recommended only outside
+that domain or for a tolerance below its stated error.  ``--json`` prints the same as JSON (SI values and
+display values).
 softridge.effects (scipy, Numba) is imported inside the command.
 """
 
