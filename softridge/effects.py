@@ -267,7 +267,7 @@ def _fast(scene):
         from .fast_nonlinear import predict
 
         pred, seconds = _timed(predict, scene, reps=5)
-    except ValueError as exc:  # OutOfDomain names the parameter and the range
+    except (ValueError, OSError) as exc:  # OutOfDomain names the parameter and the range; OSError: no table
         return None, " ".join(str(exc).split()), None
     return pred, None, seconds
 
@@ -550,7 +550,7 @@ def _assess_theta(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
     if fast is not None:
         fast_theta, fast_err = float(fast.theta), float(fast.error["theta"])
         if not (math.isfinite(fast_theta) and math.isfinite(fast_err)):
-            fast, fast_why = None, "the fast nonlinear model gave no finite tip angle here"
+            fast, fast_why = None, "the fast nonlinear model states no finite tip angle or error here"
     # tolerance in rad
     scale = fem_result.theta if fem_result is not None else fast_theta if fast is not None else theta_lin
     tol_abs = None
@@ -638,8 +638,8 @@ def _assess_theta(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
             models.append(ModelEstimate(name, desc, cost, value, err, basis, neg, seconds=cf.get(name + "_s")))
         elif name == "nonlinear":
             if fast is None:
-                models.append(ModelEstimate(name, desc, cost, None, None, f"not estimated: outside the fast model's "
-                                            f"domain ({fast_why}); use the FEM", neg, available=False))
+                models.append(ModelEstimate(name, desc, cost, None, None, f"not estimated: the fast model has no "
+                                            f"answer here ({fast_why}); use the FEM", neg, available=False))
             else:
                 own = [effects_raw[n][1] for n in neg]
                 err = None if any(t is None for t in own) else fast_err + sum(abs(t) for t in own)
@@ -707,7 +707,7 @@ def _assess_height(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
     if fast is not None:
         fast_h, fast_err = float(fast.height), float(fast.error["height"])
         if not (math.isfinite(fast_h) and math.isfinite(fast_err)):
-            fast, fast_why = None, "the fast nonlinear model gave no finite height here"
+            fast, fast_why = None, "the fast nonlinear model states no finite height or error here"
     scale = fem_result.height if fem_result is not None else fast_h if fast is not None else h_full
     tol_abs = None
     if tol_kind is not None:
@@ -829,7 +829,7 @@ def _assess_height(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
             value = fast_h
             terms = [fast_err] + [term(n) for n in neg] if available else [None]
             basis0 = ("bound: " + _fast_basis(fast_err, _fmt_len) + " + the |impacts| of " + ", ".join(neg)) \
-                if available else f"not estimated: outside the fast model's domain ({fast_why}); use the FEM"
+                if available else f"not estimated: the fast model has no answer here ({fast_why}); use the FEM"
         elif name == "fem-plane":
             value, terms = None, [None]
             available = _fem_available("plane")

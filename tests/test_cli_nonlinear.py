@@ -224,4 +224,4 @@ def test_explain_recommends_the_cheapest_fitting_model():
     assert a["recommended_model"] == "fem-axi"
     text = ok("explain", *IN_FLAGS, "--quantity", "theta", "--stretch", f"{_outside_stretch():g}", "--tolerance",
               "1deg")
-    assert "outside the fast model's domain" in text and "--fem" in text
+    assert "fast nonlinear model does not cover this scene" in text and "--fem" in text

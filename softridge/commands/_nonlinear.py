@@ -85,7 +85,7 @@ def evaluate(scenes, deltas, *, radians: bool = False, point_label=lambda s: f"{
             for delta in (None, *deltas):
                 refuse(row, why, text, delta, exc, True)
             pred = None
-        except (ValueError, ArithmeticError) as exc:
+        except (ValueError, ArithmeticError, OSError) as exc:  # OSError: the shipped table cannot be read
             for delta in (None, *deltas):
                 refuse(row, why, text, delta, exc, False)
             pred = None
