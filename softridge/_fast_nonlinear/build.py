@@ -4,7 +4,7 @@
 :func:`solve_row` over the training nodes (the tensor grid of :mod:`.coords`) and the held-out scenes
 (:func:`heldout_points`: drawn at random inside the domain with a fixed seed, never used to fit), into
 ``DIR/solves.csv``; :func:`assemble` turns that file into ``DIR/fast_nonlinear.npz`` (the shipped table, with
-its held-out errors and provenance).  The points are ordered by stretch block (1, 1.25, 1.5, 0.75, 2) with
+its held-out errors and provenance).  The points are ordered by stretch block (1, 1.5, 1.25, 0.75, 2) with
 the held-out scenes each block newly covers right after it, so that a build cut short still gives a table
 (over the stretch range its finished blocks span).  Imports the FEM: never imported by ``predict``.
 """
@@ -25,11 +25,11 @@ from . import coords as C
 __all__ = ["solve_row", "TASK", "training_points", "heldout_points", "build_points", "build", "assemble",
            "COLUMNS", "DEFAULT_OPTIONS", "N_HELDOUT", "SEED", "LAM_ORDER"]
 
-N_HELDOUT = 48
+N_HELDOUT = 64
 SEED = 11
-LAM_ORDER = (1.0, 1.25, 1.5, 0.75, 2.0)
-Q_SPLIT = 0.78
-DEFAULT_OPTIONS = {"refinement": 2, "max_time": 120.0}
+LAM_ORDER = (1.0, 1.5, 1.25, 0.75, 2.0)
+Q_SPLIT = 0.8
+DEFAULT_OPTIONS = {"refinement": 2, "max_time": 600.0}
 
 _DELTA_NAMES = [f"a{k:02d}" for k in range(len(C.DELTA_EXPONENTS))]
 COLUMNS = (("theta", "rad"), ("theta_err", "rad"), ("height", "m"), ("height_err", "m"),
@@ -37,7 +37,7 @@ COLUMNS = (("theta", "rad"), ("theta_err", "rad"), ("height", "m"), ("height_err
            ("h_min_over_ls", "1"), ("plane", "1"), ("fem_seconds", "s"))
 
 
-def solve_row(scene, refinement: int = 2, max_time: float = 120.0) -> dict:
+def solve_row(scene, refinement: int = 2, max_time: float = 600.0) -> dict:
     """One FEM solve (``softridge.fem.solve``, its parent-mesh error estimate on) and the tabulated values:
     tip angle, height, ``angle_at(delta)`` at delta = l_s 10**DELTA_EXPONENTS, each with its estimated error.
     A scene with rho/H >= PLANE_RHO_OVER_H is solved as the straight contact line (plane-strain FEM)."""
@@ -71,11 +71,17 @@ def training_points(lam: float, qs=C.Q_NODES) -> list[tuple]:
 
 
 def heldout_points(n: int = N_HELDOUT, seed: int = SEED) -> list[tuple]:
-    """``n`` scenes (q, lam, H/l_s, u) drawn uniformly in q, lam, log(H/l_s) and u inside the domain."""
+    """``n`` scenes (q, lam, H/l_s, u) drawn at random inside the domain, stratified in q (the same number in
+    each band of ``validate.Q_EDGES``: the error grows steeply with q), uniform within a band and in lam,
+    log(H/l_s) and u."""
+    from .validate import Q_EDGES
+
     rnd = random.Random(seed)
+    bands = list(zip(Q_EDGES[:-1], Q_EDGES[1:]))
     out = []
-    for _ in range(n):
-        q = rnd.uniform(0.0, C.Q_MAX)
+    for i in range(n):
+        lo, hi = bands[i % len(bands)]
+        q = rnd.uniform(lo, hi)
         lam = rnd.uniform(*C.LAM_RANGE)
         h = math.exp(rnd.uniform(math.log(C.H_RANGE[0]), math.log(C.H_RANGE[1])))
         u = rnd.uniform(0.0, 1.0)
@@ -86,7 +92,7 @@ def heldout_points(n: int = N_HELDOUT, seed: int = SEED) -> list[tuple]:
 def build_points() -> list[tuple]:
     """Every point of the build in its order: (role, (q, lam, H/l_s, u)), role "train" or "heldout".
 
-    Blocks: each stretch of :data:`LAM_ORDER` with the q nodes up to Q_SPLIT, then each stretch with the q
+    Blocks: each stretch of :data:`LAM_ORDER` (the paper's range 1-1.5 first) with the q nodes up to Q_SPLIT, then each stretch with the q
     nodes above it (the hardest solves last); after each block, the held-out scenes that the finished blocks
     now cover (inside their stretch range and q range)."""
     held = heldout_points()
@@ -158,7 +164,8 @@ def _read(out_dir: Path):
 
 
 def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int | None = None,
-             target=None, axes: dict | None = None, partial: bool = False) -> dict:
+             target=None, axes: dict | None = None, height_axes: dict | None = None,
+             partial: bool = False) -> dict:
     """``out_dir/solves.csv`` -> ``target`` (default ``out_dir/fast_nonlinear.npz``).
 
     Arrays: ``phi`` [q, lam, H, u, 1 + n_delta] ((pi - theta)/(2 asin q): the tip then each delta), ``hn``
@@ -252,9 +259,10 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
         ho_phi=np.array([v[0] for _, v in ho]).reshape(-1, 1 + nd),
         ho_phi_err=np.array([v[1] for _, v in ho]).reshape(-1, 1 + nd),
         ho_hn=np.array([v[2] for _, v in ho]), ho_hn_err=np.array([v[3] for _, v in ho]))
-    table = Table({**arrays, "provenance": np.array(json.dumps(prov))}, axes=axes)
+    table = Table({**arrays, "provenance": np.array(json.dumps(prov))}, axes=axes, height_axes=height_axes)
     errs = V.heldout_errors(table, ho_p, arrays["ho_phi"], arrays["ho_hn"])
     prov["axes"] = {k: list(v) for k, v in table.axes_spec.items()}
+    prov["height_axes"] = {k: list(v) for k, v in table.height_axes_spec.items()}
     if len(ho):
         prov["stated_error"] = V.stated_error(errs)
         prov["heldout_worst"] = _worst(errs)
