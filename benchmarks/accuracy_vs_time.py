@@ -57,6 +57,15 @@ def _commit() -> str:
         return "unknown"
 
 
+def _fem_tree() -> str:
+    """The git tree hash of softridge/fem (which FEM code solved), independent of unrelated commits."""
+    try:
+        return subprocess.run(["git", "-C", str(HERE), "rev-parse", "--short", "HEAD:softridge/fem"],
+                              capture_output=True, text=True).stdout.strip()
+    except OSError:
+        return "unknown"
+
+
 def reference(lam: float, refinement: int, *, recompute: bool = False) -> dict:
     """The reference FEM solve (``softridge.fem.solve(scene, refinement=...)``, error estimate on): from the
     cache, or solved now and cached (the file is rewritten after every solve: resumable)."""
@@ -66,6 +75,7 @@ def reference(lam: float, refinement: int, *, recompute: bool = False) -> dict:
         return cache[key]
     from softridge import fem
 
+    tree = _fem_tree()
     t0 = time.perf_counter()
     r = fem.solve(_scene(lam), refinement=refinement, max_time=6 * 3600.0)
     wall = time.perf_counter() - t0
@@ -74,7 +84,7 @@ def reference(lam: float, refinement: int, *, recompute: bool = False) -> dict:
              "angle_at": {f"{d:g}": r.angle_at(d) for d in DELTAS_STORED},
              "error": {"theta_tip": r.error.get("theta"), "height": r.error.get("height"),
                        "theta_1um": r.angle_error(DELTA)},
-             "wall_time_s": wall, "notes": list(r.notes), "commit": _commit(),
+             "wall_time_s": wall, "notes": list(r.notes), "commit": _commit(), "fem_tree": tree,
              "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}
     cache = _load_cache()
     cache[key] = entry
@@ -285,7 +295,7 @@ def main(argv=None) -> None:
         fem_repeats = {int(k): int(n) for k, n in (x.split(":") for x in opts.fem_repeats.split(",") if x)}
         models = tuple(m.strip() for m in opts.models.split(",")) if opts.models else CHEAP + ("fem",)
         stamp = {"date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "commit": _commit(),
-                 "load_average": os.getloadavg()[0]}
+                 "fem_tree": _fem_tree(), "load_average": round(os.getloadavg()[0], 1)}
         new = {f"{lam:g}": model_rows(lam, opts.fem_refinements, opts.repeats, fem_repeats, models) for lam in opts.lam}
         old = json.loads(Path(opts.json).read_text())["results"] if Path(opts.json).exists() and opts.models else {}
         results = {}
@@ -326,7 +336,7 @@ def _print_reference(lam, e, refinement):
     print(f"\nreference lam={lam:g} refinement {refinement} ({e['ndofs']} dofs): theta(1um) "
           f"{math.degrees(e['angle_at']['1e-06']):.5f} deg (own estimate {math.degrees(e['error']['theta_1um']):.2g} "
           f"deg), height {e['height'] * 1e6:.6f} um (own estimate {e['error']['height'] * 1e6:.2g} um); solved in "
-          f"{e['wall_time_s']:.0f} s at commit {e['commit']}", flush=True)
+          f"{e['wall_time_s']:.0f} s (nice 19, shared machine), FEM code tree {e.get('fem_tree', '?')}", flush=True)
 
 
 if __name__ == "__main__":
