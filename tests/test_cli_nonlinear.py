@@ -216,7 +216,10 @@ def test_explain_recommends_the_cheapest_fitting_model():
         stated = math.degrees(p.error["theta"]) if q == "theta" else p.error["height"] * 1e6
         assert models["nonlinear"]["error"] == pytest.approx(stated, rel=1e-9)
         fitting = [m["name"] for m in a["models"] if m["fits"] and m["available"]]
-        assert fitting and a["recommended_model"] == fitting[0]
+        if fitting:
+            assert a["recommended_model"] == fitting[0]
+        else:  # nothing fits (a tolerance below every stated error): the FEM
+            assert a["recommended_model"].startswith("fem")
         nl = {e["name"]: e for e in a["effects"]}["nonlinearity"]
         assert nl["basis"].startswith("computed: fast nonlinear")
     tiny = f"{0.5 * math.degrees(p.error['theta'])!r}deg"
