@@ -277,8 +277,8 @@ def invert_monotone(model: AngleModel, target: float, template: Scene, *, increa
             if found:
                 break
         else:
-            raise ValueError(f"model {model.name!r} has no answer for gamma_s in [{guess * 0.5**60:.3g}, "
-                             f"{guess * 2.0**60:.3g}] N/m; at the first guess {guess:.3g} N/m: {refusals[0]}") from None
+            raise ValueError(f"model {model.name!r} refuses every gamma_s tried ({guess * 0.5**60:.2g} to "
+                             f"{guess * 2.0**60:.2g} N/m); at the first guess {guess:.3g} N/m: {refusals[0]}") from None
     if v == target:
         return x
     up = below(v)

@@ -15,6 +15,7 @@ import pytest
 from softridge import PAPER_SCENE
 from softridge import fast_nonlinear as fn
 from softridge import nonlinear_approx as na
+from softridge.commands._nonlinear import short
 from softridge.effects import MODEL_LADDER
 from softridge.inverse import surface_energy_from_angle
 
@@ -110,7 +111,7 @@ def test_theta_out_of_domain_cells_and_one_note():
     table_rows = [ln for ln in text.splitlines() if ln and not ln.startswith("#")][1:]
     assert "out of domain" not in table_rows[0] and table_rows[1].count("out of domain") == 2
     notes = [ln for ln in text.splitlines() if ln.startswith("# nonlinear out of domain")]
-    assert len(notes) == 1 and message in notes[0] and "softridge fem --stretch" in notes[0]
+    assert len(notes) == 1 and short(message) in notes[0] and "softridge fem --stretch" in notes[0]
     assert "nan" not in text.lower()
     doc = check_schema(ok("theta", "--stretch", IN.stretch, f"{lam:g}", *IN_FLAGS, "--json"), "theta")
     bad = doc["results"][1]

@@ -18,11 +18,19 @@ import re
 
 from ._support import OutputColumn, length_label
 
-__all__ = ["NAME", "OUT_OF_DOMAIN", "value_key", "error_key", "columns", "evaluate", "describe"]
+__all__ = ["NAME", "OUT_OF_DOMAIN", "value_key", "error_key", "columns", "evaluate", "describe", "short"]
 
 NAME = "nonlinear"
 OUT_OF_DOMAIN = "out of domain"
 """What a table cell says where the scene (or delta) lies outside the fast model's domain."""
+_FEM_ADVICE = re.compile(r";?\s*use the FEM \(softridge\.fem\.solve\) there\.?$")  # the CLI names the command
+
+
+def short(message: str) -> str:
+    """A refusal without the library's advice to use softridge.fem.solve (the CLI names the command instead)."""
+    return _FEM_ADVICE.sub("", " ".join(str(message).split()))
+
+
 _NUMBER = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?")  # refusals that differ only in numbers: one note
 
 
@@ -110,7 +118,7 @@ def evaluate(scenes, deltas, *, radians: bool = False, point_label=lambda s: f"{
     at = (" --delta " + " ".join(length_label(d) for d in deltas)) if deltas else ""
     notes = []
     for message, *where in refused.values():
-        notes.append(f"{NAME} {OUT_OF_DOMAIN} at stretch {', '.join(point_label(s) for s in where)}: {message}; "
+        notes.append(f"{NAME} {OUT_OF_DOMAIN} at stretch {', '.join(point_label(s) for s in where)}: {short(message)}; "
                      f"run: softridge fem --stretch {where[0].stretch:g}{at} (same scene flags; seconds per solve)")
     for message, *where in others.values():
         notes.append(f"{NAME} n/a at stretch {', '.join(point_label(s) for s in where)}: {message}")

@@ -16,6 +16,7 @@ from typing import Annotated, List, Optional
 import typer
 
 from ..inverse import ANGLE_MODELS, surface_energy_from_angle, surface_energy_from_height
+from ._nonlinear import short
 from ._support import (
     precompute_slow,
     CsvOpt, FemRefinementOpt, JsonOpt, OutputColumn, QuietOpt, Report, build_scene, cli_errors, emit, length_label,
@@ -110,7 +111,7 @@ def invert_command(
                 options=options.get(name))
         except ValueError as exc:
             if name == NONLINEAR:
-                raise ValueError(f"{exc}; invert with --model fem there") from None
+                raise ValueError(f"{short(str(exc))}; invert with --model fem there") from None
             raise
         if name == NONLINEAR:
             errors[lam] = nonlinear_gamma_s_error(theta_rad, gs, scene.replace(stretch=lam), delta)

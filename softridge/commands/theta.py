@@ -139,7 +139,7 @@ def theta_command(
         else:
             values, reasons, notes = [{} for _ in scenes], [{} for _ in scenes], []
     if with_nonlinear and not others and all(v is None for row in nl_values for v in row.values()):
-        raise ValueError(next(r for row in nl_reasons for r in row.values()) +
+        raise ValueError(_nonlinear.short(next(r for row in nl_reasons for r in row.values())) +
                          "; run: softridge fem (same scene flags)")
     rows = [{"stretch": lam, **nl, **v} for lam, nl, v in zip(lams, nl_values, values)]
     reasons = [{**a, **b} for a, b in zip(nl_reasons, reasons)]
