@@ -103,6 +103,7 @@ def test_nonlinear_theta():
     (benchmarks/README.md, fem_accuracy_vs_time.py --invert, refinement 2)."""
     predictions, gamma_s = _load("nonlinear_theta").main(stretches=(1.0, 1.5), deltas=(1e-6,))
     for lam, (tip, e_tip, th1, e_th1, h, e_h) in _FEM_REF4.items():
+        assert lam in predictions, f"the fast model must serve the paper's scene at lam = {lam}"
         p = predictions[lam]
         assert abs(math.degrees(p.theta) - tip) <= math.degrees(p.error["theta"]) + e_tip
         assert abs(math.degrees(p.angle_at(1e-6)) - th1) <= math.degrees(p.angle_error(1e-6)) + e_th1
