@@ -21,9 +21,9 @@ __all__ = ["Table", "load", "axis_weights", "AXES", "DATA_FILE"]
 DATA_FILE = Path(__file__).resolve().parent.parent / "data" / "fast_nonlinear.npz"
 
 # axis -> (coordinate, interpolation): the coordinate maps the group to the axis variable.  The angles are
-# interpolated in l_s/H (they level off for thick layers), the height in log(H/l_s) (it grows like log H);
-# benchmarks/fast_nonlinear_table.py compares the choices on the held-out solves.
-AXES = {"q": ("q", "cubic"), "lam": ("lam", "cubic"), "H": ("inv", "cubic"), "u": ("id", "cubic")}
+# interpolated in l_s/H (they level off for thick layers), the height in log(H/l_s) (it grows like log H),
+# both in log(lam); benchmarks/fast_nonlinear_table.py compares the choices on the held-out solves.
+AXES = {"q": ("q", "cubic"), "lam": ("loglam", "cubic"), "H": ("inv", "cubic"), "u": ("id", "cubic")}
 HEIGHT_AXES = {"H": ("log", "cubic")}
 DELTA_KIND = "cubic-nak"
 """Interpolation in log10(delta) between the tabulated distances: a not-a-knot cubic spline (the natural end
@@ -85,12 +85,18 @@ class Axis:
         out[self.order] = w
         return out
 
-    def cell(self, value: float) -> tuple[int, int]:
-        """The indices (original order) of the two nodes around ``value``."""
+    def cell(self, value: float) -> tuple:
+        """The indices (original order) of the nodes around ``value``: the two ends of its interval, or the
+        node itself when ``value`` is one."""
         if self.n == 1:
-            return 0, 0
+            return (0,)
         x = min(max(float(self.f(value)), self.t[0]), self.t[-1])
         i = min(max(int(np.searchsorted(self.t, x, side="right")) - 1, 0), self.n - 2)
+        tol = 1e-12 * max(1.0, abs(self.t[i]), abs(self.t[i + 1]))
+        if abs(x - self.t[i]) <= tol:
+            return (int(self.order[i]),)
+        if abs(x - self.t[i + 1]) <= tol:
+            return (int(self.order[i + 1]),)
         return int(self.order[i]), int(self.order[i + 1])
 
 
@@ -133,9 +139,17 @@ class Table:
             height = np.tensordot(w, height, 1)
         return np.append(angles, height)
 
+    def cell_filled(self, q, lam, h, u) -> bool:
+        """Whether a corner of the cell around the point is a filled node (no converged FEM solve there)."""
+        filled = self.data.get("filled")
+        if filled is None or not np.any(filled):
+            return False
+        cq, cl, ch, cu = self.q.cell(q), self.lam.cell(lam), self.h.cell(h), self.u.cell(u)
+        return bool(np.asarray(filled)[np.ix_(cq, cl, ch, cu)].any())
+
     def fem_error_at(self, q, lam, h, u) -> np.ndarray:
         """The largest FEM estimate (same scaling as :meth:`values_at`) over the nodes of the cell around
-        the point (the 16 corners)."""
+        the point (its 16 corners; fewer on a face of the grid)."""
         cq, cl, ch, cu = self.q.cell(q), self.lam.cell(lam), self.h.cell(h), self.u.cell(u)
         block = self.fem_err[np.ix_(cq, cl, ch, cu)].reshape(-1, self.fem_err.shape[-1])
         ok = np.isfinite(block)
