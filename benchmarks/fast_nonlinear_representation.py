@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 import tempfile
 from pathlib import Path
 
@@ -26,36 +27,18 @@ from softridge._fast_nonlinear import build as B
 from softridge._fast_nonlinear import coords as C
 from softridge._fast_nonlinear.table import Table
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from fast_nonlinear_study import incremental_angles  # noqa: E402  (the chord-angle definition, one copy)
+
 
 RTOL = 1e-6  # the plane-limit nodes (rho = 1e4 H) are stiff scenes for the quadrature (C ~ 3e5)
 
 
 def incremental(scene, deltas):
     """Chord angles (rad) of the incremental profile at Euclidean distances ``deltas`` (m) from the tip, and
-    its height (the definition of FemResult.angle_at on the incremental surface)."""
-    from scipy.optimize import brentq
-
-    from softridge.incremental import profile
-
-    rho = scene.drop_radius
-    p0 = profile(scene, rho, rtol=RTOL)
-    z0 = float(p0.zeta)
-
-    def zeta(r):
-        return float(profile(scene, r, rtol=RTOL).zeta)
-
-    out = []
-    for d in deltas:
-        chords = []
-        for side in (-1.0, 1.0):
-            def f(x):
-                return x * x + (zeta(rho + side * x) - z0) ** 2 - d * d
-            x = brentq(f, 1e-9 * d, d, xtol=1e-15 * d, rtol=1e-13)
-            chords.append(np.array([side * x, zeta(rho + side * x) - z0]))
-        a, b = chords
-        c = float(a @ b) / (np.linalg.norm(a) * np.linalg.norm(b))
-        out.append(math.acos(max(-1.0, min(1.0, c))))
-    return np.array(out), float(p0.height)
+    its height (the definition of FemResult.angle_at on the incremental surface; fast_nonlinear_study.py)."""
+    angles, height = incremental_angles(scene, deltas, rtol=RTOL)
+    return np.array(angles), float(height)
 
 
 def main():

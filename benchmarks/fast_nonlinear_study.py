@@ -89,17 +89,17 @@ def check_cases(quick):
     return [("axi", 0.8, lam, h, r) for lam in (1.0, 1.5) for h, r in ((2, 17), (5, 17), (10, 17), (10, 5), (10, 2))]
 
 
-def incremental_angles(scene, deltas):
+def incremental_angles(scene, deltas, rtol=1e-9):
     """Chord angles (rad) of the incremental profile at Euclidean distances ``deltas`` (m), and the height."""
     from scipy.optimize import brentq
 
     from softridge.incremental import profile
 
     rho = scene.drop_radius
-    z0 = float(profile(scene, rho).zeta)
+    z0 = float(profile(scene, rho, rtol=rtol).zeta)
 
     def zeta(r):
-        return float(profile(scene, r).zeta)
+        return float(profile(scene, r, rtol=rtol).zeta)
 
     out = []
     for d in deltas:
@@ -112,7 +112,7 @@ def incremental_angles(scene, deltas):
         a, b = chords
         c = float(a @ b) / (np.linalg.norm(a) * np.linalg.norm(b))
         out.append(math.acos(max(-1.0, min(1.0, c))))
-    return out, profile(scene, rho).height
+    return out, profile(scene, rho, rtol=rtol).height
 
 
 def run_case(case, refinement, max_time):

@@ -261,15 +261,20 @@ _FEM_TANGENTIAL = ("the FEM applies the ring's tangential part to the material o
                    "default sliding tip withholds it with the other horizontal contact-line forces (eq. BCTL2)")
 
 
-def _fast(scene):
-    """(Prediction or None, why it is None, warm wall time of one prediction in s) of the fast nonlinear model."""
+def _fast(scene, quantity):
+    """The fast nonlinear model's ``quantity`` ("theta" or "height"): (Prediction or None, value, stated error,
+    why there is none, warm wall time of one prediction in s)."""
     try:
         from .fast_nonlinear import predict
 
         pred, seconds = _timed(predict, scene, reps=5)
     except (ValueError, OSError) as exc:  # OutOfDomain names the parameter and the range; OSError: no table
-        return None, " ".join(str(exc).split()), None
-    return pred, None, seconds
+        return None, None, None, " ".join(str(exc).split()), None
+    value, error = float(getattr(pred, quantity)), float(pred.error[quantity])
+    if not (math.isfinite(value) and math.isfinite(error)):
+        what = "tip angle" if quantity == "theta" else "height"
+        return None, None, None, f"the fast nonlinear model states no finite {what} or error here", seconds
+    return pred, value, error, None, seconds
 
 
 def _fast_basis(error, fmt):
@@ -545,12 +550,7 @@ def _assess_theta(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
     theta_lin = cf["linear"]
     notes = []
     fem_result, fem_seconds = _fem_reference(scene, run_fem, fem_options, notes)
-    fast, fast_why, fast_seconds = _fast(scene)
-    fast_theta = fast_err = None
-    if fast is not None:
-        fast_theta, fast_err = float(fast.theta), float(fast.error["theta"])
-        if not (math.isfinite(fast_theta) and math.isfinite(fast_err)):
-            fast, fast_why = None, "the fast nonlinear model states no finite tip angle or error here"
+    fast, fast_theta, fast_err, fast_why, fast_seconds = _fast(scene, "theta")
     # tolerance in rad
     scale = fem_result.theta if fem_result is not None else fast_theta if fast is not None else theta_lin
     tol_abs = None
@@ -702,12 +702,7 @@ def _assess_height(scene, tol_kind, tol_value, tol_text, run_fem, fem_options):
     if src_full != src_half or "refused" in src_full:
         notes.append(f"incremental heights from {src_full} (finite H) and {src_half} (half-space)")
     fem_result, fem_seconds = _fem_reference(scene, run_fem, fem_options, notes)
-    fast, fast_why, fast_seconds = _fast(scene)
-    fast_h = fast_err = None
-    if fast is not None:
-        fast_h, fast_err = float(fast.height), float(fast.error["height"])
-        if not (math.isfinite(fast_h) and math.isfinite(fast_err)):
-            fast, fast_why = None, "the fast nonlinear model states no finite height or error here"
+    fast, fast_h, fast_err, fast_why, fast_seconds = _fast(scene, "height")
     scale = fem_result.height if fem_result is not None else fast_h if fast is not None else h_full
     tol_abs = None
     if tol_kind is not None:
