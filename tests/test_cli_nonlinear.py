@@ -140,6 +140,16 @@ def test_theta_only_nonlinear_outside_is_one_line_error():
     assert "stretch" in line and "softridge fem" in line
 
 
+def test_theta_half_space_hint_asks_for_a_layer():
+    """A half-space is outside the table and the FEM solves finite layers only (softridge.fem.solve refuses an
+    infinite thickness): the note and the one-line error ask for --thickness instead of a FEM command that fails."""
+    text = ok("theta", "--stretch", IN.stretch, *IN_FLAGS, "--thickness", "inf")
+    note = next(ln for ln in text.splitlines() if ln.startswith("# nonlinear out of domain"))
+    assert "--thickness" in note and "softridge fem --stretch" not in note
+    line = _one_error_line(run("theta", *IN_FLAGS, "--thickness", "inf", "--model", "nonlinear"))
+    assert "half-space" in line and "--thickness" in line
+
+
 def test_theta_never_prints_nan(monkeypatch):
     """A non-finite number from the model is a None with a reason, never 'nan' in a table or NaN in JSON."""
     import softridge.fast_nonlinear as module

@@ -26,6 +26,13 @@ OUT_OF_DOMAIN = "out of domain"
 _FEM_ADVICE = re.compile(r";?\s*use the FEM \(softridge\.fem\.solve\) there\.?$")  # the CLI names the command
 
 
+
+def fem_hint(scene, at: str = "") -> str:
+    """What to run where the fast model has no answer: the FEM command (which needs a finite layer)."""
+    if not math.isfinite(scene.thickness):
+        return "the FEM needs a finite layer: run softridge fem with --thickness (seconds per solve)"
+    return f"run: softridge fem --stretch {scene.stretch:g}{at} (same scene flags; seconds per solve)"
+
 def short(message: str) -> str:
     """A refusal without the library's advice to use softridge.fem.solve (the CLI names the command instead)."""
     return _FEM_ADVICE.sub("", " ".join(str(message).split()))
@@ -119,7 +126,7 @@ def evaluate(scenes, deltas, *, radians: bool = False, point_label=lambda s: f"{
     notes = []
     for message, *where in refused.values():
         notes.append(f"{NAME} {OUT_OF_DOMAIN} at stretch {', '.join(point_label(s) for s in where)}: {short(message)}; "
-                     f"run: softridge fem --stretch {where[0].stretch:g}{at} (same scene flags; seconds per solve)")
+                     + fem_hint(where[0], at))
     for message, *where in others.values():
         notes.append(f"{NAME} n/a at stretch {', '.join(point_label(s) for s in where)}: {message}")
     return values, reasons, texts, notes

@@ -139,8 +139,8 @@ def theta_command(
         else:
             values, reasons, notes = [{} for _ in scenes], [{} for _ in scenes], []
     if with_nonlinear and not others and all(v is None for row in nl_values for v in row.values()):
-        raise ValueError(_nonlinear.short(next(r for row in nl_reasons for r in row.values())) +
-                         "; run: softridge fem (same scene flags)")
+        raise ValueError(_nonlinear.short(next(r for row in nl_reasons for r in row.values())) + "; " +
+                         _nonlinear.fem_hint(scenes[0]))
     rows = [{"stretch": lam, **nl, **v} for lam, nl, v in zip(lams, nl_values, values)]
     reasons = [{**a, **b} for a, b in zip(nl_reasons, reasons)]
     if with_nonlinear:
