@@ -30,7 +30,8 @@ from ._fast_nonlinear import coords as _C
 from ._fast_nonlinear import table as _T
 from .scene import Scene
 
-__all__ = ["OutOfDomain", "DOMAIN", "check_domain", "predict", "Prediction", "opening_angle", "table_info"]
+__all__ = ["OutOfDomain", "DOMAIN", "check_domain", "predict", "Prediction", "opening_angle", "ridge_height",
+           "table_info"]
 
 
 class OutOfDomain(ValueError):
@@ -227,6 +228,12 @@ def opening_angle(scene: Scene, *, delta: float | None = None) -> float:
     "nonlinear" model of :mod:`softridge.inverse`."""
     p = predict(scene)
     return p.theta if delta is None else p.angle_at(delta)
+
+
+def ridge_height(scene: Scene) -> float:
+    """The ridge height (m) of :func:`predict`: the entry of the "nonlinear" height model of
+    :mod:`softridge.inverse`."""
+    return predict(scene).height
 
 
 def table_info() -> dict:

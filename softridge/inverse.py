@@ -147,6 +147,8 @@ def incremental_height(scene: Scene) -> float:
 
 register_height_model("incremental", incremental_height,
                       description="incremental ridge height zeta(rho), eq. (solution)")
+register_height_model("nonlinear", "softridge.fast_nonlinear:ridge_height", default=False,
+                      description="fast nonlinear model (FEM table), ridge height")
 
 
 # ---- closed-form inverses of the built-in models ------------------------------------------------------

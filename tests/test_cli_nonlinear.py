@@ -17,7 +17,7 @@ from softridge import fast_nonlinear as fn
 from softridge import nonlinear_approx as na
 from softridge.commands._nonlinear import short
 from softridge.effects import MODEL_LADDER
-from softridge.inverse import surface_energy_from_angle
+from softridge.inverse import surface_energy_from_angle, surface_energy_from_height
 
 from cli_helpers import check_schema, ok, read_csv, run
 
@@ -199,6 +199,29 @@ def test_invert_nonlinear_round_trip(lam, at):
     assert row["nonlinear_error"] == pytest.approx(err / slope * 1e3, rel=0.3)
     if at:
         assert doc["parameters"]["at"] == {"value": 1.0, "unit": "um"}
+
+
+@pytest.mark.parametrize("lam", LAMS)
+def test_invert_height_nonlinear_round_trip(lam):
+    """invert --height --model nonlinear: gamma_s from the model's own height (fast_nonlinear.predict, the
+    reference) is the scene's gamma_s, CLI and API alike; the +- column is the stated height error divided by
+    |d height / d gamma_s| (central difference of the model); a model without a height is refused in one line."""
+    scene = IN.replace(stretch=lam)
+    h = fn.ridge_height(scene)
+    assert h == fn.predict(scene).height
+    assert surface_energy_from_height(h, IN.gamma_l, lam, model="nonlinear", scene=IN) == \
+        pytest.approx(S.gamma_s, rel=1e-9)
+    doc = check_schema(ok("invert", "--height", f"{h * 1e6!r}um", "--stretch", lam, *IN_FLAGS, "--model", "nonlinear",
+                          "--json"), "invert")
+    row = doc["results"][0]
+    assert row["nonlinear"] == pytest.approx(S.gamma_s * 1e3, rel=1e-9)
+    dg = 1e-4 * S.gamma_s
+    slope = (fn.ridge_height(scene.replace(gamma_s=S.gamma_s + dg))
+             - fn.ridge_height(scene.replace(gamma_s=S.gamma_s - dg))) / (2 * dg)
+    assert slope < 0
+    assert row["nonlinear_error"] == pytest.approx(fn.predict(scene).error["height"] / -slope * 1e3, rel=0.3)
+    line = _one_error_line(run("invert", "--height", "10um", "--model", "neumann"))
+    assert "--height" in line and "incremental, nonlinear" in line
 
 
 def test_invert_nonlinear_refusal_names_the_parameter():

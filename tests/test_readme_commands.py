@@ -23,6 +23,7 @@ COMMANDS = [
     "softridge invert --theta 91.2deg --gamma-l 41mN/m",
     "softridge invert --theta 91.2deg --gamma-l 41mN/m --model nonlinear --at 1um",
     "softridge invert --height 12.3um",
+    "softridge invert --height 13.2um --model nonlinear",
     "softridge profile --stretch 1.5 --plot ridge.png",
     "softridge explain --tolerance 0.5deg",
     "softridge fem --stretch 1.2 --plot fem.png",

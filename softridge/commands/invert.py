@@ -2,7 +2,8 @@
 
 ``--theta``: every angle model of :data:`softridge.inverse.ANGLE_MODELS`
 (:func:`softridge.inverse.surface_energy_from_angle`); ``--height``: the incremental ridge height of
-eq. (solution) (:func:`softridge.inverse.surface_energy_from_height`).  ``--model nonlinear`` inverts the fast
+eq. (solution), or with ``--model nonlinear`` the fast nonlinear one
+(:func:`softridge.inverse.surface_energy_from_height`, :data:`softridge.inverse.HEIGHT_MODELS`).  ``--model nonlinear`` inverts the fast
 nonlinear model (:mod:`softridge.fast_nonlinear`): the tip angle, or with ``--at 1um`` the angle seen at that
 distance from the tip; its column ``nonlinear_error`` is the gamma_s interval that the model's stated angle
 error maps to.  Where the root search leaves the model's domain the refusal names the parameter.
@@ -15,12 +16,13 @@ from typing import Annotated, List, Optional
 
 import typer
 
-from ..inverse import ANGLE_MODELS, surface_energy_from_angle, surface_energy_from_height
+from ..inverse import ANGLE_MODELS, HEIGHT_MODELS, surface_energy_from_angle, surface_energy_from_height
 from ._nonlinear import short
 from ._support import (
     precompute_slow,
     CsvOpt, FemRefinementOpt, JsonOpt, OutputColumn, QuietOpt, Report, build_scene, cli_errors, emit, length_label,
-    model_names, model_option, model_table, output_format, parse_positive_int, read_quantity, scene_options,
+    model_names, model_option, model_table, output_format, parse_models, parse_positive_int, read_quantity,
+    scene_options,
     stretches_or_default,
 )
 
@@ -44,7 +46,8 @@ def invert_command(
         "--theta", metavar="ANGLE", help="Measured opening angle, e.g. 91.2deg (a bare number is in rad).")] = None,
     height: Annotated[Optional[str], typer.Option(
         "--height", metavar="LENGTH", help="Instead of --theta: the measured ridge height zeta(rho), e.g. 3.2um "
-                                           "(incremental profile of eq. (solution); uses mu, H and rho).")] = None,
+                                           "(incremental profile of eq. (solution), or --model nonlinear; uses mu, "
+                                           "H and rho).")] = None,
     stretch: Annotated[Optional[List[str]], typer.Option(
         "--stretch", metavar="LAM... | START:STOP:N",
         help="Equibiaxial prestretch(es): a list '1 1.1 1.2' and/or ranges start:stop:n (n points, both ends).  "
@@ -62,7 +65,7 @@ def invert_command(
     """The solid surface energy gamma_s [mN/m] that each model needs to reproduce a measured angle or height.
 
     Without --stretch: the scene file's stretch if it sets one, else 1.  mu, H and rho matter only for
-    models that use them (fem, and the incremental height of --height).  A gamma_s with
+    models that use them (fem, nonlinear, and the heights of --height: incremental, or --model nonlinear).  A gamma_s with
     gamma_l/(2 gamma_s) > 0.9 is flagged in the notes (beyond the range where the incremental theory is
     validated; above 1 there is no Neumann triangle).  --model nonlinear: the fast nonlinear model (tip angle,
     or the angle at --at), milliseconds per inversion, with the gamma_s interval of its stated error.
@@ -72,14 +75,19 @@ def invert_command(
         raise ValueError("give exactly one of --theta (opening angle) and --height (ridge height)")
     refinement = parse_positive_int(fem_refinement, "--fem-refinement")
     if height is not None:
+        height_model = "incremental"
         if model:
-            raise ValueError("--model applies to --theta only (--height uses the incremental profile)")
+            names = parse_models(model, list(ANGLE_MODELS))
+            if len(names) != 1 or names[0] not in HEIGHT_MODELS:
+                raise ValueError(f"--model with --height: one of {', '.join(HEIGHT_MODELS)}, got {', '.join(names)}")
+            height_model = names[0]
         if refinement is not None:
             raise ValueError("--fem-refinement applies to --theta with --model fem only")
         if at is not None:
             raise ValueError("--at applies to --theta with --model nonlinear only")
         scene = build_scene(**scene_flags)
-        invert_height(height, scene, stretches_or_default(stretch, scene_flags["scene_file"], scene, ("1",)), fmt, quiet)
+        invert_height(height, scene, stretches_or_default(stretch, scene_flags["scene_file"], scene, ("1",)), fmt, quiet,
+                      model=height_model)
         return
     theta_rad = read_quantity(theta, "angle", "--theta")
     if not (math.isfinite(theta_rad) and 0.0 < theta_rad < math.pi):
@@ -156,24 +164,31 @@ def nonlinear_gamma_s_error(theta: float, gamma_s: float, scene, delta):
     larger distance to the gamma_s that reproduce theta -+ that error; a string (the reason) if unknown."""
     from ..fast_nonlinear import predict
 
-    at = scene.replace(gamma_s=gamma_s)
+    def invert(t):
+        return surface_energy_from_angle(t, scene.gamma_l, scene.stretch, scene.contact_angle, model=NONLINEAR,
+                                         scene=scene, options=None if delta is None else {"delta": delta})
+
     try:
-        pred = predict(at)
+        pred = predict(scene.replace(gamma_s=gamma_s))
         err = pred.error["theta"] if delta is None else pred.angle_error(delta)
     except ValueError as exc:
         return " ".join(str(exc).split())
+    return _gamma_s_interval(theta, err, gamma_s, invert, "angle")
+
+
+def _gamma_s_interval(target: float, err: float, gamma_s: float, invert, what: str):
+    """max |gamma_s(target -+ err) - gamma_s| in mN/m (``invert`` maps a value of the quantity to its gamma_s), or
+    a string (the reason) where it is unknown."""
     if not (math.isfinite(err) and err >= 0.0):
-        return "the fast model states no finite error here"
+        return f"the fast model states no finite {what} error here"
     ends, why = [], ""
-    for t in (theta - err, theta + err):
+    for t in (target - err, target + err):
         try:
-            ends.append(surface_energy_from_angle(t, scene.gamma_l, scene.stretch, scene.contact_angle,
-                                                  model=NONLINEAR, scene=scene,
-                                                  options=None if delta is None else {"delta": delta}))
+            ends.append(invert(t))
         except ValueError as exc:
             why = " ".join(str(exc).split())
     if not ends:
-        return f"the angle +- its stated error leaves the model's domain: {why}"
+        return f"the {what} +- its stated error leaves the model's domain: {why}"
     return max(abs(g - gamma_s) for g in ends) * 1e3
 
 
@@ -203,8 +218,9 @@ def _progress(slow, points, quiet):
     return model_cells("invert", slow, len(points), quiet, names=_ROOT_FIND)
 
 
-def invert_height(height_text: str, scene, lams, fmt: str, quiet: bool = False) -> None:
-    """``softridge invert --height``: gamma_s (mN/m) per stretch from the incremental ridge height.
+def invert_height(height_text: str, scene, lams, fmt: str, quiet: bool = False, model: str = "incremental") -> None:
+    """``softridge invert --height``: gamma_s (mN/m) per stretch from the ridge height of ``model`` (the incremental
+    profile, or the fast nonlinear model with the gamma_s interval of its stated height error).
 
     A gamma_s for which the linear angle pi - gamma_l sin(alpha)/gamma_s is <= 0 is n/a (no ridge the
     incremental theory can describe); gamma_l/(2 gamma_s) > 0.9 is flagged in the notes.
@@ -213,41 +229,72 @@ def invert_height(height_text: str, scene, lams, fmt: str, quiet: bool = False) 
     if not scene.gamma_l > 0.0:
         raise ValueError("--gamma-l must be > 0 to infer gamma_s from a height")
     scenes = [scene.replace(stretch=lam) for lam in lams]  # validates every stretch (Biot)
+    nonlinear = model == NONLINEAR
+    errors: dict = {}  # scene -> gamma_s error (mN/m) or the reason it is unknown
+
+    def invert(s, h):
+        return surface_energy_from_height(h, s.gamma_l, s.stretch, s.contact_angle, model=model, scene=s)
 
     def compute(name, s):
-        gs = solved[name, s] if (name, s) in solved else surface_energy_from_height(
-            height, s.gamma_l, s.stretch, s.contact_angle, model="incremental", scene=s)
+        try:
+            gs = solved[name, s] if (name, s) in solved else invert(s, height)
+        except ValueError as exc:
+            if nonlinear:
+                raise ValueError(f"{short(str(exc))}; invert with --model fem there") from None
+            raise
         load = s.gamma_l * math.sin(s.contact_angle) / gs
         if load >= math.pi:
             raise ValueError(f"gamma_s = {gs * 1e3:.4g} mN/m reproduces the height but gives gamma_l sin(alpha)/"
                              f"gamma_s = {load:.3g} >= pi: no opening angle, far outside the incremental theory")
+        if nonlinear:
+            errors[s] = _height_gamma_s_error(height, gs, s, invert)
         return gs * 1e3
 
-    with _progress(["incremental"], scenes, quiet) as step:
-        solved, step = precompute_slow({("incremental", s): functools.partial(
-            surface_energy_from_height, height, s.gamma_l, s.stretch, s.contact_angle, model="incremental", scene=s)
-            for s in scenes}, step)  # root finds on a process pool once one takes a second
-        values, reasons, notes = model_table(["incremental"], False, scenes, compute,
+    slow = [] if nonlinear else [model]
+    with _progress(slow, scenes, quiet) as step:
+        solved, step = precompute_slow({(model, s): functools.partial(invert, s, height) for s in scenes if slow},
+                                       step)  # root finds on a process pool once one takes a second
+        values, reasons, notes = model_table([model], False, scenes, compute,
                                              point_label=lambda s: f"{s.stretch:g}", progress=step)
     rows = []
-    for lam, s, v in zip(lams, scenes, values):
-        gs = v["incremental"]
-        rows.append({"stretch": lam, "incremental": gs,
+    for lam, s, v, why in zip(lams, scenes, values, reasons):
+        gs = v[model]
+        rows.append({"stretch": lam, model: gs,
                      "theta_linear": None if gs is None else
                      math.degrees(math.pi - s.gamma_l * math.sin(s.contact_angle) / (gs * 1e-3)),
                      "gamma_l_over_2gamma_s": None if gs is None else s.gamma_l * 1e3 / (2.0 * gs)})
-    for row, why in zip(rows, reasons):
-        if "incremental" in why:
-            why["theta_linear"] = why["gamma_l_over_2gamma_s"] = "no gamma_s (see incremental)"
-    notes += _ratio_notes(scene.gamma_l, rows, ["incremental"])
-    columns = [OutputColumn("stretch", "stretch", "", 4), OutputColumn("incremental", "incremental", "mN/m", 3),
-               OutputColumn("theta_linear", "theta(linear)", "deg", 3),
-               OutputColumn("gamma_l_over_2gamma_s", "gamma_l/2gamma_s", "", 3)]
+        if nonlinear:
+            err = errors.get(s, why.get(model, "no gamma_s"))
+            rows[-1][model + "_error"] = err if isinstance(err, float) else None
+            if not isinstance(err, float):
+                why[model + "_error"] = err
+        if model in why:
+            why["theta_linear"] = why["gamma_l_over_2gamma_s"] = f"no gamma_s (see {model})"
+    notes += _ratio_notes(scene.gamma_l, rows, [model])
+    columns = [OutputColumn("stretch", "stretch", "", 4), OutputColumn(model, model, "mN/m", 3)]
+    if nonlinear:
+        columns.append(OutputColumn(model + "_error", "+-", "mN/m", 3))
+        notes.append("nonlinear: gamma_s for which the fast nonlinear model (softridge.fast_nonlinear) gives the "
+                     "height; +-: the gamma_s interval of its stated height error")
+    columns += [OutputColumn("theta_linear", "theta(linear)", "deg", 3),
+                OutputColumn("gamma_l_over_2gamma_s", "gamma_l/2gamma_s", "", 3)]
     h = "inf" if scene.half_space else f"{scene.thickness * 1e6:.4g} um"
-    title = (f"gamma_s [mN/m] whose incremental ridge height zeta(rho) (eq. solution) is {height * 1e6:.6g} um; "
+    what = "fast nonlinear ridge height (FEM table)" if nonlinear else "incremental ridge height zeta(rho) (eq. solution)"
+    title = (f"gamma_s [mN/m] whose {what} is {height * 1e6:.6g} um; "
              f"mu={scene.shear_modulus:.4g} Pa, H={h}, gamma_l={scene.gamma_l * 1e3:.4g} mN/m, "
              f"rho={scene.drop_radius * 1e3:.4g} mm, alpha={math.degrees(scene.contact_angle):.4g} deg")
     notes.append("theta(linear) = pi - gamma_l sin(alpha)/gamma_s with that gamma_s")
     report = Report("invert", scene, columns, rows, title=title, notes=notes, reasons=reasons, stretch_per_row=True,
                     parameters={"height": (height * 1e6, "um")}, unknown=_UNKNOWN)
     emit(report, fmt)
+
+
+def _height_gamma_s_error(height: float, gamma_s: float, scene, invert):
+    """The gamma_s error (mN/m) that the fast model's stated height error maps to (``_gamma_s_interval``)."""
+    from ..fast_nonlinear import predict
+
+    try:
+        err = predict(scene.replace(gamma_s=gamma_s)).error["height"]
+    except ValueError as exc:
+        return " ".join(str(exc).split())
+    return _gamma_s_interval(height, err, gamma_s, lambda h: invert(scene, h), "height")
