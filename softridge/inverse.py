@@ -53,6 +53,14 @@ __all__ = [
 SceneFunction = Callable[[Scene], float]
 
 
+def resolve_entry(target):
+    """``target`` itself, or for a ``"module:attribute"`` string that attribute (the module imported now)."""
+    if isinstance(target, str):
+        module, _, name = target.partition(":")
+        target = getattr(importlib.import_module(module), name)
+    return target
+
+
 @dataclass(frozen=True)
 class AngleModel:
     """A registered model of an observable (opening angle, rad; or ridge height, m) as a function of a Scene.
@@ -82,11 +90,7 @@ class AngleModel:
     default: bool = True
 
     def _resolve(self, attr):
-        target = getattr(self, attr)
-        if isinstance(target, str):
-            module, _, name = target.partition(":")
-            target = getattr(importlib.import_module(module), name)
-        return target
+        return resolve_entry(getattr(self, attr))
 
     def __call__(self, scene: Scene, **options) -> float:
         """The model's value at ``scene``; keyword ``options`` go to the model function."""

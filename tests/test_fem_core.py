@@ -22,6 +22,8 @@ from softridge.fem.assembly import Assembler
 from softridge.fem.mesh import AXIS, BASE, FAR, TOP, build_mesh, triangle_angles
 from softridge.scene import PAPER_SCENE
 
+from small_load import zero_load_response
+
 
 def _small_mesh(lam, refinement=1, h_min_ratio=200):
     h = PAPER_SCENE.thickness / lam**2
@@ -131,12 +133,7 @@ def test_small_load_profile_matches_incremental_solution(lam, refinement):
     from softridge.incremental import profile
 
     base = PAPER_SCENE.replace(stretch=lam)
-    ratios = []
-    for eps in (0.001, 0.002):
-        s = base.replace(gamma_l=2 * base.gamma_s * eps)
-        res = solve(s, refinement=refinement, initial_step=1.0, max_step=1.0)
-        ratios.append(res.zeta / s.gamma_l)
-    z0 = 2 * ratios[0] - ratios[1]
+    z0, res = zero_load_response(base, refinement)
     ref = profile(base, res.r, rtol=1e-8).zeta / base.gamma_l
     peak = np.max(np.abs(ref))
     assert np.max(np.abs(z0 - ref)) <= 2e-3 * peak

@@ -223,16 +223,11 @@ def test_small_load_fem_matches_incremental_theory_with_shuttleworth(lam, refine
     law (Upsilon0 in the normal balance, E_s through the layer's coupling) within 0.2 % of the peak.
     Measured: 0.077 % (lam = 1, refinement 1), 0.055 % (lam = 1.5, refinement 2; 0.18 % at refinement 1).
     Without the surface-elastic term the theory is off by 1.2 % (lam = 1) and 9 % (lam = 1.5)."""
-    from softridge.fem import solve
+    from small_load import zero_load_response
     from softridge.incremental import profile
 
     base = PAPER_SCENE.replace(stretch=lam, shuttleworth=0.5)
-    ratios = []
-    for eps in (0.001, 0.002):
-        s = base.replace(gamma_l=2 * base.gamma_s * eps)
-        res = solve(s, refinement=refinement, initial_step=1.0, max_step=1.0)
-        ratios.append(res.zeta / s.gamma_l)
-    z0 = 2 * ratios[0] - ratios[1]
+    z0, res = zero_load_response(base, refinement)
     pts = slice(None, None, 3)
     ref = profile(base, res.r[pts], rtol=1e-8).zeta / base.gamma_l
     peak = np.max(np.abs(ref))

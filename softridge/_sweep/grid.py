@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import builtins
 import dataclasses
-import importlib
 import itertools
 import json
 import math
@@ -20,7 +19,7 @@ import re
 from dataclasses import dataclass
 from typing import Any, Mapping, Sequence
 
-from ..inverse import ANGLE_MODELS, HEIGHT_MODELS, AngleModel
+from ..inverse import ANGLE_MODELS, HEIGHT_MODELS, AngleModel, resolve_entry
 from ..scene import FIELD_KINDS, Scene
 from ..units import format_unit, parse_quantity
 
@@ -131,12 +130,8 @@ class ColumnsTask:
     columns: tuple
     uses_scene: bool = True
 
-    def _resolve(self, attr):
-        module, _, name = getattr(self, attr).partition(":")
-        return getattr(importlib.import_module(module), name)
-
     def __call__(self, scene: Scene, **options) -> dict:
-        return self._resolve("function")(scene, **options)
+        return resolve_entry(self.function)(scene, **options)
 
 
 @dataclass(frozen=True)
