@@ -2,7 +2,8 @@
 
 For a build directory (``softridge tables build --out DIR``; its ``solves.csv``), assembles the table with
 each choice of axis coordinates and interpolation (``softridge._fast_nonlinear.table.AXES``) and prints, over
-the held-out FEM solves (never used to fit), the largest |table - FEM| of the tip angle, of angle_at(delta)
+the held-out FEM solves of the first draw (never used to fit; used to choose), then of the second draw (never
+used at all) for the default choice, the largest |table - FEM| of the tip angle, of angle_at(delta)
 over delta/l_s in [1e-4, 1] and of the height, per q band.  Also: the error of the cubic spline in
 log10(delta) between the 17 tabulated distances (each inner distance left out in turn, on the held-out
 FEM rows themselves), and the worst held-out scenes of the chosen table.
@@ -45,9 +46,9 @@ def _load(path):
         return {k: f[k] for k in f.files}
 
 
-def _report(name, data, axes):
+def _report(name, data, axes, prefix="ho"):
     t = Table(data, axes=axes[0], height_axes=axes[1])
-    e = V.heldout_errors(t, data["ho_points"], data["ho_phi"], data["ho_hn"])
+    e = V.heldout_errors(t, data[f"{prefix}_points"], data[f"{prefix}_phi"], data[f"{prefix}_hn"])
     ok = e["ok"]  # served scenes (not next to a node the FEM could not solve)
     ang, hr, pts = np.degrees(e["angle"][ok]), 100 * e["height_rel"][ok], e["points"][ok]
     line = [f"{name:36s}"]
@@ -78,6 +79,9 @@ def main():
         data = _load(target)
     for name, axes in CHOICES.items():
         _report(name, data, axes)
+    if len(data.get("ho2_points", ())):
+        print("# the second held-out draw (never used to choose the nodes nor the interpolation), default table:")
+        _report("second draw, default", data, CHOICES[next(iter(CHOICES))], "ho2")
 
     # the spline in log10(delta): leave each inner tabulated distance out, on the held-out FEM rows
     ex = np.asarray(C.DELTA_EXPONENTS)

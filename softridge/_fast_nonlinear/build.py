@@ -27,8 +27,13 @@ __all__ = ["solve_row", "TASK", "training_points", "heldout_points", "build_poin
 
 N_HELDOUT = 64
 SEED = 11
+N_HELDOUT_2 = 20
+SEED_2 = 1111
+"""The second held-out draw (stage 2): scenes never used to build the table nor to choose its nodes or
+interpolation (the first draw was used to choose them)."""
+STAGE_FILES = ("solves.csv", "solves_2.csv")
 LAM_ORDER = (1.0, 1.5, 1.25, 0.75, 2.0)
-Q_SPLIT = 0.8
+Q_SPLIT = C.Q_SPLIT
 DEFAULT_OPTIONS = {"refinement": 2, "max_time": 600.0}
 
 _DELTA_NAMES = [f"a{k:02d}" for k in range(len(C.DELTA_EXPONENTS))]
@@ -114,6 +119,26 @@ def build_points() -> list[tuple]:
     return out
 
 
+def stage2_points() -> list[tuple]:
+    """The points of the build's second stage, in order: (role, (q, lam, H/l_s, u)), role "heldout2" or "train".
+
+    First the second held-out draw (:data:`N_HELDOUT_2` scenes, seed :data:`SEED_2`), then one plane per added
+    stretch node (:data:`coords.ADDED_LAM_NODES`: every H/l_s node, the added ones included, every u), then
+    one plane per added H/l_s node (:data:`coords.ADDED_H_NODES`: every stretch node of stage 1, every u), each
+    over the q nodes up to Q_SPLIT; then the same planes at the q nodes above it (the hardest solves, many
+    of which fail on small drops).  A plane enters the table once its solves up to Q_SPLIT have finished
+    (its nodes above Q_SPLIT not yet solved are then filled, and refused), so a build cut short still gives
+    a table."""
+    out = [("heldout2", p) for p in heldout_points(N_HELDOUT_2, SEED_2)]
+    hs = sorted(C.H_NODES + C.ADDED_H_NODES)
+    for qs in (tuple(q for q in C.Q_NODES if q <= Q_SPLIT), tuple(q for q in C.Q_NODES if q > Q_SPLIT)):
+        for lam in C.ADDED_LAM_NODES:
+            out += [("train", (q, lam, h, u)) for q in qs for h in hs for u in C.U_NODES]
+        for h in C.ADDED_H_NODES:
+            out += [("train", (q, lam, h, u)) for lam in LAM_ORDER for q in qs for u in C.U_NODES]
+    return out
+
+
 def _fields(points):
     scenes = [C.scene_of(*p) for _, p in points]
     return {"gamma_l": [s.gamma_l for s in scenes], "stretch": [s.stretch for s in scenes],
@@ -136,12 +161,13 @@ def build(out_dir, *, workers: int | None = None, resume: bool = False, options:
     base = C.scene_of(0.5, 1.0, 5.0, 1.0)
     t0 = time.perf_counter()
     opts = {**DEFAULT_OPTIONS, **(options or {})}
-    with sweep(base, _fields(points), [TASK], zip=True, out=out_dir / "solves.csv", resume=resume,
-               workers=workers, executor="pool", progress=progress, options={"fem": opts}) as run:
-        for _ in run:
-            pass
+    for name, pts in zip(STAGE_FILES, (points, stage2_points())):
+        with sweep(base, _fields(pts), [TASK], zip=True, out=out_dir / name, resume=resume,
+                   workers=workers, executor="pool", progress=progress, options={"fem": opts}) as run:
+            for _ in run:
+                pass
     wall = time.perf_counter() - t0
-    summary = {"points": len(points), "wall_seconds": wall, "workers": workers}
+    summary = {"points": len(points) + len(stage2_points()), "wall_seconds": wall, "workers": workers}
     if assemble_table:
         summary.update(assemble(out_dir, build_wall_seconds=wall, workers=workers))
     return summary
@@ -156,28 +182,47 @@ def _git_rev() -> str:
         return "unknown"
 
 
-def _read(out_dir: Path):
+def _read(out_dir: Path, name: str = "solves.csv"):
     from .._sweep.store import read_sweep
 
-    meta, rows = read_sweep(out_dir / "solves.csv")
+    meta, rows = read_sweep(out_dir / name)
     return meta, {r["index"]: r for r in rows}
+
+
+def _added_planes(rows2: dict, lam_ok: list) -> tuple[list, list]:
+    """The added stretch and H/l_s nodes (stage 2) whose planes have finished up to Q_SPLIT (every solve done,
+    failed ones included); an added stretch only between the stage-1 stretches served."""
+    pts = stage2_points()
+    lams, hs = [], []
+    for lam in C.ADDED_LAM_NODES:
+        idx = [i for i, (r, p) in enumerate(pts) if r == "train" and p[1] == lam and p[0] <= Q_SPLIT]
+        if lam_ok and min(lam_ok) < lam < max(lam_ok) and all(i in rows2 for i in idx):
+            lams.append(lam)
+    for h in C.ADDED_H_NODES:
+        idx = [i for i, (r, p) in enumerate(pts) if r == "train" and p[2] == h and p[0] <= Q_SPLIT
+               and (p[1] in lam_ok or p[1] in lams)]
+        if all(i in rows2 for i in idx):
+            hs.append(h)
+    return lams, hs
 
 
 def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int | None = None,
              target=None, axes: dict | None = None, height_axes: dict | None = None,
              partial: bool = False) -> dict:
-    """``out_dir/solves.csv`` -> ``target`` (default ``out_dir/fast_nonlinear.npz``).
+    """``out_dir/solves.csv`` (and ``out_dir/solves_2.csv``, stage 2, if present) -> ``target`` (default
+    ``out_dir/fast_nonlinear.npz``).
 
     Arrays: ``phi`` [q, lam, H, u, 1 + n_delta] ((pi - theta)/(2 asin q): the tip then each delta), ``hn``
     [q, lam, H, u] (height mu / gamma_l), ``phi_err``, ``hn_err`` (the FEM's estimates, same scaling),
     ``solved`` / ``filled`` (nodes with a converged FEM solve / filled by extrapolation, see
-    ``validate.fill_holes``), the held-out scenes (``ho_*``), the node vectors and ``provenance`` (JSON:
-    package version, git revision, FEM options, date, wall time, failures with their reasons, the served
-    domain and the stated error measured on the held-out scenes).
+    ``validate.fill_holes``), the held-out scenes of both draws (``ho_*``: the first, ``ho2_*``: the second),
+    the node vectors and ``provenance`` (JSON: package version, git revision, FEM options, date, wall time,
+    failures with their reasons, the served domain and the stated error measured on the held-out scenes).
 
     Only the stretch blocks whose every solve has finished are kept (a build cut short serves the stretch
-    range they span; the q nodes above ``Q_SPLIT`` only if all their blocks for those stretches finished).
-    ``partial``: keep unfinished blocks too, their missing nodes filled (a provisional table, said so).
+    range they span; the q nodes above ``Q_SPLIT`` only if all their blocks for those stretches finished),
+    and only the stage-2 planes whose every solve has finished (:func:`_added_planes`).
+    ``partial``: keep unfinished stage-1 blocks too, their missing nodes filled (a provisional table, said so).
     """
     from .. import __version__
     from . import validate as V
@@ -185,7 +230,9 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
 
     out_dir = Path(out_dir)
     meta, rows = _read(out_dir)
+    rows2 = _read(out_dir, STAGE_FILES[1])[1] if (out_dir / STAGE_FILES[1]).exists() else {}
     points = build_points()
+    points2 = stage2_points()
     finished = {}
     for index, (role, p) in enumerate(points):
         if role == "train":
@@ -200,74 +247,89 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
     if not lam_ok:
         raise ValueError(f"{out_dir / 'solves.csv'}: no stretch block has finished yet (the first is lam = "
                          f"{LAM_ORDER[0]}); resume the build")
-    lam_nodes = sorted(lam_ok)
-    high_ok = all(finished.get((lam, True)) for lam in lam_nodes)
+    high_ok = all(finished.get((lam, True)) for lam in lam_ok)
     if partial:
-        have_q = {points[r][1][0] for r in rows if points[r][0] == "train" and points[r][1][1] in lam_nodes}
+        have_q = {points[r][1][0] for r in rows if points[r][0] == "train" and points[r][1][1] in lam_ok}
         high_ok = high_ok or any(q > Q_SPLIT for q in have_q)
     q_nodes = [q for q in C.Q_NODES if q <= Q_SPLIT or high_ok]
-    nq, nl, nh, nu, nd = len(q_nodes), len(lam_nodes), len(C.H_NODES), len(C.U_NODES), len(C.DELTA_EXPONENTS)
+    add_lam, add_h = _added_planes(rows2, lam_ok)
+    lam_nodes = sorted(lam_ok + add_lam)
+    h_nodes = sorted(list(C.H_NODES) + add_h)
+    nq, nl, nh, nu, nd = len(q_nodes), len(lam_nodes), len(h_nodes), len(C.U_NODES), len(C.DELTA_EXPONENTS)
     phi = np.full((nq, nl, nh, nu, 1 + nd), np.nan)
     phi_err = np.full_like(phi, np.nan)
     hn = np.full((nq, nl, nh, nu), np.nan)
     hn_err = np.full_like(hn, np.nan)
-    failures, ho = [], []
+    failures, ho, ho2 = [], [], []
     q_max = max(q_nodes)
-    for index, (role, p) in enumerate(points):
-        row = rows.get(index)
-        if row is None:
-            continue
-        if row.get("fem_error"):
-            failures.append({"role": role, "q": p[0], "lam": p[1], "H/l_s": p[2], "u": p[3],
-                             "reason": row["fem_error"]})
-            continue
-        vals = _values(row, p)
-        if vals is None:
-            continue
-        if role == "train":
-            if p[1] not in lam_nodes or p[0] not in q_nodes:
+    for stage, (pts, rws) in enumerate(((points, rows), (points2, rows2)), start=1):
+        for index, (role, p) in enumerate(pts):
+            row = rws.get(index)
+            if row is None:
                 continue
-            i = (q_nodes.index(p[0]), lam_nodes.index(p[1]), C.H_NODES.index(p[2]), C.U_NODES.index(p[3]))
-            phi[i], phi_err[i], hn[i], hn_err[i] = vals
-        elif min(lam_nodes) <= p[1] <= max(lam_nodes) and p[0] <= q_max:
-            ho.append((p, vals))
+            if row.get("fem_error"):
+                failures.append({"role": role, "stage": stage, "q": p[0], "lam": p[1], "H/l_s": p[2], "u": p[3],
+                                 "reason": row["fem_error"]})
+                continue
+            vals = _values(row, p)
+            if vals is None:
+                continue
+            if role == "train":
+                if p[1] not in lam_nodes or p[0] not in q_nodes or p[2] not in h_nodes:
+                    continue
+                i = (q_nodes.index(p[0]), lam_nodes.index(p[1]), h_nodes.index(p[2]), C.U_NODES.index(p[3]))
+                phi[i], phi_err[i], hn[i], hn_err[i] = vals
+            elif min(lam_nodes) <= p[1] <= max(lam_nodes) and p[0] <= q_max:
+                (ho if role == "heldout" else ho2).append((p, vals))
     solved = np.isfinite(phi).all(axis=-1) & np.isfinite(hn)
     if not solved.any():
         raise ValueError(f"{out_dir / 'solves.csv'}: no converged training solve yet")
     vals = np.concatenate([phi, hn[..., None]], axis=-1)
-    nodes = [q_nodes, lam_nodes, list(C.H_NODES), list(C.U_NODES)]
+    nodes = [q_nodes, lam_nodes, h_nodes, list(C.U_NODES)]
     vals, filled = V.fill_holes(vals, solved, nodes)
     phi, hn = vals[..., :-1], vals[..., -1]
+    fem_seconds = sum(r.get("fem_seconds") or 0.0 for rw in (rows, rows2) for r in rw.values())
     prov = {"softridge_version": __version__, "git_rev": _git_rev(), "fem_options": meta["definition"]["options"],
             "sweep_version": meta.get("version"), "date_utc": datetime.datetime.now(datetime.timezone.utc)
             .strftime("%Y-%m-%d %H:%M UTC"), "build_wall_seconds": build_wall_seconds, "workers": workers,
             "training_nodes": int(solved.size), "training_solved": int(solved.sum()),
             "filled_nodes": [dict(zip(("q", "lam", "H/l_s", "u"), (nodes[a][i[a]] for a in range(4))))
                              for i in zip(*np.nonzero(filled))],
-            "heldout_solved": len(ho), "failures": failures, "rows_done": len(rows), "rows_total": len(points),
-            "fem_seconds_total": float(sum(r.get("fem_seconds") or 0.0 for r in rows.values())),
-            "seed": SEED, "n_heldout": N_HELDOUT, "lam_order": list(LAM_ORDER),
-            "domain": V.served_domain(lam_nodes, q_max)}
+            "added_nodes": {"stretch": add_lam, "H/l_s": add_h},
+            "heldout_solved": len(ho), "heldout2_solved": len(ho2), "failures": failures,
+            "rows_done": len(rows) + len(rows2), "rows_total": len(points) + len(points2),
+            "fem_seconds_total": float(fem_seconds),
+            "seed": SEED, "n_heldout": N_HELDOUT, "seed_2": SEED_2, "n_heldout_2": N_HELDOUT_2,
+            "lam_order": list(LAM_ORDER), "domain": V.served_domain(lam_nodes, q_max)}
     if partial:
         prov["provisional"] = "built from an unfinished build: missing nodes filled by extrapolation"
-    ho_p = np.array([p for p, _ in ho], dtype=float).reshape(-1, 4)
+
+    def _set(ho_list, prefix):
+        return {f"{prefix}_points": np.array([p for p, _ in ho_list], dtype=float).reshape(-1, 4),
+                f"{prefix}_phi": np.array([v[0] for _, v in ho_list]).reshape(-1, 1 + nd),
+                f"{prefix}_phi_err": np.array([v[1] for _, v in ho_list]).reshape(-1, 1 + nd),
+                f"{prefix}_hn": np.array([v[2] for _, v in ho_list]), f"{prefix}_hn_err": np.array([v[3] for _, v in ho_list])}
+
     arrays = dict(
-        q_nodes=np.array(q_nodes), lam_nodes=np.array(lam_nodes), h_nodes=np.array(C.H_NODES),
+        q_nodes=np.array(q_nodes), lam_nodes=np.array(lam_nodes), h_nodes=np.array(h_nodes),
         u_nodes=np.array(C.U_NODES), delta_exponents=np.array(C.DELTA_EXPONENTS),
         phi=phi, phi_err=phi_err, hn=hn, hn_err=hn_err, solved=solved, filled=filled,
-        ho_points=ho_p,
-        ho_phi=np.array([v[0] for _, v in ho]).reshape(-1, 1 + nd),
-        ho_phi_err=np.array([v[1] for _, v in ho]).reshape(-1, 1 + nd),
-        ho_hn=np.array([v[2] for _, v in ho]), ho_hn_err=np.array([v[3] for _, v in ho]))
+        **_set(ho, "ho"), **_set(ho2, "ho2"))
     table = Table({**arrays, "provenance": np.array(json.dumps(prov))}, axes=axes, height_axes=height_axes)
-    errs = V.heldout_errors(table, ho_p, arrays["ho_phi"], arrays["ho_hn"], arrays["ho_phi_err"], arrays["ho_hn_err"])
+    both = {k: np.concatenate([arrays[f"ho_{k}"], arrays[f"ho2_{k}"]]) for k in ("points", "phi", "phi_err", "hn", "hn_err")}
+    errs = V.heldout_errors(table, both["points"], both["phi"], both["hn"], both["phi_err"], both["hn_err"])
     prov["axes"] = {k: list(v) for k, v in table.axes_spec.items()}
     prov["height_axes"] = {k: list(v) for k, v in table.height_axes_spec.items()}
-    if len(ho):
+    if len(both["points"]):
         prov["stated_error"] = V.stated_error(errs)
         prov["stated_error"]["delta_interpolation"] = V.delta_interpolation_error(
-            C.DELTA_EXPONENTS, ho_p, arrays["ho_phi"][:, 1:])
-        prov["heldout_worst"] = _worst(errs)
+            C.DELTA_EXPONENTS, both["points"], both["phi"][:, 1:])
+        n1 = len(ho)
+        sub = lambda e, sl: {k: (v[sl] if isinstance(v, np.ndarray) else v) for k, v in e.items()}  # noqa: E731
+        if n1:
+            prov["heldout_worst"] = _worst(sub(errs, slice(0, n1)))
+        if len(ho2):
+            prov["heldout2_worst"] = _worst(sub(errs, slice(n1, None)))
     else:  # a first block without held-out scenes: a placeholder bound, said to be one
         prov["stated_error"] = V.placeholder_error(len(C.DELTA_EXPONENTS))
         prov["provisional"] = "no held-out solve inside the finished blocks yet: the stated error is a placeholder"
@@ -275,8 +337,9 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
     target = Path(target) if target is not None else out_dir / "fast_nonlinear.npz"
     np.savez_compressed(target, **arrays)
     return {"table": str(target), "stretch": f"{min(lam_nodes)}-{max(lam_nodes)}", "q_max": q_max,
+            "added_stretch": add_lam, "added_H": add_h,
             "training_solved": prov["training_solved"], "filled": int(filled.sum()), "heldout": len(ho),
-            "failures": len(failures)}
+            "heldout2": len(ho2), "failures": len(failures)}
 
 
 def _worst(errs) -> dict:

@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 
 __all__ = ["Q_NODES", "LAM_NODES", "H_NODES", "U_NODES", "DELTA_EXPONENTS", "Q_MAX", "LAM_RANGE", "H_RANGE",
-           "RHO_OVER_LS_MIN", "RHO_OVER_H_MIN", "RHO_OVER_PRESTRETCHED_H_MIN", "groups", "y_max", "scene_of",
+           "Q_SPLIT", "ADDED_LAM_NODES", "ADDED_H_NODES", "RHO_OVER_LS_MIN", "RHO_OVER_H_MIN", "RHO_OVER_PRESTRETCHED_H_MIN", "groups", "y_max", "scene_of",
            "PLANE_RHO_OVER_H"]
 
 Q_MAX = 0.9
@@ -31,9 +31,15 @@ RHO_OVER_PRESTRETCHED_H_MIN = 2.0     # rho >= 2 h, h = H / lam^2: what the FEM 
 RHO_OVER_LS_MIN = 10.0                # the FEM does not converge on smaller drops at q = 0.8 (rho/l_s <= 5)
 
 Q_NODES = (0.05, 0.3, 0.5, 0.65, 0.8, 0.9)
+Q_SPLIT = 0.8
+"""The q nodes above it (near Neumann's limit) are built last and enter the interpolation only above it."""
 LAM_NODES = (0.75, 1.0, 1.25, 1.5, 2.0)
 H_NODES = (1.0, 2.5, 7.0, 20.0)       # H / l_s
 U_NODES = (0.0, 0.5, 1.0)
+ADDED_LAM_NODES = (1.75,)
+"""Stretch nodes of the build's second stage (each a full plane of q, H/l_s, u nodes)."""
+ADDED_H_NODES = (1.6,)
+"""H/l_s nodes of the build's second stage (each a full plane of q, lam, u nodes)."""
 DELTA_EXPONENTS = tuple(-4.0 + 0.25 * k for k in range(17))  # delta / l_s = 10**e, from h_min to l_s
 
 PLANE_RHO_OVER_H = 1e4

@@ -16,6 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .coords import Q_SPLIT
+
 __all__ = ["Table", "load", "axis_weights", "AXES", "DATA_FILE"]
 
 DATA_FILE = Path(__file__).resolve().parent.parent / "data" / "fast_nonlinear.npz"
@@ -52,21 +54,56 @@ def _spline_matrix(t: np.ndarray, end: str = "natural") -> np.ndarray:
     return np.linalg.solve(A, B)
 
 
-class Axis:
-    """One axis of the table: nodes in the axis coordinate and the interpolation weights at a value."""
+def _slope_matrix(t: np.ndarray) -> np.ndarray:
+    """D with m = D y: the slopes at the nodes ``t`` of the parabola through each node and its two
+    neighbours (one-sided parabolas at the ends; the chord for two nodes)."""
+    n = len(t)
+    D = np.zeros((n, n))
+    if n < 3:
+        if n == 2:
+            D[:, 0], D[:, 1] = -1.0 / (t[1] - t[0]), 1.0 / (t[1] - t[0])
+        return D
+    for i in range(n):
+        j = min(max(i, 1), n - 2)  # the parabola through j-1, j, j+1
+        a, b, c = t[j - 1], t[j], t[j + 1]
+        x = t[i]
+        # derivative at x of the Lagrange basis of (a, b, c)
+        D[i, j - 1] = (2 * x - b - c) / ((a - b) * (a - c))
+        D[i, j] = (2 * x - a - c) / ((b - a) * (b - c))
+        D[i, j + 1] = (2 * x - a - b) / ((c - a) * (c - b))
+    return D
 
-    def __init__(self, nodes, coord: str, kind: str):
+
+class Axis:
+    """One axis of the table: nodes in the axis coordinate and the interpolation weights at a value.
+
+    ``split``: a value at or below it is interpolated on the nodes up to ``split`` only (the nodes above
+    take weight 0): the q nodes above Q_SPLIT, near Neumann's limit, where the FEM fails on small drops and
+    its own error is largest, do not enter the values below it."""
+
+    def __init__(self, nodes, coord: str, kind: str, split: float | None = None):
         self.coord, self.kind = coord, kind
+        nodes = np.asarray(nodes, dtype=float)
+        self.split = None
+        if split is not None and np.sum(nodes <= split) >= 2 and np.any(nodes > split):
+            self.split = float(split)
+            self.low_index = np.nonzero(nodes <= split)[0]
+            self.low = Axis(nodes[self.low_index], coord, kind)
         self.f = _COORD[coord]
         t = np.asarray(self.f(np.asarray(nodes, dtype=float)), dtype=float)
         self.order = np.argsort(t)
         self.t = t[self.order]
         self.K = (_spline_matrix(self.t, "not-a-knot" if kind == "cubic-nak" else "natural")
                   if kind in ("cubic", "cubic-nak") else None)
+        self.D = _slope_matrix(self.t) if kind == "hermite" else None
         self.n = len(t)
 
     def weights(self, value: float) -> np.ndarray:
         """w with f(value) = sum_j w_j y_j (the nodes' original order)."""
+        if self.split is not None and value <= self.split:
+            out = np.zeros(self.n)
+            out[self.low_index] = self.low.weights(value)
+            return out
         t = self.t
         if self.n == 1:
             return np.ones(1)
@@ -81,6 +118,10 @@ class Axis:
         w[i + 1] += b
         if self.K is not None:
             w += ((a ** 3 - a) * h * h / 6.0) * self.K[i] + ((b ** 3 - b) * h * h / 6.0) * self.K[i + 1]
+        elif self.D is not None:  # local cubic Hermite: values and 3-point slopes at the two ends
+            w[i] += a * a * (3.0 - 2.0 * a) - a
+            w[i + 1] += b * b * (3.0 - 2.0 * b) - b
+            w += (h * b * a * a) * self.D[i] - (h * a * b * b) * self.D[i + 1]
         out = np.empty(self.n)
         out[self.order] = w
         return out
@@ -114,8 +155,9 @@ class Table:
         haxes = {**axes, **HEIGHT_AXES, **(height_axes or {})}
         self.axes_spec, self.height_axes_spec = axes, haxes
         names = (("q", "q_nodes"), ("lam", "lam_nodes"), ("H", "h_nodes"), ("u", "u_nodes"))
-        self.q, self.lam, self.h, self.u = (Axis(data[k], *axes[a]) for a, k in names)
-        self.height_axes = [Axis(data[k], *haxes[a]) for a, k in names]
+        split = {"q": Q_SPLIT}  # q <= Q_SPLIT: interpolated on the q nodes up to Q_SPLIT only
+        self.q, self.lam, self.h, self.u = (Axis(data[k], *axes[a], split=split.get(a)) for a, k in names)
+        self.height_axes = [Axis(data[k], *haxes[a], split=split.get(a)) for a, k in names]
         self.delta_exponents = np.asarray(data["delta_exponents"], dtype=float)
         self.delta_axis = Axis(self.delta_exponents, "id", DELTA_KIND)
         # values: phi (tip + deltas) and hn stacked on the last axis
