@@ -172,7 +172,8 @@ def _stated(table, q: float) -> tuple[np.ndarray, float]:
     if not st:
         raise OutOfDomain("the shipped table has no stated error (provisional table); use the FEM there")
     edges = st["q_edges"]
-    k = min(max(int(np.searchsorted(edges, q, side="right")) - 1, 0), len(edges) - 2)
+    # a q on a band edge belongs to the band below it (q = Q_SPLIT is interpolated on the nodes up to it)
+    k = min(max(int(np.searchsorted(edges, q, side="left")) - 1, 0), len(edges) - 2)
     return np.asarray(st["angle"][k], dtype=float), float(st["height_rel"][k])
 
 

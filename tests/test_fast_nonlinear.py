@@ -211,3 +211,44 @@ def test_scene_next_to_an_unsolved_node_is_refused():
     s = C.scene_of(n["q"], n["lam"], n["H/l_s"], min(n["u"], 0.999))
     with pytest.raises(F.OutOfDomain, match="did not converge"):
         F.predict(s)
+
+
+def test_values_below_q_split_do_not_use_the_nodes_above():
+    """At q <= Q_SPLIT the table interpolates on the q nodes up to Q_SPLIT only: changing every value at the
+    q nodes above it (where the FEM fails on small drops and its own error is largest) changes nothing
+    below, and changes the values above."""
+    from softridge._fast_nonlinear import coords as C
+    from softridge._fast_nonlinear import table as T
+
+    t = T.load()
+    qn = np.asarray(t.data["q_nodes"])
+    if not np.any(qn > C.Q_SPLIT):
+        pytest.skip("the shipped table has no q node above Q_SPLIT")
+    data = dict(t.data)
+    for key in ("phi", "hn"):
+        v = np.array(data[key])
+        v[qn > C.Q_SPLIT] += 0.5
+        data[key] = v
+    other = T.Table(data, axes=t.axes_spec, height_axes=t.height_axes_spec)
+    for q in (0.3, 0.75, C.Q_SPLIT):
+        assert np.array_equal(other.values_at(q, 1.3, 5.0, 0.6), t.values_at(q, 1.3, 5.0, 0.6))
+    assert not np.allclose(other.values_at(0.85, 1.3, 5.0, 0.6), t.values_at(0.85, 1.3, 5.0, 0.6))
+
+
+def test_a_q_on_a_band_edge_takes_the_band_below():
+    """The stated error at q = 0.8 (a band edge, the paper's scene) is the q in [0.7, 0.8] band's."""
+    t = F._table()
+    edges = t.stated["q_edges"]
+    k = edges.index(0.8)
+    ang, h = F._stated(t, 0.8)
+    assert list(ang) == t.stated["angle"][k - 1] and h == t.stated["height_rel"][k - 1]
+
+
+def test_hermite_axis_reproduces_quadratics():
+    """The local cubic Hermite axis (3-point slopes) is exact on quadratics, on non-uniform nodes."""
+    from softridge._fast_nonlinear.table import axis_weights
+
+    t = np.array([0.05, 0.3, 0.5, 0.65, 0.8, 0.9])
+    for x in (0.05, 0.2, 0.42, 0.7, 0.86, 0.9):
+        w = axis_weights(t, x, "q", "hermite")
+        assert np.dot(w, 1 + 2 * t - 3 * t ** 2) == pytest.approx(1 + 2 * x - 3 * x ** 2, abs=1e-13)

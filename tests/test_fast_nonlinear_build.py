@@ -1,7 +1,7 @@
 """``softridge tables build``: the shipped table is what the build's solves give (reproducible from the CSV).
 
-Reference: ``benchmarks/fast_nonlinear_build/solves.csv`` (every FEM solve of the build that made
-``softridge/data/fast_nonlinear.npz``) and the shipped npz itself.
+Reference: ``benchmarks/fast_nonlinear_build/solves.csv`` and ``solves_2.csv`` (every FEM solve of the build's
+two stages that made ``softridge/data/fast_nonlinear.npz``) and the shipped npz itself.
 """
 
 from __future__ import annotations
@@ -10,23 +10,27 @@ import shutil
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from cli_helpers import run
 
 ROOT = Path(__file__).resolve().parents[1]
-SOLVES = ROOT / "benchmarks" / "fast_nonlinear_build" / "solves.csv"
+BUILD = ROOT / "benchmarks" / "fast_nonlinear_build"
+STAGES = ("solves.csv", "solves_2.csv")
 SHIPPED = ROOT / "softridge" / "data" / "fast_nonlinear.npz"
 
 
 def test_assemble_only_reproduces_the_shipped_table(tmp_path):
     """`tables build --assemble-only` on the build's solves gives the shipped arrays exactly."""
-    shutil.copy(SOLVES, tmp_path / "solves.csv")
+    for name in STAGES:
+        if (BUILD / name).exists():
+            shutil.copy(BUILD / name, tmp_path / name)
     result = run("tables", "build", "--out", str(tmp_path), "--assemble-only")
     assert result.exit_code == 0, result.output
     with np.load(tmp_path / "fast_nonlinear.npz") as new, np.load(SHIPPED) as old:
         for key in ("q_nodes", "lam_nodes", "h_nodes", "u_nodes", "phi", "phi_err", "hn", "hn_err", "solved",
-                    "filled", "ho_points", "ho_phi", "ho_hn"):
-            assert np.array_equal(new[key], old[key], equal_nan=True), key
+                    "filled", "ho_points", "ho_phi", "ho_hn", "ho2_points", "ho2_phi", "ho2_hn"):
+            assert key in old.files and np.array_equal(new[key], old[key], equal_nan=True), key
 
 
 def test_unknown_action_and_bad_workers_are_one_line_errors(tmp_path):
@@ -35,3 +39,23 @@ def test_unknown_action_and_bad_workers_are_one_line_errors(tmp_path):
     assert result.exit_code == 2 and "unknown action" in result.output
     result = run("tables", "build", "--out", str(tmp_path), "--workers", "0")
     assert result.exit_code == 2 and "--workers" in result.output
+
+
+def test_a_cut_short_second_stage_leaves_its_unfinished_planes_out(tmp_path):
+    """The first rows of solves_2.csv only (the second held-out draw and part of the first added plane): the
+    table keeps the stage-1 nodes, and the held-out rows it has."""
+    from softridge._fast_nonlinear import build as B
+    from softridge._fast_nonlinear import coords as C
+
+    if not (BUILD / "solves_2.csv").exists():
+        pytest.skip("no second stage in this build")
+    shutil.copy(BUILD / "solves.csv", tmp_path / "solves.csv")
+    lines = (BUILD / "solves_2.csv").read_text().splitlines(keepends=True)
+    header = [ln for ln in lines if ln.startswith("#")]
+    body = [ln for ln in lines if not ln.startswith("#")]
+    (tmp_path / "solves_2.csv").write_text("".join(header + body[:1 + B.N_HELDOUT_2 + 5]))  # column line + rows
+    summary = B.assemble(tmp_path)
+    assert summary["added_stretch"] == [] and summary["added_H"] == []
+    with np.load(tmp_path / "fast_nonlinear.npz") as t:
+        assert list(t["lam_nodes"]) == sorted(B.LAM_ORDER) and list(t["h_nodes"]) == list(C.H_NODES)
+        assert 0 < len(t["ho2_points"]) <= B.N_HELDOUT_2
