@@ -32,6 +32,11 @@ SEED_2 = 1111
 """The second held-out draw (stage 2): scenes never used to build the table nor to choose its nodes or
 interpolation (the first draw was used to choose them)."""
 STAGE_FILES = ("solves.csv", "solves_2.csv")
+OLD_TIP_ESTIMATE = {"solves.csv": (403, 2.5)}
+"""(n, factor): the first n rows of that file were solved with a FEM whose tip-angle estimate scaled the
+two-level difference by C_theta = 10 (``softridge.fem.estimate``; now 25): their ``theta_err`` is multiplied
+by ``factor`` on reading, which is what the current FEM gives (re-solved: the same values to 1e-11, the tip
+estimate 2.5 times larger; the other estimates unchanged)."""
 LAM_ORDER = (1.0, 1.5, 1.25, 0.75, 2.0)
 Q_SPLIT = C.Q_SPLIT
 DEFAULT_OPTIONS = {"refinement": 2, "max_time": 600.0}
@@ -186,6 +191,10 @@ def _read(out_dir: Path, name: str = "solves.csv"):
     from .._sweep.store import read_sweep
 
     meta, rows = read_sweep(out_dir / name)
+    n_old, factor = OLD_TIP_ESTIMATE.get(name, (0, 1.0))
+    for r in rows[:n_old]:  # file order: the rows of the older FEM come first
+        if r.get("theta_err") is not None:
+            r["theta_err"] = r["theta_err"] * factor
     return meta, {r["index"]: r for r in rows}
 
 

@@ -44,7 +44,7 @@ def heldout_errors(table, points, phi, hn, phi_err=None, hn_err=None) -> dict:
 
 
 def stated_error(errs: dict, q_edges=Q_EDGES, safety: float = SAFETY) -> dict:
-    """Per q band: SAFETY x the largest held-out error (rad, one bound for the tip and every distance;
+    """Per q band: SAFETY x the largest held-out error (rad, one bound for the tip and one for every distance;
     relative for the height) plus,
     scene by scene, the held-out FEM's own estimate (the held-out value is itself off the converged FEM by up
     to that), the number of held-out scenes behind it and the raw maxima; a band without held-out scenes
@@ -69,12 +69,15 @@ def stated_error(errs: dict, q_edges=Q_EDGES, safety: float = SAFETY) -> dict:
                  "height_max": max(x["height_max"] for x in near), "borrowed": True}
             bands[k] = b
             filled.append(k)
-    # one angle bound per band, the largest over the tip and every distance: ~16 held-out scenes per band do
-    # not resolve the error by distance (a separate check, 24 random scenes against refinement-2 solves, found
-    # one angle at 1e-4 l_s 17 % above a per-distance bound: a small drop of the low-q band, where the
-    # held-out scenes near the tip had been drawn on larger drops)
+    # two angle bounds per band: the tip angle's, and one for every distance (the largest over them): ~20
+    # held-out scenes per band do not resolve the error by distance (a separate check, 24 random scenes
+    # against refinement-2 solves, found one angle at 1e-4 l_s 17 % above a per-distance bound: a small drop
+    # of the low-q band, where the held-out scenes near the tip had been drawn on larger drops); the tip angle
+    # is another quantity (the P2 tangents at the tip, whose FEM estimate is scaled by C_theta = 25), and its
+    # held-out estimates would otherwise set the bound of every distance
     return {"q_edges": list(q_edges), "safety": safety,
-            "angle": [[safety * float(np.max(b["angle_max"]))] * len(b["angle_max"]) for b in bands],
+            "angle": [[safety * float(b["angle_max"][0])] + [safety * float(np.max(b["angle_max"][1:]))]
+                      * (len(b["angle_max"]) - 1) for b in bands],
             "height_rel": [safety * b["height_max"] for b in bands],
             "heldout_max_angle": [b["angle_max"].tolist() for b in bands],
             "heldout_max_height_rel": [b["height_max"] for b in bands],
