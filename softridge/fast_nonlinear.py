@@ -10,7 +10,7 @@ The tabulated groups (alpha = pi/2, gamma_sl = gamma_s, no Shuttleworth effect):
 the stretch lam, H / l_s and rho / H (see ``softridge._fast_nonlinear.coords``).  The stated error of each
 quantity is a bound measured on held-out FEM solves (scenes drawn at random inside the domain, never used
 to build the table): a safety factor times the largest |table - FEM| over the held-out scenes of the same q
-band, plus the FEM's own estimated discretisation error (parent mesh, ``FemResult.error``) at the table
+band (continuous in q: linear between the band edges, the larger of two bands at an edge), plus the FEM's own estimated discretisation error (parent mesh, ``FemResult.error``) at the table
 nodes around the scene.  Outside the domain :class:`OutOfDomain` (a ValueError naming the parameter, its
 value and the range) is raised: fall back to ``softridge.fem.solve``.  It is also raised inside the ranges
 of :data:`DOMAIN` next to a table node where the FEM itself did not converge (small drops, rho/l_s ~ 10, at
@@ -167,14 +167,20 @@ class Prediction:
 
 
 def _stated(table, q: float) -> tuple[np.ndarray, float]:
-    """(held-out bound for [tip, deltas] in rad, relative height bound) of the q band of ``q``."""
+    """(held-out bound for [tip, deltas] in rad, relative height bound) at ``q``: piecewise linear in q between
+    the band edges, where it takes the larger bound of the two bands that meet there (the outer edges: their
+    band's), so it is continuous in q and nowhere below the bound of the scene's own q band."""
     st = table.stated
     if not st:
         raise OutOfDomain("the shipped table has no stated error (provisional table); use the FEM there")
     edges = st["q_edges"]
-    # a q on a band edge belongs to the band below it (q = Q_SPLIT is interpolated on the nodes up to it)
-    k = min(max(int(np.searchsorted(edges, q, side="left")) - 1, 0), len(edges) - 2)
-    return np.asarray(st["angle"][k], dtype=float), float(st["height_rel"][k])
+    ang = np.asarray(st["angle"], dtype=float)
+    hei = np.asarray(st["height_rel"], dtype=float)
+    ang_e = np.vstack([ang[:1], np.maximum(ang[:-1], ang[1:]), ang[-1:]])
+    hei_e = np.concatenate([hei[:1], np.maximum(hei[:-1], hei[1:]), hei[-1:]])
+    k = min(max(int(np.searchsorted(edges, q, side="right")) - 1, 0), len(edges) - 2)
+    s = min(max((q - edges[k]) / (edges[k + 1] - edges[k]), 0.0), 1.0)
+    return (1.0 - s) * ang_e[k] + s * ang_e[k + 1], float((1.0 - s) * hei_e[k] + s * hei_e[k + 1])
 
 
 def predict(scene: Scene) -> Prediction:

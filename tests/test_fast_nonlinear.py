@@ -235,13 +235,19 @@ def test_values_below_q_split_do_not_use_the_nodes_above():
     assert not np.allclose(other.values_at(0.85, 1.3, 5.0, 0.6), t.values_at(0.85, 1.3, 5.0, 0.6))
 
 
-def test_a_q_on_a_band_edge_takes_the_band_below():
-    """The stated error at q = 0.8 (a band edge, the paper's scene) is the q in [0.7, 0.8] band's."""
+def test_stated_error_is_continuous_in_q_and_covers_each_band():
+    """The held-out bound is continuous in q (the paper's q = 0.8 is a band edge: a rounding of gamma_s must
+    not switch it) and nowhere below the bound of the scene's own q band (table_info()["stated_error"])."""
     t = F._table()
-    edges = t.stated["q_edges"]
-    k = edges.index(0.8)
-    ang, h = F._stated(t, 0.8)
-    assert list(ang) == t.stated["angle"][k - 1] and h == t.stated["height_rel"][k - 1]
+    st = t.stated
+    edges = st["q_edges"]
+    for k, e in enumerate(edges[1:-1], start=1):
+        below, above = F._stated(t, e * (1 - 1e-12)), F._stated(t, e * (1 + 1e-12))
+        assert np.allclose(below[0], above[0], rtol=1e-9) and below[1] == pytest.approx(above[1], rel=1e-9)
+    for k in range(len(edges) - 1):
+        for q in np.linspace(edges[k], edges[k + 1], 7):
+            ang, h = F._stated(t, float(q))
+            assert np.all(ang >= np.asarray(st["angle"][k]) - 1e-15) and h >= st["height_rel"][k] - 1e-15
 
 
 def test_hermite_axis_reproduces_quadratics():
