@@ -30,7 +30,8 @@ import numpy as np
 
 from .assembly import TIP_MODELS, Assembler
 from .geometry import KINEMATICS
-from .mesh import Mesh, build_mesh
+from .estimate import transfer
+from .mesh import AXIS, BASE, FAR, Mesh, build_mesh
 from .post import angle_at as _angle_at
 from .post import height as _height
 from .post import kink_force as _kink_force
@@ -43,7 +44,9 @@ from ..surface_law import law_of
 __all__ = ["solve", "FemResult", "FemOptions", "DEFAULT_REFINEMENT"]
 
 DEFAULT_REFINEMENT = 2
-_H_MIN_FALLBACK = (1e-4, 3e-4, 1e-3)  # default smallest edges tried, in units of l_s = gamma_s / (2 mu)
+_H_MIN_FALLBACK = (1e-4, 3e-4, 1e-3)
+COARSE_CUTS = 3
+"""A coarse level of the nested continuation hands over after this many consecutive step cuts."""  # default smallest edges tried, in units of l_s = gamma_s / (2 mu)
 
 
 @dataclass(frozen=True)
@@ -90,6 +93,11 @@ class FemOptions:
         Sparse direct solver of the Newton systems: SuperLU (scipy, default) or PARDISO (the optional
         ``pypardiso``, analysis of the fixed pattern reused; benchmarks/fem_solvers.py and benchmarks/README.md
         measure both).  "pardiso" without pypardiso installed falls back to SuperLU with a note.
+    nested : bool
+        Solve the levels 0, 1, ..., ``refinement`` in turn, each from the coarser one's solution (the load
+        continuation runs on the cheap level-0 mesh, the finer levels need one Newton solve each at the full
+        load; the level below is then the error estimate's parent, :func:`_nested`).  False: the load
+        continuation on the requested level only.  Both give the same solution where it is unique.
     max_time : float or None
         Time budget of the solve (s); beyond it :class:`FemConvergenceError` (reason "time") is raised.
         Default (None): 60 s at refinement 1, times 4 per refinement level (reported in
@@ -111,6 +119,7 @@ class FemOptions:
     max_time: float | None = None
     error_estimate: bool = True
     linear_solver: str = "superlu"
+    nested: bool = True
 
 
 @dataclass(eq=False)
@@ -313,13 +322,17 @@ def _max_time(o) -> float:
     return o.max_time if o.max_time is not None else 60.0 * 4.0 ** (o.refinement - 1)
 
 
-def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, notes, *, last):
-    """Continuation to the full load on ``mesh`` with the tip treatment of ``o.tip_tie``.
+def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, notes, *, tie, x0=None, t0=0.0,
+                                     coarse=False):
+    """Continuation to the full load on ``mesh`` from ``x0`` at load fraction ``t0`` (default: the base state
+    at 0), the sliding tip starting with ``tie``.
 
-    Default (tip_tie None, sliding tip): start tied for lam > 1.1, untied otherwise; on a stall, switch the tie and continue from the last converged state at <= 0.8 times the stall load (same mesh, same
-    unknowns).
+    Default (tip_tie None, sliding tip): on a stall, switch the tie and continue from the last converged state
+    at <= 0.8 times the stall load (same mesh, same unknowns).
     Both treatments give the same solution (angles within 1e-6 deg, FemOptions.tip_tie).  A stall that the
-    switch does not move past is diagnosed as a tip mode.  Returns (x, assembler, stats, steps).
+    switch does not move past is diagnosed as a tip mode; the :class:`FemConvergenceError` then carries
+    ``tip_tie`` (the treatment of its ``state``).  ``coarse``: a coarse level of :func:`_nested`, no
+    switch, give up after 3 consecutive cuts.  Returns (x, assembler, stats, steps).
     """
     def run(asm, **kw):
         opts = nopts if asm.tip_tie else dataclasses.replace(nopts, **CAUTIOUS)
@@ -330,18 +343,17 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
                          geometry=o.geometry, drop_radius=scene.drop_radius, tip=o.tip, tip_tie=tie,
                          laplace_pressure=o.laplace_pressure, gamma_sl=scene.gamma_sl, surface_law=law_of(scene))
 
-    switch = o.tip_tie is None and o.tip == "sliding"
-    # up front: tied under tension (lam > 1.1: there the untied tip region shears sideways and stalls, near
-    # gamma_l/2gamma_s = 0.6 at lam = 1.5, 0.7 at 2), untied otherwise (the tied tip stalls near 0.8 at
-    # lam = 0.75 and 0.9 at lam = 1); the other treatment only after a stall.  The untied tip runs with the
-    # cautious continuation settings (solver.CAUTIOUS).
-    tie = bool(o.tip_tie) if not switch else scene.stretch > 1.1
+    switch = o.tip_tie is None and o.tip == "sliding" and not coarse
     asm = assembler(tie)
     stats = _Stats()
     if not switch:
-        x, stats, steps = run(asm)
+        try:
+            x, stats, steps = run(asm, x0=x0, t0=t0, max_cuts=COARSE_CUTS if coarse else None)
+        except FemConvergenceError as exc:
+            exc.tip_tie, exc.stats = tie, stats
+            raise
         return x, asm, stats, steps
-    x0, t0, steps_done, stalls = None, 0.0, [], []
+    steps_done, stalls = [], []
     final = False
     while True:
         try:
@@ -349,6 +361,7 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
             x, stats, steps = run(asm, x0=x0, t0=t0, max_cuts=None if final else 3)
             return x, asm, stats, steps_done + steps
         except FemConvergenceError as exc:
+            exc.tip_tie, exc.stats = tie, stats
             if exc.reason == "time":
                 raise
             if final:
@@ -363,14 +376,86 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
             notes.append(f"{'tied' if tie else 'untied'} tip stalled at gamma_l fraction {exc.load_fraction:.4g} "
                          f"({exc.reason}); continued {'untied' if tie else 'tied'} from there")
             # restart from a converged state well before the stall (the state at the stall may already
-            # carry the tip mode the other treatment cannot undo), never from zero unless nothing converged
+            # carry the tip mode the other treatment cannot undo), never from the start unless nothing converged
             back = [(t, xs) for t, xs in stats.checkpoints if t <= 0.8 * exc.load_fraction]
-            t0, x0 = back[-1] if back else (0.0, None)
+            if back:
+                t0, x0 = back[-1]
             steps_done = [s_ for s_ in steps_done if s_["load_fraction"] <= t0]
             tie = not tie
             timings = asm.timings
             asm = assembler(tie)
             asm.timings = timings
+
+
+def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
+    """Continuation on the coarsest level first, then each finer level from the coarser level's solution.
+
+    Levels 0, 1, ..., ``o.refinement`` (``nested``; only the last otherwise) on meshes of the same smallest
+    edge.  Level k + 1 starts from level k's solution transferred to its nodes (``estimate.transfer``) and
+    needs one Newton solve at the full load (1-4 factorisations on the paper's scene); a coarse level that
+    stalls (the level-0 tip elements invert near the full load at lam = 2) hands its last converged state and
+    load fraction on after 3 consecutive step cuts, and the next level continues from there; only the last
+    level switches the tip treatment (``FemOptions.tip_tie``).  Returns (x, assembler, totals, steps, levels) with ``levels`` = {level: (mesh, u, p)} of the
+    levels solved to the full load.
+    """
+    first = 0 if o.nested and scene.gamma_l != 0.0 else o.refinement  # no load: the exact base state
+    tie = bool(o.tip_tie) if (o.tip_tie is not None or o.tip != "sliding") else scene.stretch > 1.1
+    state = None  # (mesh, x-vector of that mesh's assembler, load fraction)
+    totals = {"factor": 0, "newton": 0, "chord": 0, "solve": 0.0, "assembly": 0.0, "n_assembly": 0,
+              "history": [], "levels": []}
+    steps_all, levels = [], {}
+
+    def account(stats, asm, level, t_from, t_to, t_wall):
+        totals["levels"].append({"level": level, "ndofs": 2 * mesh.n_nodes + mesh.n_vertices, "from": t_from,
+                                 "to": t_to, "factorisations": stats.factor_count,
+                                 "newton_iterations": stats.newton_iterations, "time": t_wall})
+        totals["factor"] += stats.factor_count
+        totals["newton"] += stats.newton_iterations
+        totals["chord"] += stats.chord_iterations
+        totals["solve"] += stats.solve
+        totals["assembly"] += asm.timings["assembly"] if asm is not None else 0.0
+        totals["n_assembly"] += asm.timings["n_assembly"] if asm is not None else 0
+        totals["history"] += stats.history
+
+    for level in range(first, o.refinement + 1):
+        t_level = time.perf_counter()
+        mesh = mesh_of(level)
+        x0, t0 = None, 0.0
+        if state is not None:
+            pmesh, px, t0 = state
+            n_u = 2 * pmesh.n_nodes
+            x0 = transfer(pmesh, px[:n_u].reshape(-1, 2), px[n_u:], mesh)
+            x0[_fixed_dofs(mesh, o)] = 0.0
+        try:
+            x, asm, stats, steps = _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, notes,
+                                                                    tie=tie, x0=x0, t0=t0,
+                                                                    coarse=level < o.refinement)
+        except FemConvergenceError as exc:
+            account(exc.stats, None, level, t0, exc.load_fraction, time.perf_counter() - t_level)
+            if level == o.refinement or exc.reason == "time":
+                exc.history = totals["history"]
+                raise
+            if exc.state is not None and exc.load_fraction > t0:
+                state, tie = (mesh, exc.state, exc.load_fraction), exc.tip_tie
+            notes.append(f"level {level} stalled at gamma_l fraction {exc.load_fraction:.4g} ({exc.reason}); "
+                         f"level {level + 1} continued from gamma_l fraction {state[2] if state else 0.0:.4g}")
+            continue
+        account(stats, asm, level, t0, 1.0, time.perf_counter() - t_level)
+        steps_all += [{**s_, "level": level} for s_ in steps]
+        tie = asm.tip_tie
+        state = (mesh, x, 1.0)
+        levels[level] = (mesh, x[: asm.n_u].reshape(-1, 2).copy(), x[asm.n_u:].copy())
+    return x, asm, totals, steps_all, levels
+
+
+def _fixed_dofs(mesh, o):
+    """Dirichlet mask of the state vector on ``mesh`` (``Assembler.fixed``: base clamped, u_r = 0 on the axis
+    and the far end)."""
+    fixed = np.zeros(2 * mesh.n_nodes + mesh.n_vertices, dtype=bool)
+    base = np.nonzero(mesh.tags & BASE)[0]
+    fixed[2 * base] = fixed[2 * base + 1] = True
+    fixed[2 * np.nonzero(mesh.tags & (AXIS | FAR))[0]] = True
+    return fixed
 
 
 def solve(scene, *, progress=None, **options) -> FemResult:
@@ -425,15 +510,19 @@ def solve(scene, *, progress=None, **options) -> FemResult:
     if not scene.gamma_sl > 0.0:
         raise ValueError(f"gamma_sl must be > 0 for the FEM, got {1e3 * scene.gamma_sl:.4g} mN/m (Young's gamma_sv - "
                          f"gamma_l cos(alpha))")
-    t_mesh = t_setup = 0.0
+    t_mesh = 0.0
     for i, h_min in enumerate(sizes):
         t_try = time.perf_counter()
-        mesh = build_mesh(far_gap if plane else rho, h, (far_gap if plane else rho) + far_gap,
-                          refinement=o.refinement, h_min=h_min)
-        t_mesh += time.perf_counter() - t_try
+
+        def mesh_of(level, h_min=h_min):
+            nonlocal t_mesh
+            t_m = time.perf_counter()
+            m = build_mesh(far_gap if plane else rho, h, (far_gap if plane else rho) + far_gap,
+                           refinement=level, h_min=h_min)
+            t_mesh += time.perf_counter() - t_m
+            return m
         try:
-            x, asm, stats, steps = _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, notes,
-                                                                    last=i == len(sizes) - 1)
+            x, asm, totals, steps, levels = _nested(scene, o, mesh_of, nopts, f_ref, progress, notes)
             break
         except FemConvergenceError as exc:
             if i == len(sizes) - 1 or exc.reason == "time":
@@ -444,6 +533,7 @@ def solve(scene, *, progress=None, **options) -> FemResult:
             notes.append(f"h_min = {h_min / ls:.0e} l_s: continuation stalled at gamma_l fraction "
                          f"{exc.load_fraction:.4g} ({exc.reason}) after {time.perf_counter() - t_try:.1f} s; "
                          f"retried with h_min = {sizes[i + 1] / ls:.0e} l_s")
+    mesh = asm.mesh
     load = scene.gamma_l
     R, _, parts = asm.evaluate(x, load, tangent=False)
     u = x[: asm.n_u].reshape(-1, 2).copy()
@@ -469,13 +559,17 @@ def solve(scene, *, progress=None, **options) -> FemResult:
     t_fine = time.perf_counter()
     parent = None
     if o.error_estimate:
-        parent = _parent_solve(scene, o, mesh, u, p, asm.tip_tie, rho if not plane else far_gap, h, far_gap,
-                               nopts, f_ref, notes)
+        if o.refinement - 1 in levels:  # the nested continuation solved the parent level already
+            pm, pu, _ = levels[o.refinement - 1]
+            parent = (pm, pu, 1.0)
+        else:
+            parent = _parent_solve(scene, o, mesh, u, p, asm.tip_tie, rho if not plane else far_gap, h, far_gap,
+                                   nopts, f_ref, notes)
     t_end = time.perf_counter()
-    timings = {"mesh": t_mesh, "assembly": asm.timings["assembly"], "solve": stats.solve,
-               "total": t_end - t_start, "n_assembly": asm.timings["n_assembly"], "n_factor": stats.factor_count,
-               "newton_iterations": stats.newton_iterations, "chord_iterations": stats.chord_iterations,
-               "max_time": max_time, "estimate": t_end - t_fine}
+    timings = {"mesh": t_mesh, "assembly": totals["assembly"], "solve": totals["solve"],
+               "total": t_end - t_start, "n_assembly": totals["n_assembly"], "n_factor": totals["factor"],
+               "newton_iterations": totals["newton"], "chord_iterations": totals["chord"],
+               "max_time": max_time, "estimate": t_end - t_fine, "levels": totals["levels"]}
     res = FemResult(
         scene=scene, options=o, mesh=mesh, u=u, p=p, r=r, zeta=zeta, r_current=rc, z_current=zc,
         theta=math.pi - tm - tp, theta_minus=tm, theta_plus=tp, height=_height(mesh, u), kink_force=kf,
@@ -485,7 +579,7 @@ def solve(scene, *, progress=None, **options) -> FemResult:
         force_balance={"reaction_z": reaction, "applied_z": applied, "residual_z": reaction + applied,
                        "scale": m_tip * load * math.sin(scene.contact_angle)},
         min_angle_deg=mesh.min_angle_deg, h_min=mesh.h_min, tip_tie=asm.tip_tie, ndofs=asm.ndof,
-        newton_history=[s["residuals"] for s in steps], steps=steps, attempts=stats.history, timings=timings,
+        newton_history=[s["residuals"] for s in steps], steps=steps, attempts=totals["history"], timings=timings,
         notes=notes, tip_surface=tip_surface)
     res._parent = parent
     res.error = res._errors()
