@@ -1,9 +1,12 @@
 """Discretisation-error estimate of a FEM solution: the same problem on the parent (coarser) mesh.
 
-Two-level estimate.  The solution on mesh level r is transferred (P2 displacement and P1 pressure
-interpolated at the nodes) to the mesh of level r - 1 with the same smallest edge, and Newton is run
-there at the full load from that state (no continuation: the two solutions differ only by the
-discretisation error, so a few Newton iterations suffice, ~10-30 % of the fine solve).  For a quantity Q
+Two-level estimate.  The parent solution on mesh level r - 1 (same smallest edge) comes for free from
+the nested continuation of :func:`softridge.fem.solve` (``FemOptions.nested``: level r - 1 is solved to the
+full load before level r starts from it).  Where that level did not reach the full load (it stalled and
+handed over to the next level), or without nesting, the solution on level r is transferred (P2 displacement
+and P1 pressure interpolated at the nodes) to the mesh of level r - 1, and Newton is run there at the full
+load from that state (the two solutions differ only by the discretisation error, so a few Newton
+iterations suffice).  For a quantity Q
 the estimate of the error of the level-r value is
 
     e_Q = C_Q |Q_r - Q_(r-1)|.

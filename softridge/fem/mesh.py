@@ -160,10 +160,18 @@ class _Builder:
             self.tri(b, c, d)
 
 
-def _half_square(rho, h, radius, m):
+def _side_depths(t, grading):
+    """Depth below the surface (in units of the side length) of the parameter t in [0, 1] of a vertical side:
+    t itself, or graded toward the surface with the power ``grading`` (> 1: denser near the surface)."""
+    return t if grading == 1.0 else t ** grading
+
+
+def _half_square(rho, h, radius, m, grading=1.0):
     """Points j = 0..m along the half-square of L-inf radius ``radius`` around (rho, h), from the top-left
     end (rho - R, h) down, along the bottom, and up to the top-right end (rho + R, h)."""
     s = np.arange(m + 1) * (4.0 / m)  # arc parameter in units of R, 0..4
+    if grading != 1.0:
+        s = np.where(s <= 1, _side_depths(s, grading), np.where(s >= 3, 4.0 - _side_depths(4.0 - s, grading), s))
     x = np.where(s <= 1, -1.0, np.where(s <= 3, s - 2.0, 1.0))
     z = np.where(s <= 1, -s, np.where(s <= 3, -1.0, s - 4.0))
     return rho + radius * x, h + radius * z
@@ -177,7 +185,7 @@ _TRANSITION_GAP = {4: 0.9, 8: 0.6}
 def build_mesh(drop_radius: float, thickness: float, length: float, *, refinement: int = 3,
                h_min: float, ring_ratio: float | None = None, column_cap: float | None = None,
                inner_divisions: int | None = None, inner_ratio: float | None = None,
-               switch_radius: float | None = None) -> Mesh:
+               switch_radius: float | None = None, grading: float = 1.0) -> Mesh:
     """Build the graded mesh (see the module docstring).
 
     Parameters
@@ -198,14 +206,14 @@ def build_mesh(drop_radius: float, thickness: float, length: float, *, refinemen
         Largest column width of the structured blocks in row heights h/(n/4) (default :data:`COLUMN_CAP`).
     """
     kw = {"ring_ratio": ring_ratio, "column_cap": column_cap, "inner_divisions": inner_divisions,
-          "inner_ratio": inner_ratio, "switch_radius": switch_radius}
+          "inner_ratio": inner_ratio, "switch_radius": switch_radius, "grading": grading}
     first = _build(drop_radius, thickness, length, refinement, h_min, **kw)
     # the shortest edge lies in the first rings, which scale with the core radius: rescale it once
     return _build(drop_radius, thickness, length, refinement, h_min * h_min / first.h_min, **kw)
 
 
 def _build(drop_radius, thickness, length, refinement, h_min, ring_ratio=None, column_cap=None,
-           inner_divisions=None, inner_ratio=None, switch_radius=None):
+           inner_divisions=None, inner_ratio=None, switch_radius=None, grading=1.0):
     rho, h, L = float(drop_radius), float(thickness), float(length)
     n = divisions_for(refinement)
     for name, v in (("drop_radius", rho), ("thickness", h), ("length", L), ("h_min", h_min)):
@@ -250,7 +258,7 @@ def _build(drop_radius, thickness, length, refinement, h_min, ring_ratio=None, c
     tip = b.add(rho, h, TOP)
     prev = None
     for k, (R, m) in enumerate(zip(radii, divs)):
-        x, z = _half_square(rho, h, R, m)
+        x, z = _half_square(rho, h, R, m, grading)
         last = k == len(radii) - 1
         ids = []
         for j in range(m + 1):
@@ -304,7 +312,8 @@ def _build(drop_radius, thickness, length, refinement, h_min, ring_ratio=None, c
             col = []
             for j in range(rows + 1):
                 tag = (TOP if j == 0 else 0) | (BASE if j == rows else 0) | (outer_tag if outer else 0)
-                col.append(b.add(x, h - j * dz, tag))
+                z = h - j * dz if grading == 1.0 else h - h * _side_depths(j / rows, grading)
+                col.append(b.add(x, z, tag))
             cols.append(col)
         for ci in range(len(cols) - 1):
             inner, outer = cols[ci], cols[ci + 1]

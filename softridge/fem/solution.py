@@ -17,6 +17,11 @@ log-divergent in the continuum).  ``tip="material"`` keeps the plain energy mini
 acts on the tip node); see ``benchmarks/fem_convergence.py`` (tip study) for what it does under refinement.
 The ring's horizontal component -gamma_l cos(alpha) is withheld too (it is part of BCTL2).  Vertically both
 models are the same: the ring force on the tip node balances the surface tensions.
+
+The solve is nested (``FemOptions.nested``, :func:`_nested`): the load continuation runs on the coarsest
+mesh level, and every finer level, up to the requested refinement, starts from the coarser level's solution
+at the full load.  On the paper's scene this gives the same values as the continuation on the requested level
+alone, in a fraction of the time (benchmarks/README.md, FEM section).
 """
 
 from __future__ import annotations
@@ -88,7 +93,8 @@ class FemOptions:
         Newton iterations per load step.
     error_estimate : bool
         Estimate the discretisation error (``FemResult.error``, ``angle_error``) from the parent mesh
-        (``softridge.fem.estimate``); costs ~10-30 % of the solve.
+        (``softridge.fem.estimate``): with ``nested`` the parent level is solved on the way (no extra cost
+        unless it stalled), otherwise a Newton solve on the parent mesh.
     linear_solver : {"superlu", "pardiso"}
         Sparse direct solver of the Newton systems: SuperLU (scipy, default) or PARDISO (the optional
         ``pypardiso``, analysis of the fixed pattern reused; benchmarks/fem_solvers.py and benchmarks/README.md
@@ -426,18 +432,28 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
             n_u = 2 * pmesh.n_nodes
             x0 = transfer(pmesh, px[:n_u].reshape(-1, 2), px[n_u:], mesh)
             x0[_fixed_dofs(mesh, o)] = 0.0
-        try:
-            x, asm, stats, steps = _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, notes,
-                                                                    tie=tie, x0=x0, t0=t0,
-                                                                    coarse=level < o.refinement)
-        except FemConvergenceError as exc:
-            account(exc.stats, None, level, t0, exc.load_fraction, time.perf_counter() - t_level)
-            if level == o.refinement or exc.reason == "time":
-                exc.history = totals["history"]
-                raise
-            if exc.state is not None and exc.load_fraction > t0:
-                state, tie = (mesh, exc.state, exc.load_fraction), exc.tip_tie
-            notes.append(f"level {level} stalled at gamma_l fraction {exc.load_fraction:.4g} ({exc.reason}); "
+        last, coarse, fail = level == o.refinement, level < o.refinement, None
+        while True:
+            try:
+                x, asm, stats, steps = _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress,
+                                                                        notes, tie=tie, x0=x0, t0=t0, coarse=coarse)
+                break
+            except FemConvergenceError as exc:
+                account(exc.stats, None, level, t0, exc.load_fraction, time.perf_counter() - t_level)
+                if exc.reason == "time" or last:
+                    exc.history = totals["history"]
+                    raise
+                if coarse and state is not None and exc.load_fraction <= t0:
+                    # no step past the coarser level's stall either: a tip mode, not the coarse mesh; this
+                    # level tries the other tip treatment (cheaper here than on the finer levels)
+                    coarse = False
+                    continue
+                fail = exc
+                break
+        if fail is not None:  # hand the last converged state over to the next level
+            if fail.state is not None and fail.load_fraction > t0:
+                state, tie = (mesh, fail.state, fail.load_fraction), fail.tip_tie
+            notes.append(f"level {level} stalled at gamma_l fraction {fail.load_fraction:.4g} ({fail.reason}); "
                          f"level {level + 1} continued from gamma_l fraction {state[2] if state else 0.0:.4g}")
             continue
         account(stats, asm, level, t0, 1.0, time.perf_counter() - t_level)

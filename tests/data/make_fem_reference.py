@@ -2,13 +2,13 @@
 
 For each scene (the paper's scene, softridge.scene.PAPER_SCENE, varied as in SCENES) the FEM of this
 tree (``softridge.fem.solve``, default h_min and far gap) at refinement 4 (n = 64 divisions per
-half-ring) and, from the same run, its parent mesh (refinement 3, Newton at full load from the
-transferred state, ``softridge.fem.estimate``).  Stored per scene and level: theta (tip, rad),
+half-ring) and, from the same run, its parent mesh (refinement 3, the level below in the nested
+continuation, ``softridge.fem.estimate``).  Stored per scene and level: theta (tip, rad),
 theta_1um (angle_at(1 um), rad), height (m), ndofs, wall time.  The reference value is the refinement-4
 one; its own error is bounded by |level 4 - level 3| (stored as ``ref_error``; the per-level error ratio
 of the height and theta(1 um) is ~8-20, so the level-4 error is a fraction of it).
 
-Run:  PYTHONPATH=. .venv/bin/python tests/data/make_fem_reference.py [--level 4]   (~10-20 min, resumable)
+Run:  PYTHONPATH=. .venv/bin/python tests/data/make_fem_reference.py [--level 4]   (~3-4 min with the nested continuation, resumable)
 """
 
 from __future__ import annotations
