@@ -29,7 +29,9 @@ VARIANTS = [("ref 1", 1, {}), ("ref 1, q = 1.25", 1, {"ring_ratio": 1.25}), ("re
             ("ref 1, cap 3", 1, {"column_cap": 3.0}), ("ref 1, far gap 80 h", 1, {"far_gap_h": 80.0}),
             ("ref 1, far gap 20 h", 1, {"far_gap_h": 20.0}),
             ("ref 2", 2, {}), ("ref 2, q = 1.5", 2, {"ring_ratio": 1.5}), ("ref 2, cap 3", 2, {"column_cap": 3.0}),
-            ("ref 2, n = 8 up to 0.3 um", 2, {"inner_divisions": 8, "switch_radius": 3e-7})]
+            ("ref 2, n = 8 up to 0.3 um", 2, {"inner_divisions": 8, "switch_radius": 3e-7}),
+            ("ref 2, surface grading 1.5", 2, {"grading": 1.5}), ("ref 2, surface grading 2", 2, {"grading": 2.0}),
+            ("ref 2, cap 3 + grading 1.5", 2, {"column_cap": 3.0, "grading": 1.5}), ("ref 3", 3, {})]
 
 
 def run(scene, label, ref, kw):

@@ -337,8 +337,9 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
     at <= 0.8 times the stall load (same mesh, same unknowns).
     Both treatments give the same solution (angles within 1e-6 deg, FemOptions.tip_tie).  A stall that the
     switch does not move past is diagnosed as a tip mode; the :class:`FemConvergenceError` then carries
-    ``tip_tie`` (the treatment of its ``state``).  ``coarse``: a coarse level of :func:`_nested`, no
-    switch, give up after 3 consecutive cuts.  Returns (x, assembler, stats, steps).
+    ``tip_tie`` (the treatment of its ``state``).  ``coarse``: a coarse level of :func:`_nested`: every
+    attempt gives up after ``COARSE_CUTS`` consecutive cuts, and only an untied tip switches (to the tied one,
+    once); a tied stall is handed over to the next level.  Returns (x, assembler, stats, steps).
     """
     def run(asm, **kw):
         opts = nopts if asm.tip_tie else dataclasses.replace(nopts, **CAUTIOUS)
@@ -349,7 +350,7 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
                          geometry=o.geometry, drop_radius=scene.drop_radius, tip=o.tip, tip_tie=tie,
                          laplace_pressure=o.laplace_pressure, gamma_sl=scene.gamma_sl, surface_law=law_of(scene))
 
-    switch = o.tip_tie is None and o.tip == "sliding" and not coarse
+    switch = o.tip_tie is None and o.tip == "sliding"
     asm = assembler(tie)
     stats = _Stats()
     if not switch:
@@ -364,12 +365,12 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
     while True:
         try:
             # a switchable attempt gives up after 3 consecutive cuts; the final one only below min_step
-            x, stats, steps = run(asm, x0=x0, t0=t0, max_cuts=None if final else 3)
+            x, stats, steps = run(asm, x0=x0, t0=t0, max_cuts=COARSE_CUTS if coarse or not final else None)
             return x, asm, stats, steps_done + steps
         except FemConvergenceError as exc:
             exc.tip_tie, exc.stats = tie, stats
-            if exc.reason == "time":
-                raise
+            if exc.reason == "time" or (coarse and (tie or stalls)):
+                raise  # a coarse level switches once, from untied to tied; else it hands over (_nested)
             if final:
                 exc.reason = (f"tip mode: untied and tied tip both stall at gamma_l fraction "
                               f"{exc.load_fraction:.4g} (last failure: {exc.reason})")
@@ -451,6 +452,9 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
                 fail = exc
                 break
         if fail is not None:  # hand the last converged state over to the next level
+            steps_all += [{"load_fraction": a["load_fraction"], "iterations": len(a["residuals"]) - 1,
+                           "residuals": a["residuals"], "predictor": "", "level": level}
+                          for a in fail.stats.history if a.get("kind") == "converged"]
             if fail.state is not None and fail.load_fraction > t0:
                 state, tie = (mesh, fail.state, fail.load_fraction), fail.tip_tie
             notes.append(f"level {level} stalled at gamma_l fraction {fail.load_fraction:.4g} ({fail.reason}); "

@@ -1,0 +1,55 @@
+"""The nested continuation of ``softridge.fem.solve`` (FemOptions.nested): levels 0..r, each from the coarser one.
+
+No reference values: the nested solve is checked against the plain continuation on the requested level of
+the same scene (the same discrete problem, so the two must agree to the Newton tolerance), and its
+bookkeeping (levels reported, the level below used as the error estimate's parent) is checked directly.
+"""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from softridge.fem import solve
+from softridge.scene import PAPER_SCENE
+
+SCENE = PAPER_SCENE.replace(stretch=1.2, gamma_l=2 * 0.5 * PAPER_SCENE.gamma_s)
+
+
+@pytest.fixture(scope="module")
+def pair():
+    return solve(SCENE, refinement=1), solve(SCENE, refinement=1, nested=False)
+
+
+def test_nested_solve_is_the_same_solution_as_the_plain_one(pair):
+    nested, plain = pair
+    assert nested.ndofs == plain.ndofs
+    assert abs(nested.theta - plain.theta) < 1e-8
+    assert abs(nested.angle_at(1e-6) - plain.angle_at(1e-6)) < 1e-8
+    assert abs(nested.height / plain.height - 1.0) < 1e-8
+    for q in ("theta", "height", "theta_1um"):  # same parent level, reached by other paths
+        assert math.isclose(nested.error[q], plain.error[q], rel_tol=1e-3, abs_tol=1e-10), q
+
+
+def test_levels_are_reported_and_the_finest_needs_few_factorisations(pair):
+    nested, plain = pair
+    levels = nested.timings["levels"]
+    assert [lv["level"] for lv in levels] == [0, 1]
+    assert levels[-1]["from"] == 1.0 and levels[-1]["to"] == 1.0  # Newton at the full load only
+    assert levels[-1]["factorisations"] <= 6
+    assert nested.timings["n_factor"] == sum(lv["factorisations"] for lv in levels)
+    assert [lv["level"] for lv in plain.timings["levels"]] == [1]
+    assert nested._parent[0].divisions == 4 and nested._parent[2] == 1.0  # the level-0 solution of the chain
+    assert {s["level"] for s in nested.steps} == {0, 1}
+
+
+def test_a_coarse_level_that_stalls_hands_over():
+    """lam = 2, gamma_l/2gamma_s = 0.8: the level-0 tip elements invert near the full load (measured at
+    0.978); level 1 continues from there and the estimate's parent is solved separately."""
+    r = solve(PAPER_SCENE.replace(stretch=2.0, gamma_l=2 * 0.8 * PAPER_SCENE.gamma_s), refinement=1)
+    levels = r.timings["levels"]
+    assert levels[0]["level"] == 0 and 0.5 < levels[0]["to"] < 1.0
+    assert levels[-1]["level"] == 1 and levels[-1]["from"] == levels[0]["to"]
+    assert any(n.startswith("level 0 stalled") for n in r.notes)
+    assert all(math.isfinite(v) for v in r.error.values())
