@@ -401,8 +401,10 @@ def compare(rev, lams, ratio, reference, log, levels=("default",), reference_dat
     subprocess.run(["git", "-C", here, "worktree", "add", "--detach", "-f", old, rev], check=True,
                    capture_output=True)
     deg = math.degrees
-    print(f"# default solve, paper scene, gamma_l/2gamma_s = {ratio}; errors against this tree's refinement "
-          f"{reference}; 'new' = this tree, 'old' = {rev}; est = this tree's FemResult.error (effectivity)")
+    against = (f"the stored reference values of {reference_data}" if reference_data
+               else f"this tree's refinement {reference}")
+    print(f"# default solve, paper scene, gamma_l/2gamma_s = {ratio}; errors against {against}; "
+          f"'new' = this tree, 'old' = {rev}; est = this tree's FemResult.error (effectivity)")
     print("| lam | code | ref | dofs | time [s] | load steps | Newton it. per step | factorisations | theta tip "
           "[deg] | err | theta(1um) [deg] | err | height [um] | err [%] |")
     print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|", flush=True)

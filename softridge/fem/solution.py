@@ -399,10 +399,13 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
 
     Levels 0, 1, ..., ``o.refinement`` (``nested``; only the last otherwise) on meshes of the same smallest
     edge.  Level k + 1 starts from level k's solution transferred to its nodes (``estimate.transfer``) and
-    needs one Newton solve at the full load (1-4 factorisations on the paper's scene); a coarse level that
+    needs one Newton solve at the full load (1-4 factorisations on the paper's scene).  A coarse level that
     stalls (the level-0 tip elements invert near the full load at lam = 2) hands its last converged state and
-    load fraction on after 3 consecutive step cuts, and the next level continues from there; only the last
-    level switches the tip treatment (``FemOptions.tip_tie``).  Returns (x, assembler, totals, steps, levels) with ``levels`` = {level: (mesh, u, p)} of the
+    load fraction on after ``COARSE_CUTS`` consecutive step cuts (an untied tip first switches to the tied
+    one, once), and the next level continues from there; a level that makes no step past the coarser level's
+    stall switches the tip treatment itself (``FemOptions.tip_tie``).  Should the finest level stall from the
+    coarser level's state, it runs its own continuation from zero (the plain, unnested solve).  Returns
+    (x, assembler, totals, steps, levels) with ``levels`` = {level: (mesh, u, p)} of the
     levels solved to the full load.
     """
     first = 0 if o.nested and scene.gamma_l != 0.0 else o.refinement  # no load: the exact base state
@@ -441,6 +444,13 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
                 break
             except FemConvergenceError as exc:
                 account(exc.stats, None, level, t0, exc.load_fraction, time.perf_counter() - t_level)
+                if last and exc.reason != "time" and x0 is not None:
+                    # the coarse levels' path led the finest level into a stall: its own continuation from zero
+                    notes.append(f"level {level} stalled at gamma_l fraction {exc.load_fraction:.4g} from the "
+                                 f"coarser level's state ({exc.reason}); continued from zero on level {level}")
+                    x0, t0, state = None, 0.0, None
+                    tie = bool(o.tip_tie) if (o.tip_tie is not None or o.tip != "sliding") else scene.stretch > 1.1
+                    continue
                 if exc.reason == "time" or last:
                     exc.history = totals["history"]
                     raise
