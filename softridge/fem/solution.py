@@ -176,7 +176,8 @@ class FemResult:
     newton_history : list of list of float
         Per converged continuation step, the normalised residual after each Newton iteration.
     steps : list of dict
-        Per converged step: ``load_fraction``, ``iterations``, ``residuals``.
+        Per converged step: ``load_fraction``, ``iterations``, ``residuals``, ``level`` (the mesh level of the
+        nested continuation it ran on).
     attempts : list of dict
         Every Newton attempt including failed (cut) steps, with its ``reason``.
     notes : list of str
@@ -187,8 +188,11 @@ class FemResult:
         ``error_estimate`` is off or the parent solve failed.
     timings : dict
         Seconds: ``mesh``, ``assembly``, ``solve`` (factorisation + triangular solves), ``estimate`` (the
-        parent solve), ``total``, ``max_time`` (the budget); counts ``n_assembly``, ``n_factor``,
-        ``newton_iterations`` (with a fresh tangent), ``chord_iterations`` (reused factorisation).
+        parent solve when the nested continuation did not provide it), ``total``, ``max_time`` (the budget);
+        counts ``n_assembly``, ``n_factor``, ``newton_iterations`` (with a fresh tangent),
+        ``chord_iterations`` (reused factorisation), all summed over the levels; ``levels``: per level
+        attempted, ``level``, ``ndofs``, ``from`` / ``to`` (load fractions), ``factorisations``,
+        ``newton_iterations``, ``time`` (s).
     tip_surface : dict
         The two solid surfaces at the tip (minus: r' < rho, wet; plus: dry): ``J_minus``, ``J_plus`` (area
         stretches from the unstretched state, lam^2 in the flat prestretched state), ``stress_minus``,
@@ -357,7 +361,7 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
         try:
             x, stats, steps = run(asm, x0=x0, t0=t0, max_cuts=COARSE_CUTS if coarse else None)
         except FemConvergenceError as exc:
-            exc.tip_tie, exc.stats = tie, stats
+            exc.tip_tie, exc.stats, exc.asm_timings = tie, stats, asm.timings
             raise
         return x, asm, stats, steps
     steps_done, stalls = [], []
@@ -368,7 +372,7 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
             x, stats, steps = run(asm, x0=x0, t0=t0, max_cuts=COARSE_CUTS if coarse or not final else None)
             return x, asm, stats, steps_done + steps
         except FemConvergenceError as exc:
-            exc.tip_tie, exc.stats = tie, stats
+            exc.tip_tie, exc.stats, exc.asm_timings = tie, stats, asm.timings
             if exc.reason == "time" or (coarse and (tie or stalls)):
                 raise  # a coarse level switches once, from untied to tied; else it hands over (_nested)
             if final:
@@ -415,7 +419,7 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
               "history": [], "levels": []}
     steps_all, levels = [], {}
 
-    def account(stats, asm, level, t_from, t_to, t_wall):
+    def account(stats, asm_timings, level, t_from, t_to, t_wall):
         totals["levels"].append({"level": level, "ndofs": 2 * mesh.n_nodes + mesh.n_vertices, "from": t_from,
                                  "to": t_to, "factorisations": stats.factor_count,
                                  "newton_iterations": stats.newton_iterations, "time": t_wall})
@@ -423,8 +427,8 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
         totals["newton"] += stats.newton_iterations
         totals["chord"] += stats.chord_iterations
         totals["solve"] += stats.solve
-        totals["assembly"] += asm.timings["assembly"] if asm is not None else 0.0
-        totals["n_assembly"] += asm.timings["n_assembly"] if asm is not None else 0
+        totals["assembly"] += asm_timings["assembly"]
+        totals["n_assembly"] += asm_timings["n_assembly"]
         totals["history"] += stats.history
 
     for level in range(first, o.refinement + 1):
@@ -443,7 +447,7 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
                                                                         notes, tie=tie, x0=x0, t0=t0, coarse=coarse)
                 break
             except FemConvergenceError as exc:
-                account(exc.stats, None, level, t0, exc.load_fraction, time.perf_counter() - t_level)
+                account(exc.stats, exc.asm_timings, level, t0, exc.load_fraction, time.perf_counter() - t_level)
                 if last and exc.reason != "time" and x0 is not None:
                     # the coarse levels' path led the finest level into a stall: its own continuation from zero
                     notes.append(f"level {level} stalled at gamma_l fraction {exc.load_fraction:.4g} from the "
@@ -470,7 +474,7 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
             notes.append(f"level {level} stalled at gamma_l fraction {fail.load_fraction:.4g} ({fail.reason}); "
                          f"level {level + 1} continued from gamma_l fraction {state[2] if state else 0.0:.4g}")
             continue
-        account(stats, asm, level, t0, 1.0, time.perf_counter() - t_level)
+        account(stats, asm.timings, level, t0, 1.0, time.perf_counter() - t_level)
         steps_all += [{**s_, "level": level} for s_ in steps]
         tie = asm.tip_tie
         state = (mesh, x, 1.0)

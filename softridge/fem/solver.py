@@ -174,18 +174,22 @@ class _Linear:
 
     def __init__(self, K, n_u_free, stats, symmetric=True, backend="superlu"):
         t0 = time.perf_counter()
+        K = K.tocsr()
+        n = K.shape[0]
         d = np.abs(K.diagonal())
         du = d[:n_u_free]
         if np.any(du <= 0):
             raise np.linalg.LinAlgError("zero diagonal in the displacement block")
-        Kp = K[n_u_free:, :n_u_free]
-        sp_ = np.asarray((Kp.multiply(Kp)) @ (1.0 / du)).ravel()
+        rows = np.repeat(np.arange(n), np.diff(K.indptr))
+        cols = K.indices
+        pu = (rows >= n_u_free) & (cols < n_u_free)  # the pressure-displacement block
+        sp_ = np.bincount(rows[pu] - n_u_free, weights=K.data[pu] ** 2 / du[cols[pu]], minlength=n - n_u_free)
         sp_ = np.where(sp_ > 0, sp_, 1.0)
         D = 1.0 / np.sqrt(np.concatenate([du, sp_]))
+        # D K D on the fixed pattern (no sparse products)
+        Ks = sp.csr_matrix((K.data * (D[rows] * D[cols]), K.indices, K.indptr), shape=K.shape)
         self._pardiso = None
         if backend == "pardiso":
-            Ks = K.tocsr(copy=True)  # scaled in place: the pattern (and PARDISO's analysis) stays
-            Ks.data *= D[np.repeat(np.arange(Ks.shape[0]), np.diff(Ks.indptr))] * D[Ks.indices]
             key = (Ks.shape, Ks.indptr.tobytes(), Ks.indices.tobytes())
             pd = stats.pardiso.get(key) if stats.pardiso is not None else None
             if pd is None:
@@ -194,11 +198,10 @@ class _Linear:
             pd.factor(Ks)
             self._pardiso = pd
         elif symmetric:
-            Ks = (sp.diags(D) @ K @ sp.diags(D)).tocsc()
-            self.lu = spla.splu(Ks, permc_spec="COLAMD", diag_pivot_thresh=0.1, options={"SymmetricMode": True})
+            self.lu = spla.splu(Ks.tocsc(), permc_spec="COLAMD", diag_pivot_thresh=0.1,
+                                options={"SymmetricMode": True})
         else:
-            Ks = (sp.diags(D) @ K @ sp.diags(D)).tocsc()
-            self.lu = spla.splu(Ks, permc_spec="COLAMD")
+            self.lu = spla.splu(Ks.tocsc(), permc_spec="COLAMD")
         self.D = D
         stats.factor_count += 1
         stats.solve += time.perf_counter() - t0
