@@ -49,9 +49,11 @@ from ..surface_law import law_of
 __all__ = ["solve", "FemResult", "FemOptions", "DEFAULT_REFINEMENT"]
 
 DEFAULT_REFINEMENT = 2
-_H_MIN_FALLBACK = (1e-4, 3e-4, 1e-3)
+_H_MIN_FALLBACK = (1e-4, 3e-4, 1e-3)  # default smallest edges tried, in units of l_s = gamma_s / (2 mu)
 COARSE_CUTS = 3
-"""A coarse level of the nested continuation hands over after this many consecutive step cuts."""  # default smallest edges tried, in units of l_s = gamma_s / (2 mu)
+"""A coarse level of the nested continuation hands over after this many consecutive step cuts (measured on
+the paper's scene: 1 and 2 hand over too early at lam = 0.75 and 1, where the finest level then runs most of
+the continuation, 3-8x slower; benchmarks/README.md)."""
 
 
 @dataclass(frozen=True)
