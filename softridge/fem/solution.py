@@ -50,6 +50,11 @@ __all__ = ["solve", "FemResult", "FemOptions", "DEFAULT_REFINEMENT"]
 
 DEFAULT_REFINEMENT = 2
 _H_MIN_FALLBACK = (1e-4, 3e-4, 1e-3)  # default smallest edges tried, in units of l_s = gamma_s / (2 mu)
+FULL_LOAD_CHORD = True
+"""Newton at the full load from a coarser level's state (the finer levels of the nested continuation) runs
+with chord steps also for the untied tip, whose continuation runs without them (``solver.CAUTIOUS``):
+measured on the paper's scene, 1-2 instead of 3-4 factorisations on the finest level, the same values
+(benchmarks/README.md)."""
 COARSE_CUTS = 3
 """A coarse level of the nested continuation hands over after this many consecutive step cuts (measured on
 the paper's scene: 1 and 2 hand over too early at lam = 0.75 and 1, where the finest level then runs most of
@@ -348,7 +353,8 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
     once); a tied stall is handed over to the next level.  Returns (x, assembler, stats, steps).
     """
     def run(asm, **kw):
-        opts = nopts if asm.tip_tie else dataclasses.replace(nopts, **CAUTIOUS)
+        full_load_newton = kw.get("t0", 0.0) >= 1.0 and FULL_LOAD_CHORD
+        opts = nopts if asm.tip_tie or full_load_newton else dataclasses.replace(nopts, **CAUTIOUS)
         return continuation(asm, scene.gamma_l, opts, f_ref=f_ref, progress=progress, stats=stats, **kw)
 
     def assembler(tie):
