@@ -16,6 +16,7 @@ Usage:  .venv/bin/python benchmarks/profile_error_bound.py [--scenes 300] [--see
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import time
 from pathlib import Path
@@ -23,6 +24,31 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
+
+
+def classic_check(scene):
+    """For a scene in the contour mode (thin layer) whose real-axis mode still works (U0 <= U0_MAX): the
+    largest |zeta_contour - zeta_real_axis| / (sum of both estimates) over the points at rtol 1e-9 (an
+    independent method: a pole of k missed by the contours would show here); None otherwise."""
+    import softridge._hankel.problem as P
+    from hard_scenes import POINTS_X
+
+    from softridge.incremental import profile
+
+    prob = P.Problem(scene, False)
+    if not prob.thin or prob.xh / prob.eta > P.U0_MAX:
+        return None
+    r = POINTS_X * scene.drop_radius
+    a = profile(scene, r, rtol=1e-9)
+    keep = P.U_THIN
+    P.U_THIN = math.inf
+    try:
+        b = profile(scene, r, rtol=1e-9)
+    except RuntimeError:
+        return None
+    finally:
+        P.U_THIN = keep
+    return float(np.max(np.abs(a.zeta - b.zeta) / np.maximum(a.error + b.error, 1e-300)))
 
 
 def main(argv=None):
@@ -37,6 +63,7 @@ def main(argv=None):
                     help="also run every scene at this rtol (e.g. 1e-12) and list those that raise")
     args = ap.parse_args(argv)
     not_reached = []
+    n_cross, worst_cross, where_cross = 0, 0.0, None
     rng = np.random.default_rng(args.seed)
     worst, where, ok, points, refused, unreachable, no_ref, cmax = 0.0, None, 0, 0, [], [], 0, 0.0
     t0 = time.perf_counter()
@@ -51,6 +78,11 @@ def main(argv=None):
         except RuntimeError:
             unreachable.append(cc)
             continue
+        cross = classic_check(scene)
+        if cross is not None:
+            n_cross += 1
+            if cross > worst_cross:
+                worst_cross, where_cross = cross, scene
         if args.reach is not None:
             from hard_scenes import POINTS_X
 
@@ -70,6 +102,8 @@ def main(argv=None):
     print(f"largest C = rho g_inf / l_s served: {cmax:.3g}; scenes without a tighter reference: {no_ref}")
     print(f"refused (too thin): {len(refused)}; default rtol not reached: {len(unreachable)} "
           f"(C = {', '.join(f'{c:.3g}' for c in sorted(unreachable))}); {time.perf_counter() - t0:.0f} s")
+    print(f"thin layers (contour mode) checked against the real-axis mode: {n_cross} scenes, worst "
+          f"|difference| / (sum of estimates) = {worst_cross:.3g}" + (f" ({where_cross})" if where_cross else ""))
     if args.reach is not None:
         print(f"rtol {args.reach:g} not reached on {len(not_reached)} of {ok} scenes"
               + "".join(f"\n  C = {c:.3g}: {m}" for c, m in sorted(not_reached)))

@@ -3,6 +3,7 @@
 Cases (warm, best of --repeat, each revision in its own subprocess, revisions interleaved round by round):
 * ``far``: profile(PAPER_SCENE, [1e10]) (one point far beyond the layer's decay length), with a timeout;
 * ``paper2000``, ``paper2000-lam1.5``: 2000 points uniformly on r' in [0, 3 rho], rtol 1e-9;
+* ``thin2000``: l_s = 10 nm, H = 10 nm, rho = 1 mm (h/rho = 1e-5: the contour mode), 2000 points, rtol 1e-9;
 * ``stiff2000``: mu = 1e5 Pa on the paper's layer (C = rho g_inf / l_s = 8.9e3), 2000 points, rtol 1e-9;
 * ``largeC2000``: a stiff half-space, C = 6.3e5 (mu = 410 kPa, gamma_s = 2.4 mN/m, rho = 1.5 mm,
   lam = 1.4), 2000 points at rtol 1e-9, and at the first of 1e-9, 3e-9, 1e-8, ... the revision reaches.
@@ -42,6 +43,10 @@ elif case == "paper2000":
 elif case == "paper2000-lam1.5":
     scene = PAPER_SCENE.replace(stretch=1.5)
     r, rtols = x * scene.drop_radius, [1e-9]
+elif case == "thin2000":
+    scene = Scene(shear_modulus=1e6, thickness=1e-8, gamma_s=20e-3, gamma_l=48e-3, drop_radius=1e-3, stretch=1.0,
+                  contact_angle=math.pi / 2)
+    r, rtols = x * scene.drop_radius, [1e-9]
 elif case == "stiff2000":
     scene = PAPER_SCENE.replace(shear_modulus=1e5)
     r, rtols = x * scene.drop_radius, [1e-9]
@@ -61,12 +66,12 @@ for rtol in rtols:
         out[f"{rtol:g}"] = {"time": best, "max_error_rel": float(res.max_error / abs(res.height)),
                             "nodes": int(res.metadata["real_nodes"])}
         break
-    except RuntimeError as exc:
-        out[f"{rtol:g}"] = {"error": "RuntimeError: " + str(exc)[:60] + " ... " + str(exc)[-24:]}
+    except (RuntimeError, ValueError) as exc:
+        out[f"{rtol:g}"] = {"error": type(exc).__name__ + ": " + str(exc)[:60] + " ... " + str(exc)[-24:]}
 print(json.dumps(out))
 """
 
-CASES = ("far", "paper2000", "paper2000-lam1.5", "stiff2000", "largeC2000")
+CASES = ("far", "paper2000", "paper2000-lam1.5", "thin2000", "stiff2000", "largeC2000")
 
 
 def checkout(rev: str) -> str:

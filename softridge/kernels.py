@@ -165,6 +165,78 @@ def g_scalar(x, lam):
 
 
 @njit(cache=True, error_model="numpy")
+def _cexp_neg(z):
+    """(e^{-z}, e^{-z} - 1) for complex z with Re z >= 0, each to full relative accuracy:
+    e^{-z} - 1 = expm1(-x) cos y - 2 sin^2(y/2) - i e^{-x} sin y (z = x + i y; the two real terms have the
+    same sign wherever the result is small)."""
+    x = z.real
+    y = z.imag
+    em = math.expm1(-x)
+    sh = math.sin(0.5 * y)
+    t = complex(em * math.cos(y) - 2.0 * sh * sh, -math.exp(-x) * math.sin(y))
+    return 1.0 + t, t
+
+
+@njit(cache=True, error_model="numpy")
+def g_complex(z, lam):
+    """g(z, lam) of the appendix for complex z with Re z >= 0, z != 0 (analytic continuation of
+    :func:`g_scalar`, same formulas: the exact eps^2 cancelled, everything times e^{-a z}, the series of D for
+    c |z| < SERIES_CX).  Used on the contours of the profile quadrature (``softridge._hankel.thin``), where
+    |Im z| is below the first zero of z + beta g(z); tested against the appendix formula with mpmath at
+    complex points (tests/test_kernel_g.py).  No validation."""
+    lam2 = lam * lam
+    lam4 = lam2 * lam2
+    k = lam2 * lam
+    eps = (lam - 1.0) * (lam2 + lam + 1.0)
+    a = k + 1.0
+    if k < 1.0:
+        s = k
+        c = 1.0
+        b = -eps
+    else:
+        s = 1.0
+        c = k
+        b = eps
+    p1 = _p1(lam, lam2, k)
+    p2 = ((k + 3.0) * k - 1.0) * k + 1.0
+    q = ((((k + 1.0) * k + 2.0) * k + 6.0) * k + 5.0) * k + 1.0
+    bx = b * z
+    eb, t1 = _cexp_neg(bx)
+    sx = s * z
+    es, t2 = _cexp_neg(sx)
+    ec = eb * es
+    ea = ec * es
+    if b > 0.0:
+        shc_b = -t1 / bx
+    else:
+        shc_b = 1.0 + 0.0j
+    xs = z * es * shc_b
+    num = 0.5 * p1 * (1.0 + ea * ea) + p2 * ea + 0.5 * q * (xs * xs)
+    if c * abs(z) < SERIES_CX:
+        z2 = z * z
+        a2 = a * a
+        b2 = b * b
+        k4 = 4.0 * k
+        d = k4
+        b2n = b2
+        z2n = 1.0 + 0.0j
+        tsum = d * _INV_ODD_FACT[1] + 0.0j
+        for n in range(2, 40):
+            d = a2 * d + k4 * b2n
+            b2n *= b2
+            z2n *= z2
+            term = d * z2n * _INV_ODD_FACT[n]
+            tsum += term
+            if abs(term) < 1e-17 * abs(tsum):
+                break
+        iz = 1.0 / z
+        return ((num / (2.0 * lam4 * a * a * tsum * ea)) * iz) * iz * iz
+    shc2 = shc_b * (2.0 + t1) * 0.5
+    den = 0.5 * (1.0 + ec * ec) * (-t2 * (2.0 + t2)) - 2.0 * s * (z * es) * es * shc2
+    return num / (2.0 * lam4 * a * den)
+
+
+@njit(cache=True, error_model="numpy")
 def g_array(x, lam, out):
     """out[i] = g_scalar(x[i], lam[i]) over flat, validated float64 arrays of equal length."""
     for i in range(x.size):

@@ -196,13 +196,14 @@ def test_half_space_far_field_series_matches_the_quadrature():
 
 
 # ---- refusals --------------------------------------------------------------------------------------
-@pytest.mark.parametrize("changes", [dict(thickness=1e-12), dict(thickness=1e-9), dict(stretch=1e4)])
+@pytest.mark.parametrize("changes", [dict(thickness=1e-15), dict(thickness=1e-20), dict(thickness=1e-300),
+                                     dict(stretch=1e4)])
 def test_too_thin_layers_are_refused_at_once(changes):
-    """Reference: the documented limit h/rho >= x_h / 1e6 of the quadrature (profile's docstring)."""
+    """Reference: the documented limit h/l_s >= 7.1e-10 lam^4 of the quadrature (profile's docstring)."""
     scene = PAPER_SCENE.replace(**changes)
     t = time.perf_counter()
-    with pytest.raises(ValueError, match=r"^thickness: the prestretched thickness H/stretch\^2 = .* is below .* m, "
-                                         r"the smallest the incremental quadrature serves"):
+    with pytest.raises(ValueError, match=r"^thickness: the prestretched thickness H/stretch\^2 = .* m is .* l_s, "
+                                         r"below .* l_s, the thinnest the incremental quadrature serves"):
         profile(scene, [RHO])
     with pytest.raises(ValueError, match="^thickness: "):
         ridge_height(scene)

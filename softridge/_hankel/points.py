@@ -12,6 +12,7 @@ from .._jit import njit, prange
 from .bessel import _A0, _INV_SQRT2, _SQRT_2_PI, X_ASYM, _pq_inv, j0, j012
 from .closed_form import w1
 from .tail import tail_adaptive
+from .thin import thin_tail
 
 RND_SAFETY = 10.0  # safety factor (standard deviations) on the root-sum-square of the node-position rounding
 
@@ -28,8 +29,18 @@ def _node_factors(u, f):
 
 
 @njit(cache=True)
+def _tail(xi, u0, cc, deriv, form, rx, rw, rn, tol, full, tp, snodes):
+    """[u0, inf): the half-space tail on u0 + i t (``tail``), or, for a thin layer (tp[0] > 0: U0, gfac,
+    eta, lam, T), the contours of ``thin`` with the real-axis slow nodes snodes = (u, F, S) x (32, 16)."""
+    if tp[0] > 0.0:
+        return thin_tail(xi, u0, tp[0], cc, tp[1], tp[2], tp[3], tp[4], deriv, form, rx, rw, rn, tol, full,
+                         snodes[0], snodes[1], snodes[2], snodes[3], snodes[4], snodes[5])
+    return tail_adaptive(xi, u0, cc, deriv, form, rx, rw, rn, tol, full)
+
+
+@njit(cache=True)
 def _point(xi, u, f, iu, fs, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc, rx, rw, rn,
-           tol, full):
+           tol, full, tp, snodes):
     """(Z(xi), error estimate) for one point; see ``profile_z``."""
     npan = mids.size
     ng = gx.size
@@ -73,7 +84,7 @@ def _point(xi, u, f, iu, fs, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0
         s = t
     s += comp
     form = 0 if xi <= 1.0 else 1
-    tv, te = tail_adaptive(xi, u0, cc, False, form, rx, rw, rn, tol, full)
+    tv, te = _tail(xi, u0, cc, False, form, rx, rw, rn, tol, full, tp, snodes)
     a1 = 0.0 if full else w1(xi)
     # rounding and function accuracy.  Bounded linearly: the plain panel sums (eps times the sum of
     # the |partial sums|, ``sa``), compensated across panels (~2 eps |s|), the products F_j J0 (eps |F|),
@@ -101,8 +112,8 @@ def _max_hw(hws):
 
 
 @njit(cache=True, parallel=True)
-def profile_z(x, u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc, rx, rw, rn, tol, full, out_z,
-              out_err):
+def profile_z(x, u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc, rx, rw, rn, tol, full, tp,
+              snodes, out_z, out_err):
     """Z(x_i) and its absolute error estimate for every x_i (nodes u, f, panels from ``real_nodes``).
 
     On full-length panels with (mid - hw) x >= X_ASYM, J0(u x) is Hankel's expansion with
@@ -113,22 +124,22 @@ def profile_z(x, u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc
     iu, fs = _node_factors(u, f)
     for i in prange(x.size):
         out_z[i], out_err[i] = _point(x[i], u, f, iu, fs, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0, cc,
-                                      etrunc, rx, rw, rn, tol, full)
+                                      etrunc, rx, rw, rn, tol, full, tp, snodes)
 
 
 @njit(cache=True)
 def profile_z_serial(x, u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, u0, cc, etrunc, rx, rw, rn, tol,
-                     full, out_z, out_err):
+                     full, tp, snodes, out_z, out_err):
     """``profile_z`` in one thread (a handful of points: waking the thread pool costs more)."""
     hw_u = _max_hw(hws)
     iu, fs = _node_factors(u, f)
     for i in range(x.size):
         out_z[i], out_err[i] = _point(x[i], u, f, iu, fs, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0, cc,
-                                      etrunc, rx, rw, rn, tol, full)
+                                      etrunc, rx, rw, rn, tol, full, tp, snodes)
 
 
 @njit(cache=True)
-def tip_slopes_z(u, f, egl_d, u0, cc, rx, rw, rn, full=False):
+def tip_slopes_z(u, f, egl_d, u0, cc, rx, rw, rn, full, tp, snodes):
     """dZ/dx at x = 1- and 1+ (w1' = -1 | 0, the remainder derivative from both tail forms; ``full``:
     no w1, the jump comes from the two tail forms of the whole kernel).
 
@@ -141,8 +152,8 @@ def tip_slopes_z(u, f, egl_d, u0, cc, rx, rw, rn, full=False):
         v = -f[j] * u[j] * jj1
         s += v
         sa += abs(v)
-    t_in, e_in = tail_adaptive(1.0, u0, cc, True, 0, rx, rw, rn, 0.0, full)
-    t_out, e_out = tail_adaptive(1.0, u0, cc, True, 1, rx, rw, rn, 0.0, full)
+    t_in, e_in = _tail(1.0, u0, cc, True, 0, rx, rw, rn, 0.0, full, tp, snodes)
+    t_out, e_out = _tail(1.0, u0, cc, True, 1, rx, rw, rn, 0.0, full, tp, snodes)
     rnd = 4e-16 * (sa + 1.0) + 1e-15 * sa
     w1d = 0.0 if full else -1.0
     return w1d + s + t_in, s + t_out, e_in + egl_d + rnd, e_out + egl_d + rnd

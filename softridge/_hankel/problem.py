@@ -13,11 +13,15 @@ from ..kernels import g_inf_scalar, g_scalar
 from . import panels, points
 from .bessel import X_ASYM
 from .tail import TAIL_PAIRS, U_MIN
+from .thin import T_MIN, TZ_MIN, beta_min, pole_free_height, slow_nodes
 
 U_C_MAX = 1e5  # U0 >= min(2C, U_C_MAX): the rotated tail starts beyond the pole u = -C's scale
 C_FULL = 1.0  # C >= C_FULL: the real axis carries the whole kernel k (no closed-form subtraction of 1/u)
 U_FULL_MAX = 2e3  # with the whole kernel: U0 >= min(2C, U_FULL_MAX) (beyond, the slow tail goes to log(1 + t/U0))
-U0_MAX = 1e6  # largest real-axis length U0 = x_h rho / h served (~3e6 nodes for the points up to 3 rho)
+U0_MAX = 1e6  # largest real-axis length U0 = x_h rho / h of the real-axis mode (~3e6 nodes up to 3 rho)
+U_THIN = 2e4  # U0 = x_h rho / h beyond this: the contour mode of ``thin`` (real axis only up to U_MIN)
+_NO_SLOW = (np.empty(0), np.empty(0), np.empty(0, dtype=np.complex128), np.empty(0), np.empty(0),
+            np.empty(0, dtype=np.complex128))
 N_REAL = (32, 40)  # Gauss-Legendre points per real-axis panel at refinement level 0, 1
 
 
@@ -71,6 +75,7 @@ class Problem:
         self.cc = self.gfac * ginf
         self.pref = scene.gamma_l * math.sin(scene.contact_angle) * self.rho / scene.gamma_s
         self.full = bool(self.cc >= C_FULL)
+        self.thin = False
         self.u_floor = max(U_MIN, min(2.0 * self.cc, U_FULL_MAX if self.full else U_C_MAX))
         if self.half:
             self.eta = math.inf
@@ -90,19 +95,40 @@ class Problem:
                 if x > 1e4:  # pragma: no cover - g_scalar always converges far earlier
                     raise RuntimeError("g(x, lam) did not reach g_inf")
             self.xh = x
-            if x / self.eta > U0_MAX:
-                h_min = x * self.rho / U0_MAX
+            beta = self.eta * self.gfac  # h / l_s
+            self.tcut = pole_free_height(beta, lam) / self.eta
+            tz = pole_free_height(beta, lam)
+            self.thin = x / self.eta > U_THIN and self.tcut >= T_MIN
+            if (self.thin and tz < TZ_MIN) or (not self.thin and x / self.eta > U0_MAX):
                 raise ValueError(
-                    f"thickness: the prestretched thickness H/stretch^2 = {scene.prestretched_thickness:.3g} m "
-                    f"is below {h_min:.3g} m, the smallest the incremental quadrature serves for drop_radius "
-                    f"{self.rho:.3g} m (h/rho >= {x / U0_MAX:.2g}: the real axis runs to U0 = {x:.3g} rho/h "
-                    f"<= {U0_MAX:g})")
+                    f"thickness: the prestretched thickness H/stretch^2 = {scene.prestretched_thickness:.3g} m is "
+                    f"{beta:.3g} l_s, below {beta_min(max(TZ_MIN, T_MIN * self.eta), lam):.3g} l_s, the thinnest the incremental "
+                    f"quadrature serves at stretch {lam:.4g} (its contours stay below the layer's thin-film "
+                    f"poles, Im(h s) = 0.7 (1.5 h/l_s)^(1/4)/stretch)")
             self.u0 = max(self.u_floor, x / self.eta)
             # |u| where u + G(u) = 0 with the thin-layer limit G ~ gfac 3 / (2 lam^4 (eta u)^3): poles of k at
             # u_cross exp(i pi/4), where exp(2 |Im u|) amplifies the Gauss error of J0 J2 (strong stretch:
             # g dips far below g_inf, and u_cross << 1/eta)
             self.u_cross = (1.5 * self.gfac / (lam**4 * self.eta**3)) ** 0.25
             self.etrunc = self.trunc_bound(self.u0) + 1e-300
+            if self.thin:  # real axis to U_MIN, contours beyond; u_far: the end of the near-tip slow part
+                self.u_far = self.u0
+                self.u0 = U_MIN
+                # the whole kernel: G >> u up to u ~ u_cross, where w1 + the integral of Rh would cancel
+                self.full = True
+                self.u_floor = max(U_MIN, min(2.0 * self.cc, U_FULL_MAX))
+        self._slow = None
+
+    @property
+    def tail_params(self):
+        """(tp, sn) for ``points``: tp = (U0, gfac, eta, lam, T) and the slow nodes (thin layers), else zeros."""
+        if not self.thin:
+            return np.zeros(5), _NO_SLOW
+        if self._slow is None:
+            (g32, w32), (g16, w16) = _gauss(32), _gauss(16)
+            self._slow = slow_nodes(self.u0, self.u_far, self.tcut, self.cc, self.gfac, self.eta, self.lam,
+                                    self.full, g32, w32, g16, w16)
+        return np.array([self.u_far, self.gfac, self.eta, self.lam, self.tcut]), self._slow
 
     def trunc_bound(self, u):
         """Estimated part of Z lost by taking g = g_inf beyond u: |Rh - Rh_inf| ~ |G - C| / u^2 with
@@ -125,17 +151,23 @@ class Problem:
         return out
 
     def relax_u0(self, tol):
-        """Lower U0 (in steps of 5 %, not below ``u_floor``) while the truncation bound stays <= tol/4."""
+        """Lower U0 (the real axis, or for a thin layer the end of the near-tip slow part) in steps of 5 %,
+        not below ``u_floor``, while the truncation bound stays <= tol/4."""
         if self.half:
             return
-        u = self.u0
+        u = self.u_far if self.thin else self.u0
+        u_end = u
         while u * 0.95 >= self.u_floor:
             v = 0.95 * u
             if self.trunc_bound(v) > 0.25 * tol:
                 break
             u = v
-        if u < self.u0:
-            self.u0 = u
+        if u < u_end:
+            if self.thin:
+                self.u_far = u
+                self._slow = None
+            else:
+                self.u0 = u
             self.etrunc = self.trunc_bound(u) + 1e-300
 
 
@@ -145,8 +177,9 @@ def _run(prob, x, sel, xmax, level, tol, z, err, tol_tail=None):
     zz = np.empty(sel.size)
     ee = np.empty(sel.size)
     kernel = points.profile_z if sel.size >= 64 else points.profile_z_serial
+    tp, sn = prob.tail_params
     kernel(np.ascontiguousarray(x[sel]), u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, prob.u0,
-           prob.cc, prob.etrunc, rx, rw, rn, tol if tol_tail is None else tol_tail, prob.full, zz, ee)
+           prob.cc, prob.etrunc, rx, rw, rn, tol if tol_tail is None else tol_tail, prob.full, tp, sn, zz, ee)
     z[sel] = zz
     err[sel] = ee
     return u.size
@@ -191,11 +224,12 @@ def _tip(prob: Problem, level: int, slopes: bool = True):
     u, f, egl, fabs, fabs_u, fabs_uu, mids, hws = prob.nodes(1.0, level)
     zt = np.empty(1)
     et = np.empty(1)
+    tp, sn = prob.tail_params
     points.profile_z_serial(np.array([1.0]), u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, prob.u0, prob.cc,
-                            prob.etrunc, rx, rw, rn, 0.0, prob.full, zt, et)
+                            prob.etrunc, rx, rw, rn, 0.0, prob.full, tp, sn, zt, et)
     if not slopes:
         return zt[0], et[0], math.nan, math.nan, math.nan
-    si, so, ei, eo = points.tip_slopes_z(u, f, egl * prob.u0, prob.u0, prob.cc, rx, rw, rn, prob.full)
+    si, so, ei, eo = points.tip_slopes_z(u, f, egl * prob.u0, prob.u0, prob.cc, rx, rw, rn, prob.full, tp, sn)
     return zt[0], et[0], si, so, max(ei, eo)
 
 

@@ -204,24 +204,28 @@ def tail_adaptive(x, u0, cc, deriv, form, rx, rw, rn, tol, full=False):
     """
     if form == 0 and u0 * x < X_ASYM:
         return _adaptive_part(SLOW_SCALE / (1.0 - x), x, u0, cc, form, 2, deriv, full, rx, rw, rn, tol)
+    fv, fe = _adaptive_part(FAST_SCALE / (1.0 + x), x, u0, cc, form, 0, deriv, full, rx, rw, rn, 0.5 * tol)
+    sv, se = slow_tail(x, u0, cc, deriv, form, rx, rw, rn, 0.5 * tol, full)
+    return fv + sv, fe + se
+
+
+@njit(cache=True)
+def slow_tail(x, u0, cc, deriv, form, rx, rw, rn, tol, full=False):
+    """The slow (beat) part of the tail on u0 + i t alone, to tol: (value, error) (``tail_adaptive``; also
+    the end of the near-tip slow part of a thin layer, ``softridge._hankel.thin``)."""
     rs = abs(1.0 - x)
     # the slow part decays like exp(-rs t) within U0 (no subtraction: the closed form of the leading
     # term cancels for large rs U0), or algebraically (minus the leading term, added back in closed form)
     near = rs * u0 < SLOW_SCALE
     ell_s = u0 if near else SLOW_SCALE / rs
-    ell_f = FAST_SCALE / (1.0 + x)
-    fv, fe = _adaptive_part(ell_f, x, u0, cc, form, 0, deriv, full, rx, rw, rn, 0.5 * tol)
     if full and near and cc > 0.5 * u0:
-        sv, se = _log_slow(x, u0, cc, form, deriv, rx, rw, rn, 0.5 * tol)
-        return fv + sv, fe + se
-    sv, se = _adaptive_part(ell_s, x, u0, cc, form, 1 if near else 3, deriv, full, rx, rw, rn, 0.5 * tol)
-    val = fv + sv
-    err = fe + se
+        return _log_slow(x, u0, cc, form, deriv, rx, rw, rn, tol)
+    sv, se = _adaptive_part(ell_s, x, u0, cc, form, 1 if near else 3, deriv, full, rx, rw, rn, tol)
     if near and not deriv:
         if full:
             bl, be = beat_lead_full(rs, u0, cc, x, beat_beta(x, form))
         else:
             bl, be = beat_lead(rs, u0, cc, x)
-        val += bl
-        err += be
-    return val, err
+        sv += bl
+        se += be
+    return sv, se
