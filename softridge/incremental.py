@@ -161,15 +161,17 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
         that are not refused below: for C = rho g_inf / l_s >= 1 the whole kernel is integrated (no
         cancellation; checked up to C = 1e10, i.e. gamma_s -> 0), below it the closed-form part w1 is
         subtracted.  Below 1e-9 the floor is the rounding of the real-axis node positions (~1e-16 u over
-        up to 1e6 nodes), largest on thin layers at the axis: 1e-12 is reached on the paper's scene and
-        on 253 of 300 random physical scenes, the worst of them reaching 3.8e-10 (h/rho = 3e-5).
+        up to 1e6 nodes) in the real-axis mode: 1e-12 is reached on the paper's scene, on thin layers
+        (contour mode, below) and on 259 of 300 random physical scenes, the other 41 reaching 2.2e-12 to
+        8.3e-11 (the RuntimeError names the rtol reached).
     half_space : bool
         Use the half-space kernel g_inf(lam) whatever the thickness.
 
     The error estimate (``error``) bounds |zeta - zeta_exact| at each point.  Its terms: the Gauss-
     Legendre remainder bound on the real axis (rigorous for the oscillation of the integrand); the
     rotated tail's |I_n - I_(n/2)| of two Gauss rules (n and n/2 points: the n-point error is far
-    below the n/2-point one), per panel in log(1 + t/U0) for a stiff scene's slow part near the tip,
+    below the n/2-point one; on a thin layer's contour legs also ten times the integrand at the cut over
+    its decay rate and 2e-14 of the sum of |terms|, and |I_32 - I_16| per real-axis slow panel), per panel in log(1 + t/U0) for a stiff scene's slow part near the tip,
     plus a bound on the rest beyond the last panel; the truncation of g - g_inf beyond U0 (a bound on its exponential tail);
     rounding bounded linearly (sums, products, Bessel and kernel accuracy), except the rounding of the
     node positions and of u x, estimated as 10 times its root-sum-square (random signs, with
@@ -180,13 +182,16 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
     the surface-elastic correction of :mod:`softridge._hankel.surface` and its error, 1e-5 of the height
     (``CORRECTION_RTOL``, ten times the largest change measured in that correction).
 
-    Limits (refused at once with ValueError): the prestretched thickness h = H/lam^2 must be >= x_h rho
-    / 1e6, where x_h(lam) is where g(x, lam) = g_inf to rounding (the real axis runs to U0 = x_h rho / h
-    <= 1e6): x_h = 22.7 at lam = 1, 18.7-19.6 for lam in [1.5, 5], 30 at 0.9, 73 next to the Biot point,
-    i.e. h/rho >= 1.9e-5 ... 7.3e-5 (2.3e-5 at lam = 1: H = 10 nm under a 1 mm drop is refused, 23 nm
-    served).  Thinner layers exist within the physical domain (H >= 0.1 l_s) but are not served: at
-    h/rho = 1e-5 the same quadrature (U0 = 1.6e6, 4e6 nodes) reaches 6.5e-10 and no tighter rtol, in 8 s
-    for 59 points.  stretch <= 1e6 (:class:`Scene`).
+    Thin layers (U0 = x_h rho / h > 2e4, x_h(lam) ~ 19-73 being where g(x, lam) = g_inf to rounding) are
+    integrated on contours in the upper half plane below the poles of the kernel (softridge._hankel.thin):
+    the cost no longer grows with rho / h (H = 10 nm under a 1 mm drop with l_s = 10 nm, h/rho = 1e-5:
+    2000 points in ~0.1 s; h/rho = 1e-7 served alike), checked against the real-axis mode where both work,
+    the separate tip quadrature of ``tip_parts`` and the thin-film limit (tests/test_profile_thin.py).
+
+    Limits (refused at once with ValueError): the prestretched thickness h = H/lam^2 must be
+    >= 7.1e-10 lam^4 l_s (l_s = gamma_s / (2 mu)): the contours stay below the thin-film poles at
+    Im(h s) = 0.7 (1.5 h/l_s)^(1/4)/lam, and below that the near-tip part would need > ~7e4 panels.  The
+    physical domain (H >= 0.1 l_s) is far inside.  stretch <= 1e6 (:class:`Scene`).
 
     Returns
     -------
@@ -197,9 +202,9 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
     ------
     ValueError
         Bad scene, r (real, finite and >= 0; bool and str refused), rtol or half_space (a bool), or a layer
-        thinner than the limit above.
+        thinner than the limit above (h < 7.1e-10 lam^4 l_s).
     RuntimeError
-        If the estimated error stays above rtol * max|zeta| (only for rtol < 1e-9 on the physical domain
+        If the estimated error stays above rtol * max|zeta| (only for rtol < 1e-10 on the physical domain
         above); the message names the rtol reached.
     """
     rtol = _validate(scene, rtol)
@@ -222,8 +227,10 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
     meta = MappingProxyType({
         "equation": "eq. (solution), normal load only",
         "method": ("whole kernel" if sol["full"] else "Weber-Schafheitlin closed form for the 1/s part; remainder")
-                  + " by Gauss-Legendre on the real axis up to U0; half-space tail on the rotated line U0 + i t "
-                    "(softridge._hankel)",
+                  + (" by Gauss-Legendre on the real axis up to 30, then contours u = 30 + i t below the kernel's "
+                     "poles, the near-tip slow part on the real axis to U0 (thin layer; softridge._hankel.thin)"
+                     if sol["thin"] else " by Gauss-Legendre on the real axis up to U0; half-space tail on the "
+                     "rotated line U0 + i t (softridge._hankel)"),
         **{k: sol[k] for k in ("C", "U0", "U0_tip", "eta", "x_h", "real_nodes", "refinement_level")},
         "g_inf": g_inf(scene.stretch), "angle_scale": "linear theory: at the tip",
         "tangential_load_neglected": scene.gamma_l * math.cos(scene.contact_angle),

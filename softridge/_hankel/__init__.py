@@ -47,8 +47,21 @@ Below, "the kernel" K is k or Rh accordingly.  The integral is split at U0:
   panel).  Points with 3 < U0 x < 20 get U0 raised to 20/x so that J0(zx) is either
   Hankel's expansion or (U0 x <= 3) a short power series.  Where the slow part decays within U0
   (|1 - x| U0 >= SLOW_SCALE) it is integrated as it is, without the subtraction.
-* The finite-thickness part cannot be rotated: K(s) has poles in Re s > 0 near Re(h s) ~ log|h s|
-  (zeros of the numerator of g), so only the half-space rational tail goes to the complex line.
+* The finite-thickness part is not rotated far: K(s) has poles in Re s > 0 near Re(h s) ~ log|h s|
+  (zeros of the numerator of g), so in the real-axis mode only the half-space rational tail goes to the
+  complex line.
+* Thin layers (contour mode, ``thin``; U0 = x_h rho / h > U_THIN = 2e4 and T >= 150): the real axis stops
+  at A = U_MIN = 30 and [A, inf) is integrated with the true kernel at complex u (``kernels.g_complex``,
+  within 1.2e-14 of the appendix formula in mpmath on the strip used): each exponential part (fast, slow,
+  or for A x < X_ASYM the product J0(zx) H2^(1)(z)) on the vertical leg u = A + i t, 0 <= t <= T, where it
+  decays like exp(-w t).  T = T_z / eta with T_z = ``thin.pole_free_height`` = half the smallest of 0.15,
+  0.7 (1.5 h/l_s)^(1/4) / lam (the thin-film poles u_c exp(i pi/4)) and 0.9 pi / (2 (1 + lam^3)) (poles on
+  the imaginary axis, k being odd): no pole of k below 2 T in Re u >= 0 (argument principle on a grid of
+  lam and h/l_s, tests/test_profile_thin.py).  Where w T < 45 (the slow part of points with
+  |1 - x| < 45 / T, the tip itself) the slow part stays on the real axis [A, U0] (32-point panels of
+  length <= min(u/2, T/6), the 16-point rule as check) and continues on U0 + i t with the half-space
+  kernel (``tail.slow_tail``).  The whole kernel is integrated (G >> u up to u ~ u_c: w1 + Rh would
+  cancel).  Cost independent of h: ~6 x_h / T_z slow panels, ~100-300 kernel evaluations per point.
 
 Error estimate (per point, absolute, on Z; ``points._point``), meant as a bound:
 * real axis: the Gauss-Legendre remainder bound for exp(i sigma t) at the largest panel frequency times
@@ -62,6 +75,9 @@ Error estimate (per point, absolute, on Z; ``points._point``), meant as a bound:
   1e3-1e6 nodes) as 10 times its root-sum-square (with |J0(y)| <= min(1, sqrt(2/(pi y))) and
   |J1(y)| <= 0.9/sqrt(y));
 * log-map slow tail (k, C > U0/2): |I_32 - I_16| per panel plus the bound on the rest;
+* contour legs (thin layers): |I_n - I_(n/2)| as for the rotated tail, plus ten times the integrand at
+  the cut t = T over its decay rate, plus 2e-14 of the sum of |terms| (accuracy of g at complex
+  arguments); real-axis slow part: sum over panels of |I_32 - I_16| plus 1e-15 of the sum of |terms|;
 * far points (x > 3 beyond the far-field start, ``problem._far_start``): the half-space asymptotic
   series with twice its next term as error; a finite layer's Z, which decays exponentially, as 0 with
   the bound of three sampled points.
@@ -71,7 +87,7 @@ and tighter runs on random scenes (tests/test_hard_cases.py, benchmarks/profile_
 Accuracy and cost: against the mpmath table (tests/data/profile_reference.json, 8 scenes, mu = 1e3-1e5
 Pa) the deviations are <= 7e-11 of max|zeta|, at most 0.3 times the estimate.  2000 points at rtol 1e-9
 take ~16 ms (paper scene, lam = 1) and ~17 ms (lam = 1.5) on 2 cores (benchmarks/profile_speed.py);
-stiff layers cost more (U0 >= min(2C, 2e3)), thin ones too (U0 >= x_h rho / h).
+stiff layers cost more (U0 >= min(2C, 2e3)); thin ones (contour mode) cost about what the paper's scene costs.
 Alternatives measured on the paper's scene: plain real-axis quadrature to where the s^-3 tail of Rh is
 below 1e-9 needs u ~ 1e4 (thousands of oscillations per point); Sidi's mW on the J J +- Y Y splitting
 needs Y0, Y1 and an extrapolation whose error is hard to bound, and its beat part at x -> 1 has
@@ -79,7 +95,7 @@ intervals of length pi/|1-x| -> inf.
 
 Modules: ``bessel`` (J0, J1, J2, complex Hankel functions), ``closed_form`` (w1, the beat terms),
 ``panels`` (real-axis nodes), ``tail`` (rotated tail), ``points`` (per-point sums and tip slopes),
-``problem`` (the dimensionless set-up and the driver), ``tip`` (ring / pressure / tangential parts of the
+``thin`` (the contours of thin layers), ``problem`` (the dimensionless set-up and the driver), ``tip`` (ring / pressure / tangential parts of the
 tip height and the plane-strain height), ``coupling`` (the tangential coupling chi).
 
 Numba's cache (``cache=True``) is keyed on each function's own file: after editing ``bessel.py`` or

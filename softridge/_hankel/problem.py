@@ -320,7 +320,7 @@ def solve_profile(scene, x: np.ndarray, rtol: float, half_space: bool) -> dict:
             f"U0 = {prob.u0:.4g}); ask rtol >= {2.0 * worst / scale:.1e}")
     return {"z": z, "err": ez, "z_tip": zt, "err_tip": et, "slope_in": si, "slope_out": so, "slope_err": es,
             "pref": prob.pref, "half": prob.half, "full": prob.full, "C": prob.cc, "U0": bulk.u0, "U0_tip": prob.u0,
-            "eta": prob.eta, "x_h": prob.xh, "real_nodes": nnodes, "refinement_level": level}
+            "eta": prob.eta, "x_h": prob.xh, "real_nodes": nnodes, "refinement_level": level, "thin": prob.thin}
 
 
 def solve_height(scene, rtol: float, half_space: bool) -> float:
