@@ -73,7 +73,9 @@ Error estimate (per point, absolute, on Z; ``points._point``), meant as a bound:
 * rounding, bounded linearly: the plain panel sums (eps times the sum of the |partial sums|), products,
   J0 (5e-16 absolute) and F_j; the rounding of the node positions and of u x (random signs over
   1e3-1e6 nodes) as 10 times its root-sum-square (with |J0(y)| <= min(1, sqrt(2/(pi y))) and
-  |J1(y)| <= 0.9/sqrt(y));
+  |J1(y)| <= 0.9/sqrt(y)); beyond X_ASYM the phase of J2(u_j) is formed from cos/sin of the exact panel
+  mid and of hw t_k (``panels``), so the node term there scales with 1 + hw, not u (at the axis, x = 0,
+  where u x vanishes, this was the floor of rtol);
 * log-map slow tail (k, C > U0/2): |I_32 - I_16| per panel plus the bound on the rest;
 * contour legs (thin layers): |I_n - I_(n/2)| as for the rotated tail, plus ten times the integrand at
   the cut t = T over its decay rate, plus 2e-14 of the sum of |terms| (accuracy of g at complex

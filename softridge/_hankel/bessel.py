@@ -158,6 +158,22 @@ def _asym01(x):
 
 
 @njit(cache=True)
+def j2_phase(x, c, s):
+    """J2(x) by Hankel's expansion (x >= X_ASYM) from given c = cos x, s = sin x (formed by the caller
+    from an exact split x = m + t, so that the phase carries no rounding of x itself)."""
+    amp = _SQRT_2_PI / math.sqrt(x)
+    p0, q0 = _pq(_A0, x)
+    p1, q1 = _pq(_A1, x)
+    c0 = (c + s) * _INV_SQRT2
+    s0 = (s - c) * _INV_SQRT2
+    c1 = (s - c) * _INV_SQRT2
+    s1 = -(s + c) * _INV_SQRT2
+    a = amp * (p0 * c0 - q0 * s0)
+    b = amp * (p1 * c1 - q1 * s1)
+    return 2.0 * b / x - a
+
+
+@njit(cache=True)
 def j012(x):
     """(J0(x), J1(x), J2(x)) for real x (even/odd/even continuation for x < 0)."""
     ax = abs(x)

@@ -9,7 +9,7 @@ import numpy as np
 from .._jit import njit
 
 from ..kernels import g_scalar
-from .bessel import j012
+from .bessel import X_ASYM, j012, j2_phase
 
 PANEL_PERIODS = (10.0, 8.0, 6.0, 4.0, 3.0)  # real-axis panel lengths tried (periods of the fastest beat)
 
@@ -36,6 +36,17 @@ def gl_exp_error(sigma, n):
 
 
 @njit(cache=True)
+def _width(b, lmax, ell):
+    """Next panel width from b: geometric (b, at least ell) up to exactly lmax, then lmax."""
+    if b >= lmax:
+        return lmax
+    w = b if b > ell else ell
+    if b + w > lmax:
+        w = lmax - b
+    return w
+
+
+@njit(cache=True)
 def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods, full=False, ell0=math.inf):
     """Nodes u_j, weights F_j = w_j J2(u_j) Rh(u_j) (or w_j J2(u_j) k(u_j), ``full``) on [0, u0]; also
     the GL error estimate and sums.
@@ -46,13 +57,21 @@ def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods, full=False, 
     G ~ u^-3; for a strongly stretched layer u_c << 1/eta, and exp(2 |Im u|) of J0 J2 there amplifies
     the Gauss error of a long panel near the pole).
 
-    Returns (u, F, egl, sum |F|, (sum F^2 u)^(1/2), (sum F^2 u^2)^(1/2), panel mids, panel
+    Beyond X_ASYM, J2's phase is formed from cos/sin of the panel mid (an exact double) and of hw t_k,
+    so the rounding of u_j = mid + hw t_k does not enter it (only the smooth amplitude and kernel).
+
+    Returns (u, F, egl, sum |F|, (sum F^2 u)^(1/2), (sum F^2 e^2)^(1/2) with e = u below X_ASYM and
+    1 + hw beyond, panel mids, panel
     half-widths) (they scale the rounding errors estimated in ``points._point``); the
     full-length
     panels all have the half-width lmax/2 exactly (``points.profile_z`` reuses cos/sin of hw t_k x for
     them).
     """
     lmax = periods * 2.0 * math.pi / (1.0 + xmax)
+    # lmax with 24 significant bits and the full-length panels on multiples of it: their edges m lmax
+    # and mids m lmax + lmax/2 are exact (contiguous panels: no gap or overlap of ~eps u between them)
+    e = math.frexp(lmax)[1]
+    lmax = math.ldexp(math.floor(math.ldexp(lmax, 24 - e)), e - 24)
     ell = lmax
     if 0.5 * cc < ell:
         ell = 0.5 * cc
@@ -67,16 +86,14 @@ def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods, full=False, 
     nb = 1
     b = 0.0
     while b < u0:
-        width = lmax if b > lmax else (b if b > ell else ell)
-        b = b + width
+        b = b + _width(b, lmax, ell)
         nb += 1
     bps = np.empty(nb)
     bps[0] = 0.0
     b = 0.0
     i = 1
     while b < u0:
-        width = lmax if b > lmax else (b if b > ell else ell)
-        b = min(b + width, u0)
+        b = min(b + _width(b, lmax, ell), u0)
         bps[i] = b
         i += 1
     npan = i - 1
@@ -94,22 +111,34 @@ def real_nodes(u0, xmax, cc, gfac, eta, lam, half, gx, gw, periods, full=False, 
         bb = bps[p + 1]
         half_w = 0.5 * (bb - a)
         mid = 0.5 * (a + bb)
-        if a > lmax and bb < u0:  # a full-length panel: identical half-width
+        if a >= lmax and bb < u0:  # a full-length panel: identical half-width, exact mid
             half_w = 0.5 * lmax
             mid = a + half_w
         mids[p] = mid
         hws[p] = half_w
         amp = 0.0
+        split = mid - half_w >= X_ASYM  # J2's phase from cos/sin of mid and of half_w t_k: no rounding of u
+        if split:
+            cm = math.cos(mid)
+            sm = math.sin(mid)
         for k in range(n):
-            uk = mid + half_w * gx[k]
-            _, _, jj2 = j012(uk)
+            tk = half_w * gx[k]
+            uk = mid + tk
+            if split:
+                ct = math.cos(tk)
+                st = math.sin(tk)
+                jj2 = j2_phase(uk, cm * ct - sm * st, sm * ct + cm * st)
+                ek = 1.0 + half_w  # phase error ~eps (1 + |t|) instead of eps u
+            else:
+                _, _, jj2 = j012(uk)
+                ek = uk
             rr = rhat(uk, cc, gfac, eta, lam, half, full)
             v = gw[k] * half_w * jj2 * rr
             u[p * n + k] = uk
             f[p * n + k] = v
             sabs += abs(v)
             sabs_u += v * v * uk
-            sabs_uu += (v * uk) * (v * uk)
+            sabs_uu += (v * ek) * (v * ek)
             env = abs(rr) * min(0.125 * uk * uk, math.sqrt(2.0 / (math.pi * uk)))  # |J2(u)| bound
             if env > amp:
                 amp = env

@@ -92,8 +92,10 @@ def _point(xi, u, f, iu, fs, mids, hws, hw_u, gx, egl, fabs, fabs_u, fabs_uu, u0
     # final additions.  The rounding of u x in J0 (~2e-16 sqrt(u x) |F|) and of the node positions
     # (~2e-16 u |F|) has a pseudo-random sign from node to node and grows with u, where there are
     # 1e3-1e6 nodes: estimated as RND_SAFETY times its root-sum-square (the linear sum is ~sqrt(N)
-    # times larger than the actual error).  The node positions enter through J2'(u) J0(u x): with
-    # |J0(y)| <= min(1, sqrt(2 / (pi y))) their root-sum-square is <= min(fabs_uu, sqrt(2/(pi x)) fabs_u)
+    # times larger than the actual error).  The node positions enter through J2'(u) J0(u x): beyond
+    # X_ASYM J2's phase is formed from cos/sin of the exact panel mid and of hw t_k (``panels``), so its
+    # error is ~eps (1 + hw), not eps u; fabs_uu = (sum (F_j e_j)^2)^(1/2) with e_j = 1 + hw there, u_j
+    # below; with |J0(y)| <= min(1, sqrt(2 / (pi y))) the term is <= min(fabs_uu, sqrt(2/(pi x)) fabs_u)
     node = fabs_uu
     if xi > 0.0:
         node = min(fabs_uu, math.sqrt(2.0 / (math.pi * xi)) * fabs_u)
