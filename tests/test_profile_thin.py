@@ -138,3 +138,21 @@ def test_very_thin_physical_layers_are_served(h_over_rho):
     res = profile(scene, X * rho)
     assert np.all(np.abs(res.zeta - tight.zeta) <= res.error + tight.error)
     assert tight.max_error <= 1e-12 * abs(tight.height)
+
+
+@pytest.mark.parametrize("lam", [BIOT_STRETCH + 1e-3, 0.8, 1.0, 1.05, 1.5, 3.0, 5.0])
+def test_truncation_model_bounds_g_minus_g_inf(lam):
+    """Reference: the appendix formula at 80 digits (tests/mp_appendix.py): beyond x1 the truncation
+    model 2 d1 (x/x1)^2 exp(-2 m (x - x1)) of problem.Problem._gdiff is >= |g - g_inf| (up to x1 + 2.4 x1)."""
+    import mpmath as mp
+    from mp_appendix import g_appendix
+
+    from softridge import PAPER_SCENE
+
+    prob = P.Problem(PAPER_SCENE.replace(stretch=lam, thickness=1e-5), False)
+    with mp.workdps(60):
+        L = mp.mpf(lam)
+        ginf = (L**9 + L**6 + 3 * L**3 - 1) / (2 * (L**7 + L**4))
+        for i in range(1, 60):
+            x = prob._x1 * (1 + 0.04 * i)
+            assert float(abs(g_appendix(x, lam, 80) - ginf)) <= prob._gdiff(x), (lam, x)

@@ -95,6 +95,17 @@ class Problem:
                 if x > 1e4:  # pragma: no cover - g_scalar always converges far earlier
                     raise RuntimeError("g(x, lam) did not reach g_inf")
             self.xh = x
+            # g - g_inf is a sum of terms ~x^p exp(-2 m x), p <= 2 (m = min(1, lam^3)): measured at x1, where it
+            # is ~1e-8 g_inf (well above rounding), and bounded beyond by twice its extrapolation (``_gdiff``);
+            # the tip's real axis runs to x_tip, where that bound is 1e-3 of the rounding of g_inf
+            m = min(1.0, lam**3)
+            x1 = x
+            while x1 > 1.0 and abs(g_scalar(x1, lam) - ginf) < 1e-8 * ginf:
+                x1 *= 0.95
+            self._x1, self._d1, self._m = x1, abs(g_scalar(x1, lam) - ginf), m
+            x_tip = x
+            while self._gdiff(x_tip) > 2e-19 * ginf:
+                x_tip += 0.5 / m
             beta = self.eta * self.gfac  # h / l_s
             self.tcut = pole_free_height(beta, lam) / self.eta
             tz = pole_free_height(beta, lam)
@@ -105,7 +116,7 @@ class Problem:
                     f"{beta:.3g} l_s, below {beta_min(max(TZ_MIN, T_MIN * self.eta), lam):.3g} l_s, the thinnest the incremental "
                     f"quadrature serves at stretch {lam:.4g} (its contours stay below the layer's thin-film "
                     f"poles, Im(h s) = 0.7 (1.5 h/l_s)^(1/4)/stretch)")
-            self.u0 = max(self.u_floor, x / self.eta)
+            self.u0 = max(self.u_floor, x_tip / self.eta)
             # |u| where u + G(u) = 0 with the thin-layer limit G ~ gfac 3 / (2 lam^4 (eta u)^3): poles of k at
             # u_cross exp(i pi/4), where exp(2 |Im u|) amplifies the Gauss error of J0 J2 (strong stretch:
             # g dips far below g_inf, and u_cross << 1/eta)
@@ -133,10 +144,17 @@ class Problem:
     def trunc_bound(self, u):
         """Estimated part of Z lost by taking g = g_inf beyond u: |Rh - Rh_inf| ~ |G - C| / u^2 with
         |G - C| decaying like exp(-2 m eta u), m = min(1, lam^3), |J0| <= 1 and |J2(u)| <= sqrt(2/(pi u)):
-        sqrt(2/pi) |G(u) - C| u^-2.5 / (2 m eta)."""
+        sqrt(2/pi) |G(u) - C| u^-2.5 / (2 m eta), |G - C| from ``_gdiff``."""
         m = min(1.0, self.lam**3)
-        gdiff = abs(self.gfac * g_scalar(self.eta * u, self.lam) - self.cc)
+        gdiff = self.gfac * self._gdiff(self.eta * u)
         return math.sqrt(2.0 / math.pi) * gdiff * u**-2.5 / (2.0 * m * self.eta)
+
+    def _gdiff(self, x):
+        """|g(x) - g_inf|: computed below x1, beyond it 2 d1 (x/x1)^2 exp(-2 m (x - x1)) (a bound that the
+        rounding of g does not blur)."""
+        if x <= self._x1:
+            return abs(g_scalar(x, self.lam) - g_inf_scalar(self.lam))
+        return 2.0 * self._d1 * (x / self._x1) ** 2 * math.exp(-2.0 * self._m * (x - self._x1))
 
     def nodes(self, xmax, level, tol=0.0):
         """Real-axis nodes for points x <= xmax: the longest panels whose GL bound is <= tol/4."""
