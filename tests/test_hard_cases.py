@@ -95,6 +95,15 @@ def test_estimate_bounds_the_error_on_random_scenes(u):
     _check_random_scene(u)
 
 
+@settings(max_examples=20, derandomize=True, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.lists(st.floats(0.0, 1.0), min_size=8, max_size=8))
+def test_smallest_documented_rtol_is_reached_on_random_scenes(u):
+    """Reference: the estimate itself (profile's rtol contract, [1e-12, 1e-2] on the physical domain)."""
+    scene = scene_from_unit(u)
+    res = profile(scene, np.linspace(0.0, 3.0, 31) * scene.drop_radius, rtol=1e-12)
+    assert res.max_error <= 1e-12 * max(abs(res.height), float(np.max(np.abs(res.zeta))))
+
+
 @pytest.mark.slow
 @settings(max_examples=300, derandomize=True, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.lists(st.floats(0.0, 1.0), min_size=8, max_size=8))

@@ -85,6 +85,8 @@ def test_contours_match_the_real_axis_mode(lam, monkeypatch):
     assert np.all(np.abs(thin.zeta - real.zeta) <= thin.error + real.error)
     assert thin.max_error <= 1e-12 * abs(thin.height)
     assert abs(thin.height - real.height) <= thin.height_error + real.height_error
+    assert abs(thin.slope_inner - real.slope_inner) <= thin.slope_error + real.slope_error
+    assert abs(thin.slope_outer - real.slope_outer) <= thin.slope_error + real.slope_error
 
 
 def test_thin_height_matches_the_tip_quadrature():

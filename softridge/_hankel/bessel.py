@@ -161,6 +161,13 @@ def _asym01(x):
 def j2_phase(x, c, s):
     """J2(x) by Hankel's expansion (x >= X_ASYM) from given c = cos x, s = sin x (formed by the caller
     from an exact split x = m + t, so that the phase carries no rounding of x itself)."""
+    a, b = j01_phase(x, c, s)
+    return 2.0 * b / x - a
+
+
+@njit(cache=True)
+def j01_phase(x, c, s):
+    """(J0(x), J1(x)) by Hankel's expansion (x >= X_ASYM) from given c = cos x, s = sin x (``j2_phase``)."""
     amp = _SQRT_2_PI / math.sqrt(x)
     p0, q0 = _pq(_A0, x)
     p1, q1 = _pq(_A1, x)
@@ -168,9 +175,7 @@ def j2_phase(x, c, s):
     s0 = (s - c) * _INV_SQRT2
     c1 = (s - c) * _INV_SQRT2
     s1 = -(s + c) * _INV_SQRT2
-    a = amp * (p0 * c0 - q0 * s0)
-    b = amp * (p1 * c1 - q1 * s1)
-    return 2.0 * b / x - a
+    return amp * (p0 * c0 - q0 * s0), amp * (p1 * c1 - q1 * s1)
 
 
 @njit(cache=True)

@@ -9,7 +9,7 @@ import math
 import numpy as np
 from .._jit import njit, prange
 
-from .bessel import _A0, _INV_SQRT2, _SQRT_2_PI, X_ASYM, _pq_inv, j0, j012
+from .bessel import _A0, _INV_SQRT2, _SQRT_2_PI, X_ASYM, _pq_inv, j0, j01_phase, j012
 from .closed_form import w1
 from .tail import tail_adaptive
 from .thin import thin_tail
@@ -141,7 +141,7 @@ def profile_z_serial(x, u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, u0, cc,
 
 
 @njit(cache=True)
-def tip_slopes_z(u, f, egl_d, u0, cc, rx, rw, rn, full, tp, snodes):
+def tip_slopes_z(u, f, mids, hws, gx, egl_d, u0, cc, rx, rw, rn, full, tp, snodes):
     """dZ/dx at x = 1- and 1+ (w1' = -1 | 0, the remainder derivative from both tail forms; ``full``:
     no w1, the jump comes from the two tail forms of the whole kernel).
 
@@ -149,14 +149,37 @@ def tip_slopes_z(u, f, egl_d, u0, cc, rx, rw, rn, full, tp, snodes):
     """
     s = 0.0
     sa = 0.0
-    for j in range(u.size):
-        _, jj1, _ = j012(u[j])
-        v = -f[j] * u[j] * jj1
-        s += v
-        sa += abs(v)
+    # root-sum-square of the node-position rounding through J1 (|J1'| <= 1, ~0.8/sqrt(u) beyond 3): beyond
+    # X_ASYM J1's phase is formed from cos/sin of the exact panel mid and of hw t_k (as F's J2 in
+    # ``panels``), so the position error there is ~eps (1 + hw), not eps u
+    rs = 0.0
+    ng = gx.size
+    for p in range(mids.size):
+        mid = mids[p]
+        hw = hws[p]
+        split = mid - hw >= X_ASYM
+        if split:
+            cm = math.cos(mid)
+            sm = math.sin(mid)
+        for k in range(ng):
+            j = p * ng + k
+            if split:
+                tk = hw * gx[k]
+                ct = math.cos(tk)
+                st = math.sin(tk)
+                _, jj1 = j01_phase(u[j], cm * ct - sm * st, sm * ct + cm * st)
+                ej = 1.0 + hw
+            else:
+                _, jj1, _ = j012(u[j])
+                ej = u[j]
+            v = -f[j] * u[j] * jj1
+            s += v
+            sa += abs(v)
+            d = f[j] * u[j] * ej * (min(1.0, 0.8 / math.sqrt(u[j])) if u[j] > 0.0 else 1.0)
+            rs += d * d
     t_in, e_in = _tail(1.0, u0, cc, True, 0, rx, rw, rn, 0.0, full, tp, snodes)
     t_out, e_out = _tail(1.0, u0, cc, True, 1, rx, rw, rn, 0.0, full, tp, snodes)
-    rnd = 4e-16 * (sa + 1.0) + 1e-15 * sa
+    rnd = 4e-16 * (sa + 1.0) + 1e-15 * sa + RND_SAFETY * 2.2e-16 * math.sqrt(rs)
     w1d = 0.0 if full else -1.0
     return w1d + s + t_in, s + t_out, e_in + egl_d + rnd, e_out + egl_d + rnd
 

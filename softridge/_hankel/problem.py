@@ -247,7 +247,7 @@ def _tip(prob: Problem, level: int, slopes: bool = True):
                             prob.etrunc, rx, rw, rn, 0.0, prob.full, tp, sn, zt, et)
     if not slopes:
         return zt[0], et[0], math.nan, math.nan, math.nan
-    si, so, ei, eo = points.tip_slopes_z(u, f, egl * prob.u0, prob.u0, prob.cc, rx, rw, rn, prob.full, tp, sn)
+    si, so, ei, eo = points.tip_slopes_z(u, f, mids, hws, gx, egl * prob.u0, prob.u0, prob.cc, rx, rw, rn, prob.full, tp, sn)
     return zt[0], et[0], si, so, max(ei, eo)
 
 
