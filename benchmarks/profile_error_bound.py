@@ -10,7 +10,10 @@ scenes refused (too thin) or not reachable at the default rtol (with C = rho g_i
 With --reach RTOL every scene is also run at that rtol (the bottom of the documented range, 1e-12) and the
 scenes that raise are listed.
 
-Usage:  .venv/bin/python benchmarks/profile_error_bound.py [--scenes 300] [--seed 0] [--reach 1e-12]
+With --thin the thickness is drawn log-uniformly from [0.1 l_s, 1 um] instead (finite layers, mostly in
+the contour mode of softridge._hankel.thin).
+
+Usage:  .venv/bin/python benchmarks/profile_error_bound.py [--scenes 300] [--seed 0] [--reach 1e-12] [--thin]
 """
 
 from __future__ import annotations
@@ -61,6 +64,8 @@ def main(argv=None):
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--reach", type=float, default=None,
                     help="also run every scene at this rtol (e.g. 1e-12) and list those that raise")
+    ap.add_argument("--thin", action="store_true",
+                    help="draw the thickness from [0.1 l_s, 1 um] (thin layers: the contour mode) instead")
     args = ap.parse_args(argv)
     not_reached = []
     n_cross, worst_cross, where_cross = 0, 0.0, None
@@ -68,7 +73,12 @@ def main(argv=None):
     worst, where, ok, points, refused, unreachable, no_ref, cmax = 0.0, None, 0, 0, [], [], 0, 0.0
     t0 = time.perf_counter()
     for i in range(args.scenes):
-        scene = scene_from_unit(rng.random(8))
+        u = rng.random(9 if args.thin else 8)
+        scene = scene_from_unit(u[:8])
+        if args.thin:  # a finite layer with H log-uniform in [0.1 l_s, 1 um]
+            ls = scene.gamma_s / (2 * scene.shear_modulus)
+            lo, hi = math.log10(0.1 * ls), math.log10(max(1e-6, 0.2 * ls))
+            scene = scene.replace(thickness=10 ** (lo + u[8] * (hi - lo)))  # (9 draws a scene: another set)
         cc = 2 * scene.shear_modulus * g_inf(scene.stretch) * scene.drop_radius / scene.gamma_s
         try:
             ratio, x, n = bound_ratio(scene)

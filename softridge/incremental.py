@@ -156,14 +156,15 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
     rtol : float
         Target accuracy relative to max |zeta| (over the points and the tip), in [1e-12, 1e-2].  If the
         error estimate exceeds the target the quadrature is refined once, and if it still does a
-        RuntimeError is raised.  Every rtol >= 1e-9 (the default) is reached on the scenes of the
-        physical domain (mu <= 1 MPa, H >= 0.1 l_s, rho >= l_s, any lam above the Biot point, any alpha)
-        that are not refused below: for C = rho g_inf / l_s >= 1 the whole kernel is integrated (no
-        cancellation; checked up to C = 1e10, i.e. gamma_s -> 0), below it the closed-form part w1 is
-        subtracted.  Below 1e-9 the floor is the rounding of the real-axis node positions (~1e-16 u over
-        up to 1e6 nodes) in the real-axis mode: 1e-12 is reached on the paper's scene, on thin layers
-        (contour mode, below) and on 259 of 300 random physical scenes, the other 41 reaching 2.2e-12 to
-        8.3e-11 (the RuntimeError names the rtol reached).
+        RuntimeError is raised.  Every rtol in [1e-12, 1e-2] (default 1e-9) is reached on the scenes of
+        the physical domain (mu <= 1 MPa, H >= 0.1 l_s, rho >= l_s, any lam above the Biot point, any
+        alpha) that were tried: the paper's scene, thin layers down to h/rho = 1e-7, and 300 random
+        physical scenes (benchmarks/profile_error_bound.py, seed 0; 20 more in tests/test_hard_cases.py).
+        For C = rho g_inf / l_s >= 1 (and on thin layers) the whole kernel is integrated (no cancellation;
+        checked up to C = 1e10, i.e. gamma_s -> 0), below it the closed-form part w1 is subtracted.  The
+        real-axis panels are contiguous to the bit (full-length panels on multiples of a 24-bit length)
+        and the phases of J2 and J1 there come from the exact split u = mid + hw t, so the rounding of
+        up to 1e6 node positions sets no floor above 1e-12.
     half_space : bool
         Use the half-space kernel g_inf(lam) whatever the thickness.
 
@@ -172,10 +173,13 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
     rotated tail's |I_n - I_(n/2)| of two Gauss rules (n and n/2 points: the n-point error is far
     below the n/2-point one; on a thin layer's contour legs also ten times the integrand at the cut over
     its decay rate and 2e-14 of the sum of |terms|, and |I_32 - I_16| per real-axis slow panel), per panel in log(1 + t/U0) for a stiff scene's slow part near the tip,
-    plus a bound on the rest beyond the last panel; the truncation of g - g_inf beyond U0 (a bound on its exponential tail);
+    plus a bound on the rest beyond the last panel; the truncation of g - g_inf beyond U0 (a bound on its
+    exponential tail, 2 d1 (x/x1)^2 exp(-2 m (x - x1)) from its value d1 at x1 ~ 1e-8 g_inf, checked
+    against 80-digit mpmath);
     rounding bounded linearly (sums, products, Bessel and kernel accuracy), except the rounding of the
     node positions and of u x, estimated as 10 times its root-sum-square (random signs, with
-    |J0(y)| <= min(1, sqrt(2/(pi y))) and |J1(y)| <= 0.9/sqrt(y)); points beyond
+    |J0(y)| <= min(1, sqrt(2/(pi y))) and |J1(y)| <= 0.9/sqrt(y); ~eps (1 + hw) per node where the
+    phase comes from the exact panel split); points beyond
     the layer's decay length: zero with the bound of three sampled points (finite layer) or the
     half-space asymptotic series with twice its next term.  Checked against the mpmath table and tighter
     runs on random scenes (tests/test_hard_cases.py).  A scene with a surface law (``shuttleworth``) adds
@@ -184,7 +188,7 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
 
     Thin layers (U0 = x_h rho / h > 2e4, x_h(lam) ~ 19-73 being where g(x, lam) = g_inf to rounding) are
     integrated on contours in the upper half plane below the poles of the kernel (softridge._hankel.thin):
-    the cost no longer grows with rho / h (H = 10 nm under a 1 mm drop with l_s = 10 nm, h/rho = 1e-5:
+    the cost does not grow with rho / h (H = 10 nm under a 1 mm drop with l_s = 10 nm, h/rho = 1e-5:
     2000 points in ~0.1 s; h/rho = 1e-7 served alike), checked against the real-axis mode where both work,
     the separate tip quadrature of ``tip_parts`` and the thin-film limit (tests/test_profile_thin.py).
 
@@ -204,8 +208,8 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
         Bad scene, r (real, finite and >= 0; bool and str refused), rtol or half_space (a bool), or a layer
         thinner than the limit above (h < 7.1e-10 lam^4 l_s).
     RuntimeError
-        If the estimated error stays above rtol * max|zeta| (only for rtol < 1e-10 on the physical domain
-        above); the message names the rtol reached.
+        If the estimated error stays above rtol * max|zeta| (on none of the physical scenes tried above);
+        the message names the rtol reached.
     """
     rtol = _validate(scene, rtol)
     half_space = _validate_flag(half_space)

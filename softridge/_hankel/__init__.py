@@ -73,7 +73,7 @@ Error estimate (per point, absolute, on Z; ``points._point``), meant as a bound:
   g - g_inf measured at x1 (where it is ~1e-8 g_inf) and bounded beyond by 2 d1 (x/x1)^2 exp(-2 m (x - x1))
   (g - g_inf is a sum of terms x^p exp(-2 m x), p <= 2; checked against the appendix formula at 80 digits,
   tests/test_profile_thin.py), not by the rounding noise of g(x) - g_inf; the tip's real axis runs to
-  x_tip / eta, where that bound is 1e-3 of the rounding of g_inf (~25 % beyond x_h);
+  x_tip / eta, where that bound is 1e-3 of the rounding of g_inf over max(1, C) (~10-50 % beyond x_h);
 * rounding, bounded linearly: the plain panel sums (eps times the sum of the |partial sums|), products,
   J0 (5e-16 absolute) and F_j; the rounding of the node positions and of u x (random signs over
   1e3-1e6 nodes) as 10 times its root-sum-square (with |J0(y)| <= min(1, sqrt(2/(pi y))) and

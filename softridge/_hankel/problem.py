@@ -97,14 +97,14 @@ class Problem:
             self.xh = x
             # g - g_inf is a sum of terms ~x^p exp(-2 m x), p <= 2 (m = min(1, lam^3)): measured at x1, where it
             # is ~1e-8 g_inf (well above rounding), and bounded beyond by twice its extrapolation (``_gdiff``);
-            # the tip's real axis runs to x_tip, where that bound is 1e-3 of the rounding of g_inf
+            # the tip's real axis runs to x_tip, where that bound is 1e-3 of the rounding of g_inf over max(1, C)
             m = min(1.0, lam**3)
             x1 = x
             while x1 > 1.0 and abs(g_scalar(x1, lam) - ginf) < 1e-8 * ginf:
                 x1 *= 0.95
             self._x1, self._d1, self._m = x1, abs(g_scalar(x1, lam) - ginf), m
             x_tip = x
-            while self._gdiff(x_tip) > 2e-19 * ginf:
+            while self._gdiff(x_tip) > 2e-19 * ginf / max(1.0, self.cc):  # Z(1) ~ log(C)/C: relative to it
                 x_tip += 0.5 / m
             beta = self.eta * self.gfac  # h / l_s
             self.tcut = pole_free_height(beta, lam) / self.eta
