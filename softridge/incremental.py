@@ -174,7 +174,7 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
     below the n/2-point one; on a thin layer's contour legs also ten times the integrand at the cut over
     its decay rate and 2e-14 of the sum of |terms|, and |I_32 - I_16| per real-axis slow panel), per panel in log(1 + t/U0) for a stiff scene's slow part near the tip,
     plus a bound on the rest beyond the last panel; the truncation of g - g_inf beyond U0 (a bound on its
-    exponential tail, 2 d1 (x/x1)^2 exp(-2 m (x - x1)) from its value d1 at x1 ~ 1e-8 g_inf, checked
+    exponential tail, 2 d1 (x/x1)^2 exp(-2 m (x - x1)) from its value d1 at x1 ~ 1e-12 g_inf, checked
     against 80-digit mpmath);
     rounding bounded linearly (sums, products, Bessel and kernel accuracy), except the rounding of the
     node positions and of u x, estimated as 10 times its root-sum-square (random signs, with

@@ -70,10 +70,11 @@ Error estimate (per point, absolute, on Z; ``points._point``), meant as a bound:
   being used (its error is far below the n/2-point one), plus 1e-15 times the terms of the beat closed
   form;
 * truncation: a bound on the neglected g - g_inf beyond U0 (``problem.Problem.trunc_bound``), with
-  g - g_inf measured at x1 (where it is ~1e-8 g_inf) and bounded beyond by 2 d1 (x/x1)^2 exp(-2 m (x - x1))
+  g - g_inf measured at x1 (where it is ~1e-12 g_inf) and bounded beyond by 2 d1 (x/x1)^2 exp(-2 m (x - x1))
   (g - g_inf is a sum of terms x^p exp(-2 m x), p <= 2; checked against the appendix formula at 80 digits,
   tests/test_profile_thin.py), not by the rounding noise of g(x) - g_inf; the tip's real axis runs to
-  x_tip / eta, where that bound is 1e-3 of the rounding of g_inf over max(1, C) (~10-50 % beyond x_h);
+  x_tip / eta, where that bound is 2e-7 rtol g_inf / max(1, C) (Z(1) >~ 1/C; at rtol 1e-12 ~10-50 %
+  beyond x_h);
 * rounding, bounded linearly: the plain panel sums (eps times the sum of the |partial sums|), products,
   J0 (5e-16 absolute) and F_j; the rounding of the node positions and of u x (random signs over
   1e3-1e6 nodes) as 10 times its root-sum-square (with |J0(y)| <= min(1, sqrt(2/(pi y))) and

@@ -64,7 +64,7 @@ class Problem:
     """Dimensionless parameters of one scene: C = 2 mu g_inf rho / gamma_s, eta = h / rho, U0 and the
     bound on the neglected g - g_inf beyond U0 (package docstring)."""
 
-    def __init__(self, scene, half_space: bool):
+    def __init__(self, scene, half_space: bool, rtol: float = 1e-12):
         self.scene = scene
         self.rho = scene.drop_radius
         lam = scene.stretch
@@ -96,16 +96,16 @@ class Problem:
                     raise RuntimeError("g(x, lam) did not reach g_inf")
             self.xh = x
             # g - g_inf is a sum of terms ~x^p exp(-2 m x), p <= 2 (m = min(1, lam^3)): measured at x1, where it
-            # is ~1e-8 g_inf (well above rounding), and bounded beyond by twice its extrapolation (``_gdiff``);
-            # the tip's real axis runs to x_tip, where that bound is 1e-3 of the rounding of g_inf over max(1, C)
+            # is ~1e-12 g_inf (well above rounding), and bounded beyond by twice its extrapolation (``_gdiff``);
+            # the tip's real axis runs to x_tip, where that bound is 2e-7 rtol g_inf / max(1, C) (Z(1) >~ 1/C)
             m = min(1.0, lam**3)
             x1 = x
-            while x1 > 1.0 and abs(g_scalar(x1, lam) - ginf) < 1e-8 * ginf:
+            while x1 > 1.0 and abs(g_scalar(x1, lam) - ginf) < 1e-12 * ginf:
                 x1 *= 0.95
             self._x1, self._d1, self._m = x1, abs(g_scalar(x1, lam) - ginf), m
-            x_tip = x
-            while self._gdiff(x_tip) > 2e-19 * ginf / max(1.0, self.cc):  # Z(1) ~ log(C)/C: relative to it
-                x_tip += 0.5 / m
+            x_tip = x1
+            while self._gdiff(x_tip) > 2e-7 * rtol * ginf / max(1.0, self.cc):  # Z(1) ~ log(C)/C: relative to it
+                x_tip += 0.25 / m
             beta = self.eta * self.gfac  # h / l_s
             self.tcut = pole_free_height(beta, lam) / self.eta
             tz = pole_free_height(beta, lam)
@@ -319,11 +319,11 @@ def _compute_all(prob: Problem, x: np.ndarray, level: int, tol: float, tol_tail:
 def solve_profile(scene, x: np.ndarray, rtol: float, half_space: bool) -> dict:
     """Z(x), its error and the tip values for flat x = r'/rho (validated), refined once if the estimate
     exceeds rtol * max|Z|; RuntimeError if it still does."""
-    prob = Problem(scene, half_space)
+    prob = Problem(scene, half_space, rtol)
     for level in (0, 1):
         zt, et, si, so, es = _tip(prob, level)
         # the bulk: tolerance from the tip value (the maximum of |zeta| in practice)
-        bulk = Problem(scene, half_space)
+        bulk = Problem(scene, half_space, rtol)
         tol = (0.1 if level == 0 else 0.01) * rtol * abs(zt)  # real axis and U0
         bulk.relax_u0(tol)
         z, ez, nnodes = _compute_all(bulk, x, level, tol, 5.0 * tol)  # the rotated tail gets half of rtol
@@ -344,7 +344,7 @@ def solve_profile(scene, x: np.ndarray, rtol: float, half_space: bool) -> dict:
 def solve_height(scene, rtol: float, half_space: bool) -> float:
     """Ridge height zeta(rho) (m) from the tip evaluation alone, refined once; RuntimeError if the
     estimate stays above rtol * height."""
-    prob = Problem(scene, half_space)
+    prob = Problem(scene, half_space, rtol)
     for level in (0, 1):
         zt, et, _, _, _ = _tip(prob, level, slopes=False)
         if et <= rtol * abs(zt):
