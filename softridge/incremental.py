@@ -189,7 +189,7 @@ def profile(scene: Scene, r, rtol: float = 1e-9, half_space: bool = False) -> Pr
     Thin layers (U0 = x_h rho / h > 2e4, x_h(lam) ~ 19-73 being where g(x, lam) = g_inf to rounding) are
     integrated on contours in the upper half plane below the poles of the kernel (softridge._hankel.thin):
     the cost does not grow with rho / h (H = 10 nm under a 1 mm drop with l_s = 10 nm, h/rho = 1e-5:
-    2000 points in ~0.1 s; h/rho = 1e-7 served alike), checked against the real-axis mode where both work,
+    2000 points in ~70 ms; h/rho = 1e-7 served alike), checked against the real-axis mode where both work,
     the separate tip quadrature of ``tip_parts`` and the thin-film limit (tests/test_profile_thin.py).
 
     Limits (refused at once with ValueError): the prestretched thickness h = H/lam^2 must be
