@@ -95,6 +95,15 @@ def test_estimate_bounds_the_error_on_random_scenes(u):
     _check_random_scene(u)
 
 
+@settings(max_examples=20, derandomize=True, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.lists(st.floats(0.0, 1.0), min_size=8, max_size=8))
+def test_smallest_documented_rtol_is_reached_on_random_scenes(u):
+    """Reference: the estimate itself (profile's rtol contract, [1e-12, 1e-2] on the physical domain)."""
+    scene = scene_from_unit(u)
+    res = profile(scene, np.linspace(0.0, 3.0, 31) * scene.drop_radius, rtol=1e-12)
+    assert res.max_error <= 1e-12 * max(abs(res.height), float(np.max(np.abs(res.zeta))))
+
+
 @pytest.mark.slow
 @settings(max_examples=300, derandomize=True, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.lists(st.floats(0.0, 1.0), min_size=8, max_size=8))
@@ -196,13 +205,14 @@ def test_half_space_far_field_series_matches_the_quadrature():
 
 
 # ---- refusals --------------------------------------------------------------------------------------
-@pytest.mark.parametrize("changes", [dict(thickness=1e-12), dict(thickness=1e-9), dict(stretch=1e4)])
+@pytest.mark.parametrize("changes", [dict(thickness=1e-15), dict(thickness=1e-20), dict(thickness=1e-300),
+                                     dict(stretch=1e4)])
 def test_too_thin_layers_are_refused_at_once(changes):
-    """Reference: the documented limit h/rho >= x_h / 1e6 of the quadrature (profile's docstring)."""
+    """Reference: the documented limit h/l_s >= 7.1e-10 lam^4 of the quadrature (profile's docstring)."""
     scene = PAPER_SCENE.replace(**changes)
     t = time.perf_counter()
-    with pytest.raises(ValueError, match=r"^thickness: the prestretched thickness H/stretch\^2 = .* is below .* m, "
-                                         r"the smallest the incremental quadrature serves"):
+    with pytest.raises(ValueError, match=r"^thickness: the prestretched thickness H/stretch\^2 = .* m is .* l_s, "
+                                         r"below .* l_s, the thinnest the incremental quadrature serves"):
         profile(scene, [RHO])
     with pytest.raises(ValueError, match="^thickness: "):
         ridge_height(scene)

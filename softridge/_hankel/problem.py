@@ -13,11 +13,15 @@ from ..kernels import g_inf_scalar, g_scalar
 from . import panels, points
 from .bessel import X_ASYM
 from .tail import TAIL_PAIRS, U_MIN
+from .thin import T_MIN, TZ_MIN, beta_min, pole_free_height, slow_nodes
 
 U_C_MAX = 1e5  # U0 >= min(2C, U_C_MAX): the rotated tail starts beyond the pole u = -C's scale
 C_FULL = 1.0  # C >= C_FULL: the real axis carries the whole kernel k (no closed-form subtraction of 1/u)
 U_FULL_MAX = 2e3  # with the whole kernel: U0 >= min(2C, U_FULL_MAX) (beyond, the slow tail goes to log(1 + t/U0))
-U0_MAX = 1e6  # largest real-axis length U0 = x_h rho / h served (~3e6 nodes for the points up to 3 rho)
+U0_MAX = 1e6  # largest real-axis length U0 = x_h rho / h of the real-axis mode (~3e6 nodes up to 3 rho)
+U_THIN = 2e4  # U0 = x_h rho / h beyond this: the contour mode of ``thin`` (real axis only up to U_MIN)
+_NO_SLOW = (np.empty(0), np.empty(0), np.empty(0, dtype=np.complex128), np.empty(0), np.empty(0),
+            np.empty(0, dtype=np.complex128))
 N_REAL = (32, 40)  # Gauss-Legendre points per real-axis panel at refinement level 0, 1
 
 
@@ -60,7 +64,7 @@ class Problem:
     """Dimensionless parameters of one scene: C = 2 mu g_inf rho / gamma_s, eta = h / rho, U0 and the
     bound on the neglected g - g_inf beyond U0 (package docstring)."""
 
-    def __init__(self, scene, half_space: bool):
+    def __init__(self, scene, half_space: bool, rtol: float = 1e-12):
         self.scene = scene
         self.rho = scene.drop_radius
         lam = scene.stretch
@@ -71,6 +75,7 @@ class Problem:
         self.cc = self.gfac * ginf
         self.pref = scene.gamma_l * math.sin(scene.contact_angle) * self.rho / scene.gamma_s
         self.full = bool(self.cc >= C_FULL)
+        self.thin = False
         self.u_floor = max(U_MIN, min(2.0 * self.cc, U_FULL_MAX if self.full else U_C_MAX))
         if self.half:
             self.eta = math.inf
@@ -90,27 +95,66 @@ class Problem:
                 if x > 1e4:  # pragma: no cover - g_scalar always converges far earlier
                     raise RuntimeError("g(x, lam) did not reach g_inf")
             self.xh = x
-            if x / self.eta > U0_MAX:
-                h_min = x * self.rho / U0_MAX
+            # g - g_inf is a sum of terms ~x^p exp(-2 m x), p <= 2 (m = min(1, lam^3)): measured at x1, where it
+            # is ~1e-12 g_inf (well above rounding), and bounded beyond by twice its extrapolation (``_gdiff``);
+            # the tip's real axis runs to x_tip, where that bound is 2e-7 rtol g_inf / max(1, C) (Z(1) >~ 1/C)
+            m = min(1.0, lam**3)
+            x1 = x
+            while x1 > 1.0 and abs(g_scalar(x1, lam) - ginf) < 1e-12 * ginf:
+                x1 *= 0.95
+            self._x1, self._d1, self._m = x1, abs(g_scalar(x1, lam) - ginf), m
+            x_tip = x1
+            while self._gdiff(x_tip) > 2e-7 * rtol * ginf / max(1.0, self.cc):  # Z(1) ~ log(C)/C: relative to it
+                x_tip += 0.25 / m
+            beta = self.eta * self.gfac  # h / l_s
+            self.tcut = pole_free_height(beta, lam) / self.eta
+            tz = pole_free_height(beta, lam)
+            self.thin = x / self.eta > U_THIN and self.tcut >= T_MIN
+            if (self.thin and tz < TZ_MIN) or (not self.thin and x / self.eta > U0_MAX):
                 raise ValueError(
-                    f"thickness: the prestretched thickness H/stretch^2 = {scene.prestretched_thickness:.3g} m "
-                    f"is below {h_min:.3g} m, the smallest the incremental quadrature serves for drop_radius "
-                    f"{self.rho:.3g} m (h/rho >= {x / U0_MAX:.2g}: the real axis runs to U0 = {x:.3g} rho/h "
-                    f"<= {U0_MAX:g})")
-            self.u0 = max(self.u_floor, x / self.eta)
+                    f"thickness: the prestretched thickness H/stretch^2 = {scene.prestretched_thickness:.3g} m is "
+                    f"{beta:.3g} l_s, below {beta_min(max(TZ_MIN, T_MIN * self.eta), lam):.3g} l_s, the thinnest the incremental "
+                    f"quadrature serves at stretch {lam:.4g} (its contours stay below the layer's thin-film "
+                    f"poles, Im(h s) = 0.7 (1.5 h/l_s)^(1/4)/stretch)")
+            self.u0 = max(self.u_floor, x_tip / self.eta)
             # |u| where u + G(u) = 0 with the thin-layer limit G ~ gfac 3 / (2 lam^4 (eta u)^3): poles of k at
             # u_cross exp(i pi/4), where exp(2 |Im u|) amplifies the Gauss error of J0 J2 (strong stretch:
             # g dips far below g_inf, and u_cross << 1/eta)
             self.u_cross = (1.5 * self.gfac / (lam**4 * self.eta**3)) ** 0.25
             self.etrunc = self.trunc_bound(self.u0) + 1e-300
+            if self.thin:  # real axis to U_MIN, contours beyond; u_far: the end of the near-tip slow part
+                self.u_far = self.u0
+                self.u0 = U_MIN
+                # the whole kernel: G >> u up to u ~ u_cross, where w1 + the integral of Rh would cancel
+                self.full = True
+                self.u_floor = max(U_MIN, min(2.0 * self.cc, U_FULL_MAX))
+        self._slow = None
+
+    @property
+    def tail_params(self):
+        """(tp, sn) for ``points``: tp = (U0, gfac, eta, lam, T) and the slow nodes (thin layers), else zeros."""
+        if not self.thin:
+            return np.zeros(5), _NO_SLOW
+        if self._slow is None:
+            (g32, w32), (g16, w16) = _gauss(32), _gauss(16)
+            self._slow = slow_nodes(self.u0, self.u_far, self.tcut, self.cc, self.gfac, self.eta, self.lam,
+                                    self.full, g32, w32, g16, w16)
+        return np.array([self.u_far, self.gfac, self.eta, self.lam, self.tcut]), self._slow
 
     def trunc_bound(self, u):
         """Estimated part of Z lost by taking g = g_inf beyond u: |Rh - Rh_inf| ~ |G - C| / u^2 with
         |G - C| decaying like exp(-2 m eta u), m = min(1, lam^3), |J0| <= 1 and |J2(u)| <= sqrt(2/(pi u)):
-        sqrt(2/pi) |G(u) - C| u^-2.5 / (2 m eta)."""
+        sqrt(2/pi) |G(u) - C| u^-2.5 / (2 m eta), |G - C| from ``_gdiff``."""
         m = min(1.0, self.lam**3)
-        gdiff = abs(self.gfac * g_scalar(self.eta * u, self.lam) - self.cc)
+        gdiff = self.gfac * self._gdiff(self.eta * u)
         return math.sqrt(2.0 / math.pi) * gdiff * u**-2.5 / (2.0 * m * self.eta)
+
+    def _gdiff(self, x):
+        """|g(x) - g_inf|: computed below x1, beyond it 2 d1 (x/x1)^2 exp(-2 m (x - x1)) (a bound that the
+        rounding of g does not blur)."""
+        if x <= self._x1:
+            return abs(g_scalar(x, self.lam) - g_inf_scalar(self.lam))
+        return 2.0 * self._d1 * (x / self._x1) ** 2 * math.exp(-2.0 * self._m * (x - self._x1))
 
     def nodes(self, xmax, level, tol=0.0):
         """Real-axis nodes for points x <= xmax: the longest panels whose GL bound is <= tol/4."""
@@ -125,17 +169,23 @@ class Problem:
         return out
 
     def relax_u0(self, tol):
-        """Lower U0 (in steps of 5 %, not below ``u_floor``) while the truncation bound stays <= tol/4."""
+        """Lower U0 (the real axis, or for a thin layer the end of the near-tip slow part) in steps of 5 %,
+        not below ``u_floor``, while the truncation bound stays <= tol/4."""
         if self.half:
             return
-        u = self.u0
+        u = self.u_far if self.thin else self.u0
+        u_end = u
         while u * 0.95 >= self.u_floor:
             v = 0.95 * u
             if self.trunc_bound(v) > 0.25 * tol:
                 break
             u = v
-        if u < self.u0:
-            self.u0 = u
+        if u < u_end:
+            if self.thin:
+                self.u_far = u
+                self._slow = None
+            else:
+                self.u0 = u
             self.etrunc = self.trunc_bound(u) + 1e-300
 
 
@@ -145,8 +195,9 @@ def _run(prob, x, sel, xmax, level, tol, z, err, tol_tail=None):
     zz = np.empty(sel.size)
     ee = np.empty(sel.size)
     kernel = points.profile_z if sel.size >= 64 else points.profile_z_serial
+    tp, sn = prob.tail_params
     kernel(np.ascontiguousarray(x[sel]), u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, prob.u0,
-           prob.cc, prob.etrunc, rx, rw, rn, tol if tol_tail is None else tol_tail, prob.full, zz, ee)
+           prob.cc, prob.etrunc, rx, rw, rn, tol if tol_tail is None else tol_tail, prob.full, tp, sn, zz, ee)
     z[sel] = zz
     err[sel] = ee
     return u.size
@@ -191,11 +242,12 @@ def _tip(prob: Problem, level: int, slopes: bool = True):
     u, f, egl, fabs, fabs_u, fabs_uu, mids, hws = prob.nodes(1.0, level)
     zt = np.empty(1)
     et = np.empty(1)
+    tp, sn = prob.tail_params
     points.profile_z_serial(np.array([1.0]), u, f, mids, hws, gx, egl, fabs, fabs_u, fabs_uu, prob.u0, prob.cc,
-                            prob.etrunc, rx, rw, rn, 0.0, prob.full, zt, et)
+                            prob.etrunc, rx, rw, rn, 0.0, prob.full, tp, sn, zt, et)
     if not slopes:
         return zt[0], et[0], math.nan, math.nan, math.nan
-    si, so, ei, eo = points.tip_slopes_z(u, f, egl * prob.u0, prob.u0, prob.cc, rx, rw, rn, prob.full)
+    si, so, ei, eo = points.tip_slopes_z(u, f, mids, hws, gx, egl * prob.u0, prob.u0, prob.cc, rx, rw, rn, prob.full, tp, sn)
     return zt[0], et[0], si, so, max(ei, eo)
 
 
@@ -267,11 +319,11 @@ def _compute_all(prob: Problem, x: np.ndarray, level: int, tol: float, tol_tail:
 def solve_profile(scene, x: np.ndarray, rtol: float, half_space: bool) -> dict:
     """Z(x), its error and the tip values for flat x = r'/rho (validated), refined once if the estimate
     exceeds rtol * max|Z|; RuntimeError if it still does."""
-    prob = Problem(scene, half_space)
+    prob = Problem(scene, half_space, rtol)
     for level in (0, 1):
         zt, et, si, so, es = _tip(prob, level)
         # the bulk: tolerance from the tip value (the maximum of |zeta| in practice)
-        bulk = Problem(scene, half_space)
+        bulk = Problem(scene, half_space, rtol)
         tol = (0.1 if level == 0 else 0.01) * rtol * abs(zt)  # real axis and U0
         bulk.relax_u0(tol)
         z, ez, nnodes = _compute_all(bulk, x, level, tol, 5.0 * tol)  # the rotated tail gets half of rtol
@@ -286,13 +338,13 @@ def solve_profile(scene, x: np.ndarray, rtol: float, half_space: bool) -> dict:
             f"U0 = {prob.u0:.4g}); ask rtol >= {2.0 * worst / scale:.1e}")
     return {"z": z, "err": ez, "z_tip": zt, "err_tip": et, "slope_in": si, "slope_out": so, "slope_err": es,
             "pref": prob.pref, "half": prob.half, "full": prob.full, "C": prob.cc, "U0": bulk.u0, "U0_tip": prob.u0,
-            "eta": prob.eta, "x_h": prob.xh, "real_nodes": nnodes, "refinement_level": level}
+            "eta": prob.eta, "x_h": prob.xh, "real_nodes": nnodes, "refinement_level": level, "thin": prob.thin}
 
 
 def solve_height(scene, rtol: float, half_space: bool) -> float:
     """Ridge height zeta(rho) (m) from the tip evaluation alone, refined once; RuntimeError if the
     estimate stays above rtol * height."""
-    prob = Problem(scene, half_space)
+    prob = Problem(scene, half_space, rtol)
     for level in (0, 1):
         zt, et, _, _, _ = _tip(prob, level, slopes=False)
         if et <= rtol * abs(zt):
