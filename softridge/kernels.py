@@ -97,6 +97,22 @@ def _exp_neg(z):
 
 
 @njit(cache=True, error_model="numpy")
+def _coefficients(lam):
+    """The lam-only coefficients of g (module docstring): lam^4, k = lam^3, a = k + 1, the smaller and
+    larger decay rates s, c, b = c - s (k - 1 without cancellation), the polynomials p1, p2, q."""
+    lam2 = lam * lam
+    k = lam2 * lam
+    eps = (lam - 1.0) * (lam2 + lam + 1.0)  # k - 1 without cancellation
+    if k < 1.0:
+        s, c, b = k, 1.0, -eps
+    else:
+        s, c, b = 1.0, k, eps
+    p2 = ((k + 3.0) * k - 1.0) * k + 1.0
+    q = ((((k + 1.0) * k + 2.0) * k + 6.0) * k + 5.0) * k + 1.0
+    return lam2 * lam2, k, k + 1.0, s, c, b, _p1(lam, lam2, k), p2, q
+
+
+@njit(cache=True, error_model="numpy")
 def g_scalar(x, lam):
     """The appendix kernel g(x, lam) of eq. (solution) for one x > 0 (or +inf) and lam > Biot stretch.
 
@@ -104,24 +120,9 @@ def g_scalar(x, lam):
     finite and positive, except that it overflows to +inf below x ~ 1e-103 (g ~ 3/(2 lam^4 x^3)).
     Relative error ~1e-15 (see the module docstring).
     """
-    lam2 = lam * lam
-    lam4 = lam2 * lam2
-    k = lam2 * lam
     if x == math.inf:
-        return _p1(lam, lam2, k) / (2.0 * lam4 * (k + 1.0))
-    eps = (lam - 1.0) * (lam2 + lam + 1.0)  # k - 1 without cancellation
-    a = k + 1.0
-    if k < 1.0:
-        s = k
-        c = 1.0
-        b = -eps
-    else:
-        s = 1.0
-        c = k
-        b = eps
-    p1 = _p1(lam, lam2, k)
-    p2 = ((k + 3.0) * k - 1.0) * k + 1.0
-    q = ((((k + 1.0) * k + 2.0) * k + 6.0) * k + 5.0) * k + 1.0
+        return g_inf_scalar(lam)
+    lam4, k, a, s, c, b, p1, p2, q = _coefficients(lam)
 
     # t = e^{-z} - 1 and e = e^{-z} for z = b x and z = s x, each to full relative accuracy
     bx = b * x
@@ -184,22 +185,7 @@ def g_complex(z, lam):
     c |z| < SERIES_CX).  Used on the contours of the profile quadrature (``softridge._hankel.thin``), where
     |Im z| is below the first zero of z + beta g(z); tested against the appendix formula with mpmath at
     complex points (tests/test_kernel_g.py).  No validation."""
-    lam2 = lam * lam
-    lam4 = lam2 * lam2
-    k = lam2 * lam
-    eps = (lam - 1.0) * (lam2 + lam + 1.0)
-    a = k + 1.0
-    if k < 1.0:
-        s = k
-        c = 1.0
-        b = -eps
-    else:
-        s = 1.0
-        c = k
-        b = eps
-    p1 = _p1(lam, lam2, k)
-    p2 = ((k + 3.0) * k - 1.0) * k + 1.0
-    q = ((((k + 1.0) * k + 2.0) * k + 6.0) * k + 5.0) * k + 1.0
+    lam4, k, a, s, c, b, p1, p2, q = _coefficients(lam)
     bx = b * z
     eb, t1 = _cexp_neg(bx)
     sx = s * z

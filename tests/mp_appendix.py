@@ -8,10 +8,12 @@ import mpmath as mp
 
 
 def g_appendix(x, lam, dps: int = 200):
-    """Appendix formula for g(x, lam) at ``dps`` digits (inputs converted exactly); lam = 1 exactly: its
-    limit, the classical layer kernel (cosh 2x + 2x^2 + 1) / (sinh 2x - 2x)."""
+    """Appendix formula for g(x, lam) at ``dps`` digits (inputs converted exactly; a complex x gives the
+    analytic continuation); lam = 1 exactly: its limit, the classical layer kernel
+    (cosh 2x + 2x^2 + 1) / (sinh 2x - 2x)."""
     with mp.workdps(dps):
-        X, L = mp.mpf(x), mp.mpf(lam)
+        X = mp.mpc(x.real, x.imag) if isinstance(x, complex) else mp.mpf(x)
+        L = mp.mpf(lam)
         if L == 1:
             return (mp.cosh(2 * X) + 2 * X**2 + 1) / (mp.sinh(2 * X) - 2 * X)
         k = L**3

@@ -225,19 +225,6 @@ def test_x_so_small_that_g_overflows_raises():
         g(5e-324, 2.0)
 
 
-def _g_appendix_complex(z, lam, dps=80):
-    """The appendix formula at complex z (mpmath, inputs converted exactly); lam = 1: its limit."""
-    with mp.workdps(dps):
-        Z, L = mp.mpc(z.real, z.imag), mp.mpf(lam)
-        if L == 1:
-            return (mp.cosh(2 * Z) + 2 * Z**2 + 1) / (mp.sinh(2 * Z) - 2 * Z)
-        k = L**3
-        sx, cx, skx, ckx = mp.sinh(Z), mp.cosh(Z), mp.sinh(k * Z), mp.cosh(k * Z)
-        num = -(k**4 + 6 * k**2 + 1) * sx * skx + (k**4 + 2 * k**2 + 5) * k * cx * ckx - 4 * (k**3 + k)
-        den = 2 * L**4 * (k**2 - 1) * (k * sx * ckx - cx * skx)
-        return num / den
-
-
 @pytest.mark.parametrize("lam", [BIOT_STRETCH + 1e-4, 0.8, 1 - 1e-9, 1.0, 1.3, 2.0, 3.0, 5.0])
 def test_complex_g_against_the_appendix_formula(lam):
     """Reference: the appendix formula in mpmath (80 digits; 200 for |z| < 1e-3) at complex z in the strip
@@ -248,7 +235,7 @@ def test_complex_g_against_the_appendix_formula(lam):
     rng = np.random.default_rng(7)
     for _ in range(60):
         z = complex(10 ** rng.uniform(-8, 1.7), 10 ** rng.uniform(-8, math.log10(0.5)))
-        ref = _g_appendix_complex(z, lam, 80 if abs(z) > 1e-3 else 200)
+        ref = g_appendix(z, lam, 80 if abs(z) > 1e-3 else 200)
         with mp.workdps(30):
             err = float(abs(mp.mpc(g_complex(z, lam)) - ref) / abs(ref))
         assert err <= 3e-14, (lam, z, err)

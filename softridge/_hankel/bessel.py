@@ -144,17 +144,7 @@ def _miller(x):
 @njit(cache=True)
 def _asym01(x):
     """J0, J1 by Hankel's expansion (x >= X_ASYM)."""
-    c = math.cos(x)
-    s = math.sin(x)
-    amp = _SQRT_2_PI / math.sqrt(x)
-    p0, q0 = _pq(_A0, x)
-    p1, q1 = _pq(_A1, x)
-    # chi0 = x - pi/4, chi1 = x - 3 pi/4
-    c0 = (c + s) * _INV_SQRT2
-    s0 = (s - c) * _INV_SQRT2
-    c1 = (s - c) * _INV_SQRT2
-    s1 = -(s + c) * _INV_SQRT2
-    return amp * (p0 * c0 - q0 * s0), amp * (p1 * c1 - q1 * s1)
+    return j01_phase(x, math.cos(x), math.sin(x))
 
 
 @njit(cache=True)

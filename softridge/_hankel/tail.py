@@ -24,6 +24,29 @@ SLOW_SCALE = 8.0
 
 
 @njit(cache=True)
+def hankel_product(z, x, t, form, which, na, ph0, pref):
+    """(p, e): one part of J_na(z x) H2^(1)(z) (form 0) or H_na^(1)(z x) J2(z) (form 1) at z = u0 + i t, without
+    the kernel.  which 0: the fast part ~exp(i (1 + x) z); 1, 3: the slow (beat) part, e = ph0 exp(-|1 - x| t)
+    its exponential; 2: the whole product J_na(zx) H2^(1)(z) (form 0 with |z x| < X_ASYM; 0 where it
+    underflows).  pref = 1 / (pi sqrt(x) z); ph0 as in :func:`_part`."""
+    e = 0j
+    if which == 2:
+        if (1.0 - x) * t > 700.0:  # |integrand| ~ exp(-(1 - x) t) underflows (and J0(zx) would overflow)
+            return 0j, e
+        s1b, _ = _hankel_sums(2, z)
+        return jn_complex(na, z * x) * np.sqrt(2.0 / (math.pi * z)) * np.exp(1j * (z - 1.25 * math.pi)) * s1b, e
+    s1a, s2a = _hankel_sums(na, z * x)
+    s1b, s2b = _hankel_sums(2, z)
+    if which == 0:  # exp(i (pa + pb)), pa = z x - (na/2 + 1/4) pi, pb = z - 5 pi / 4
+        return pref * s1b * s1a * (ph0 * math.exp(-(1.0 + x) * t)), e
+    # exp(i (pb - pa)) (form 0) = exp(i (pa - pb)) (form 1) = -e (na = 0), -i e (form 0, na = 1),
+    # i e (form 1, na = 1), with e = exp(i |1 - x| z)
+    e = ph0 * math.exp(-abs(1.0 - x) * t)
+    ph = -e if na == 0 else (-1j * e if form == 0 else 1j * e)
+    return pref * (s1b * s2a if form == 0 else s1a * s2b) * ph, e
+
+
+@njit(cache=True)
 def _part(t, x, u0, cc, form, which, deriv, full, ph0=1.0 + 0.0j, ipsx=-1.0):
     """One exponential part of the tail integrand at z = u0 + i t (real part of i P K), K the half-space
     remainder Rh_inf = -C/(z (z + C)) or (``full``) the whole half-space kernel 1/(z + C).
@@ -42,35 +65,18 @@ def _part(t, x, u0, cc, form, which, deriv, full, ph0=1.0 + 0.0j, ipsx=-1.0):
     iw = w.conjugate() * (1.0 / (w.real * w.real + w.imag * w.imag))
     iz = zc * iw
     rinf = z * iw if full else -cc * iw
-    zx = z * x
-    if which == 2:
-        if (1.0 - x) * t > 700.0:  # |integrand| ~ exp(-(1 - x) t) underflows (and J0(zx) would overflow)
-            return 0.0
-        s1b, _ = _hankel_sums(2, z)
-        p = jn_complex(na, zx) * np.sqrt(2.0 / (math.pi * z)) * np.exp(1j * (z - 1.25 * math.pi)) * s1b
-    else:
-        s1a, s2a = _hankel_sums(na, zx)
-        s1b, s2b = _hankel_sums(2, z)
-        if ipsx < 0.0:
-            ipsx = (1.0 / math.pi) / math.sqrt(x)
-        pref = ipsx * iz
-        if which == 0:  # exp(i (pa + pb)), pa = z x - (na/2 + 1/4) pi, pb = z - 5 pi / 4
-            p = pref * s1b * s1a * (ph0 * math.exp(-(1.0 + x) * t))
-        else:
-            # exp(i (pb - pa)) (form 0) = exp(i (pa - pb)) (form 1) = -e (na = 0), -i e (form 0, na = 1),
-            # i e (form 1, na = 1), with e = exp(i |1 - x| z)
-            e = ph0 * math.exp(-abs(1.0 - x) * t)
-            ph = -e if na == 0 else (-1j * e if form == 0 else 1j * e)
-            p = pref * (s1b * s2a if form == 0 else s1a * s2b) * ph
-            if which == 1 and not deriv:
-                if full:
-                    # minus the leading beat terms -e (1/z^2 + (i beta - C)/z^3) / (pi sqrt x) of
-                    # p / (z + C), added back by beat_lead_full
-                    beta = beat_beta(x, form)
-                    return (1j * (p * rinf + ipsx * e * (iz * iz) * (1.0 + (1j * beta - cc) * iz))).real
-                # minus the leading beat term i C e / (pi sqrt(x) z^3), added back by beat_lead:
-                # i (p rinf - C e / (pi sqrt(x) z^3))
-                return (1j * (p * rinf - (cc * ipsx) * e * (iz * iz * iz))).real
+    if which != 2 and ipsx < 0.0:
+        ipsx = (1.0 / math.pi) / math.sqrt(x)
+    p, e = hankel_product(z, x, t, form, which, na, ph0, ipsx * iz)
+    if which == 1 and not deriv:
+        if full:
+            # minus the leading beat terms -e (1/z^2 + (i beta - C)/z^3) / (pi sqrt x) of
+            # p / (z + C), added back by beat_lead_full
+            beta = beat_beta(x, form)
+            return (1j * (p * rinf + ipsx * e * (iz * iz) * (1.0 + (1j * beta - cc) * iz))).real
+        # minus the leading beat term i C e / (pi sqrt(x) z^3), added back by beat_lead:
+        # i (p rinf - C e / (pi sqrt(x) z^3))
+        return (1j * (p * rinf - (cc * ipsx) * e * (iz * iz * iz))).real
     if deriv:
         p = -z * p
     return (1j * p * rinf).real

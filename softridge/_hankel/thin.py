@@ -20,8 +20,8 @@ import numpy as np
 
 from .._jit import njit
 from ..kernels import g_complex, g_scalar
-from .bessel import X_ASYM, _hankel_sums, jn_complex
-from .tail import FAST_SCALE, SLOW_SCALE, _part_phase, slow_tail
+from .bessel import X_ASYM, _hankel_sums
+from .tail import FAST_SCALE, SLOW_SCALE, _part_phase, hankel_product, slow_tail
 
 CUT_DECAY = 45.0  # a contour part is integrated up to t = T where w T >= CUT_DECAY (exp(-45) = 2.9e-20)
 POLE_FLOOR = 0.15  # lowest zero of z + beta g(z, lam) (z = eta u): >= min(0.2, 0.7 (1.5 beta)^(1/4) / lam)
@@ -68,22 +68,7 @@ def _part_c(t, x, a0, form, which, deriv, full, gfac, eta, lam, tcut, ph0, ipsx)
     na = 1 if deriv else 0
     z = a0 + 1j * t
     kk = kernel_c(z, gfac, eta, lam, full)
-    zx = z * x
-    if which == 2:
-        if (1.0 - x) * t > 700.0:
-            return 0.0
-        s1b, _ = _hankel_sums(2, z)
-        p = jn_complex(na, zx) * np.sqrt(2.0 / (math.pi * z)) * np.exp(1j * (z - 1.25 * math.pi)) * s1b
-    else:
-        s1a, s2a = _hankel_sums(na, zx)
-        s1b, s2b = _hankel_sums(2, z)
-        pref = ipsx / z
-        if which == 0:
-            p = pref * s1b * s1a * (ph0 * math.exp(-(1.0 + x) * t))
-        else:
-            e = ph0 * math.exp(-abs(1.0 - x) * t)
-            ph = -e if na == 0 else (-1j * e if form == 0 else 1j * e)
-            p = pref * (s1b * s2a if form == 0 else s1a * s2b) * ph
+    p, _ = hankel_product(z, x, t, form, which, na, ph0, ipsx / z)
     if deriv:
         p = -z * p
     return (1j * p * kk).real
