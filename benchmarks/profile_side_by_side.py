@@ -118,19 +118,21 @@ def main(argv=None):
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--rounds", type=int, default=2, help="interleaved rounds per case (best kept)")
     ap.add_argument("--timeout", type=float, default=60.0, help="per case and revision (s)")
+    ap.add_argument("--case", action="append", choices=CASES, help="only these cases (repeatable; default all)")
     args = ap.parse_args(argv)
+    cases = args.case or CASES
     trees = {"this tree": str(ROOT)} | {rev: checkout(rev) for rev in args.rev}
     for path in trees.values():  # compile (or load) each tree's Numba cache once
         run(path, "paper2000", 0, 600.0)
     results = {}
-    for case in CASES:
+    for case in cases:
         for _ in range(args.rounds):
             for name, path in trees.items():
                 res = run(path, case, args.repeat, args.timeout)
                 old = results.get((case, name))
                 if old is None or _best(res) < _best(old):
                     results[(case, name)] = res
-    for case in CASES:
+    for case in cases:
         print(case)
         for name in trees:
             print(f"  {name:>10}: {fmt(results[(case, name)])}")

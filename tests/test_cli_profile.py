@@ -119,7 +119,7 @@ def test_plot_writes_png(tmp_path):
     ("--points", "-5"), ("--points", "1"), ("--points", "many"),
     ("--range", "3:1"), ("--range", "-1:2"), ("--range", "0:x"), ("--range", "1mm:3"), ("--range", "0:3:5"),
     ("--range", "1kPa:2kPa"), ("--radius", "5kPa"), ("--gamma-s", "30mm"),
-    ("--stretch", "0.6"), ("--stretch", "0.66614"), ("--rtol", "1"), ("--rtol", "0"), ("--json", "--csv"),
+    ("--stretch", "0.6"), ("--stretch", "0.66614"), ("--rtol", "1"), ("--rtol", "0"), ("--rtol", "1e-13"), ("--json", "--csv"),
     ("--gamma-l", "0"), ("--window", "-1", "--plot", "x.png"), ("--plot", "/nonexistent_dir/x.png"),
 ])
 def test_bad_input_is_one_line_and_exit_2(args):
@@ -127,6 +127,16 @@ def test_bad_input_is_one_line_and_exit_2(args):
     assert result.exit_code == 2, (args, result.output)
     lines = result.stderr.splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: "), (args, result.stderr)
+
+
+def test_rtol_range_is_the_api_range():
+    """The CLI serves exactly incremental.profile's rtol range [RTOL_MIN, RTOL_MAX]: its lower end works and
+    agrees with the API at that rtol; below it is refused (the test above)."""
+    from softridge.incremental import RTOL_MIN
+
+    data = read_csv(ok("profile", "--points", 3, "--range", "0:3", "--rtol", f"{RTOL_MIN:g}", "--csv"))
+    api = profile(PAPER_SCENE, np.linspace(0.0, 3.0 * RHO, 3), rtol=RTOL_MIN)
+    np.testing.assert_allclose(data["zeta_um"], api.zeta * 1e6, rtol=1e-13, atol=1e-20)
 
 
 def test_theta_height_column_is_opt_in_and_agrees_with_api():

@@ -67,12 +67,14 @@ def parse_points(text: str) -> int:
 
 
 def _parse_rtol(text: str) -> float:
+    from ..incremental import RTOL_MAX, RTOL_MIN
+
     try:
         value = float(str(text))
     except ValueError:
-        raise ValueError(f"--rtol must be a number in [1e-14, 1e-2], got {text!r}") from None
-    if not (1e-14 <= value <= 1e-2):
-        raise ValueError(f"--rtol must be in [1e-14, 1e-2], got {text!r}")
+        raise ValueError(f"--rtol must be a number in [{RTOL_MIN:g}, {RTOL_MAX:g}], got {text!r}") from None
+    if not (RTOL_MIN <= value <= RTOL_MAX):
+        raise ValueError(f"--rtol must be in [{RTOL_MIN:g}, {RTOL_MAX:g}], got {text!r}")
     return value
 
 
@@ -114,7 +116,7 @@ def profile_command(
     range_: Annotated[str, typer.Option(
         "--range", metavar="A:B", help="A:B, the r' interval: bare numbers in units of rho (default 0:3), or lengths "
                         "with units, e.g. 1.3mm:1.4mm.")] = DEFAULT_RANGE,
-    rtol: Annotated[str, typer.Option("--rtol", metavar="RTOL", help="Accuracy relative to max|zeta|, in [1e-14, 1e-2].")] = "1e-9",
+    rtol: Annotated[str, typer.Option("--rtol", metavar="RTOL", help="Accuracy relative to max|zeta|, in [1e-12, 1e-2] (incremental.RTOL_MIN, RTOL_MAX).")] = "1e-9",
     half_space: Annotated[bool, typer.Option("--half-space", help="Use the half-space kernel g_inf(lam) "
                                                                   "whatever the thickness.")] = False,
     stretch: Annotated[Optional[str], typer.Option("--stretch", metavar="LAM", help="Equibiaxial prestretch lam (one value; "
