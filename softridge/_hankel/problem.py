@@ -102,13 +102,13 @@ class Problem:
             x1 = x
             while x1 > 1.0 and abs(g_scalar(x1, lam) - ginf) < 1e-12 * ginf:
                 x1 *= 0.95
-            self._x1, self._d1, self._m = x1, abs(g_scalar(x1, lam) - ginf), m
+            self._x1, self._d1, self._m, self._ginf = x1, abs(g_scalar(x1, lam) - ginf), m, ginf
             x_tip = x1
             while self._gdiff(x_tip) > 2e-7 * rtol * ginf / max(1.0, self.cc):  # Z(1) ~ log(C)/C: relative to it
                 x_tip += 0.25 / m
             beta = self.eta * self.gfac  # h / l_s
-            self.tcut = pole_free_height(beta, lam) / self.eta
             tz = pole_free_height(beta, lam)
+            self.tcut = tz / self.eta
             self.thin = x / self.eta > U_THIN and self.tcut >= T_MIN
             if (self.thin and tz < TZ_MIN) or (not self.thin and x / self.eta > U0_MAX):
                 raise ValueError(
@@ -145,15 +145,14 @@ class Problem:
         """Estimated part of Z lost by taking g = g_inf beyond u: |Rh - Rh_inf| ~ |G - C| / u^2 with
         |G - C| decaying like exp(-2 m eta u), m = min(1, lam^3), |J0| <= 1 and |J2(u)| <= sqrt(2/(pi u)):
         sqrt(2/pi) |G(u) - C| u^-2.5 / (2 m eta), |G - C| from ``_gdiff``."""
-        m = min(1.0, self.lam**3)
         gdiff = self.gfac * self._gdiff(self.eta * u)
-        return math.sqrt(2.0 / math.pi) * gdiff * u**-2.5 / (2.0 * m * self.eta)
+        return math.sqrt(2.0 / math.pi) * gdiff * u**-2.5 / (2.0 * self._m * self.eta)
 
     def _gdiff(self, x):
         """|g(x) - g_inf|: computed below x1, beyond it 2 d1 (x/x1)^2 exp(-2 m (x - x1)) (a bound that the
         rounding of g does not blur)."""
         if x <= self._x1:
-            return abs(g_scalar(x, self.lam) - g_inf_scalar(self.lam))
+            return abs(g_scalar(x, self.lam) - self._ginf)
         return 2.0 * self._d1 * (x / self._x1) ** 2 * math.exp(-2.0 * self._m * (x - self._x1))
 
     def nodes(self, xmax, level, tol=0.0):

@@ -55,6 +55,16 @@ TIP_MODELS = ("sliding", "material")
 TIE_STIFFNESS = 10.0  # tip-tie penalty, in units of gamma_s * (contact-line length) / h_min
 
 
+def fixed_dofs(mesh: Mesh) -> np.ndarray:
+    """Dirichlet mask of the state vector (u_r, u_z per node, then p per vertex): the base clamped, u_r = 0
+    on the axis and at the far end."""
+    fixed = np.zeros(2 * mesh.n_nodes + mesh.n_vertices, dtype=bool)
+    base = np.nonzero(mesh.tags & BASE)[0]
+    fixed[2 * base] = fixed[2 * base + 1] = True
+    fixed[2 * np.nonzero(mesh.tags & (AXIS | FAR))[0]] = True
+    return fixed
+
+
 class Assembler:
     """Residual and consistent tangent of the discrete problem.
 
@@ -137,11 +147,7 @@ class Assembler:
         te = mesh.top_edges
         self.sdofs = (2 * te[:, :, None] + np.arange(2)).reshape(len(te), 6)
 
-        fixed = np.zeros(self.ndof, dtype=bool)
-        tags = mesh.tags
-        fixed[2 * np.nonzero(tags & BASE)[0]] = True
-        fixed[2 * np.nonzero(tags & BASE)[0] + 1] = True
-        fixed[2 * np.nonzero(tags & (AXIS | FAR))[0]] = True
+        fixed = fixed_dofs(mesh)
         self.fixed = fixed
         self.free = np.nonzero(~fixed)[0]
         gidx = -np.ones(self.ndof, dtype=np.int64)

@@ -33,10 +33,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .assembly import TIP_MODELS, Assembler
+from .assembly import TIP_MODELS, Assembler, fixed_dofs
 from .geometry import KINEMATICS
 from .estimate import transfer
-from .mesh import AXIS, BASE, FAR, Mesh, build_mesh
+from .mesh import Mesh, build_mesh
 from .post import angle_at as _angle_at
 from .post import height as _height
 from .post import kink_force as _kink_force
@@ -421,7 +421,9 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
     levels solved to the full load.
     """
     first = 0 if o.nested and scene.gamma_l != 0.0 else o.refinement  # no load: the exact base state
-    tie = bool(o.tip_tie) if (o.tip_tie is not None or o.tip != "sliding") else scene.stretch > 1.1
+    # up front: tied under tension (lam > 1.1), untied otherwise (the default sliding tip)
+    tie0 = bool(o.tip_tie) if (o.tip_tie is not None or o.tip != "sliding") else scene.stretch > 1.1
+    tie = tie0
     state = None  # (mesh, x-vector of that mesh's assembler, load fraction)
     totals = {"factor": 0, "newton": 0, "chord": 0, "solve": 0.0, "assembly": 0.0, "n_assembly": 0,
               "history": [], "levels": []}
@@ -447,7 +449,7 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
             pmesh, px, t0 = state
             n_u = 2 * pmesh.n_nodes
             x0 = transfer(pmesh, px[:n_u].reshape(-1, 2), px[n_u:], mesh)
-            x0[_fixed_dofs(mesh, o)] = 0.0
+            x0[fixed_dofs(mesh)] = 0.0
         last, coarse, fail = level == o.refinement, level < o.refinement, None
         while True:
             try:
@@ -460,8 +462,7 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
                     # the coarse levels' path led the finest level into a stall: its own continuation from zero
                     notes.append(f"level {level} stalled at gamma_l fraction {exc.load_fraction:.4g} from the "
                                  f"coarser level's state ({exc.reason}); continued from zero on level {level}")
-                    x0, t0, state = None, 0.0, None
-                    tie = bool(o.tip_tie) if (o.tip_tie is not None or o.tip != "sliding") else scene.stretch > 1.1
+                    x0, t0, state, tie = None, 0.0, None, tie0
                     continue
                 if exc.reason == "time" or last:
                     exc.history = totals["history"]
@@ -488,16 +489,6 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
         state = (mesh, x, 1.0)
         levels[level] = (mesh, x[: asm.n_u].reshape(-1, 2).copy(), x[asm.n_u:].copy())
     return x, asm, totals, steps_all, levels
-
-
-def _fixed_dofs(mesh, o):
-    """Dirichlet mask of the state vector on ``mesh`` (``Assembler.fixed``: base clamped, u_r = 0 on the axis
-    and the far end)."""
-    fixed = np.zeros(2 * mesh.n_nodes + mesh.n_vertices, dtype=bool)
-    base = np.nonzero(mesh.tags & BASE)[0]
-    fixed[2 * base] = fixed[2 * base + 1] = True
-    fixed[2 * np.nonzero(mesh.tags & (AXIS | FAR))[0]] = True
-    return fixed
 
 
 def solve(scene, *, progress=None, **options) -> FemResult:
@@ -527,7 +518,7 @@ def solve(scene, *, progress=None, **options) -> FemResult:
     if scene.half_space:
         raise ValueError("thickness must be finite for the FEM, got inf")
     t_start = time.perf_counter()
-    mu, lam = scene.shear_modulus, scene.stretch
+    lam = scene.stretch
     h = scene.prestretched_thickness
     rho = scene.drop_radius
     ls = scene.elastocapillary_length
