@@ -109,8 +109,9 @@ class EshelbyForce:
 
 
 def default_radii(mesh, scene=None, n: int = 4) -> np.ndarray:
-    """Domain radii: geometric from ~l_s/10 (or h/50) up to 0.8 h, ``n`` of them (m)."""
-    h = mesh.thickness
+    """Domain radii: geometric from ~l_s/10 (or R/50) up to 0.8 R, R = min(h, rho) (the domains fit
+    between the axis, the base and the contact line), ``n`` of them (m)."""
+    h = min(mesh.thickness, mesh.drop_radius)
     lo = h / 50.0
     if scene is not None:
         lo = min(max(scene.elastocapillary_length / 10.0, 20.0 * float(mesh.ring_radii[0])), 0.8 * h / 8)

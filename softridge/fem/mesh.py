@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["Mesh", "build_mesh", "AXIS", "BASE", "FAR", "TOP", "divisions_for"]
+__all__ = ["Mesh", "build_mesh", "AXIS", "BASE", "FAR", "TOP", "divisions_for", "MESHES", "level_options"]
 
 AXIS, BASE, FAR, TOP = 1, 2, 4, 8
 
@@ -35,6 +35,29 @@ free: on the paper's scene (gamma_l/2gamma_s = 0.8) cap 2 instead of 1.5 changes
 relative at lam = 1 (refinement 2; cap 3: 3e-6 too) but by 7e-4 at lam = 0.75 (the thick compressed layer), and it changes
 which continuation steps the untied tip needs (refinement 1, lam = 0.75: 455 instead of 162
 factorisations); the cap stays at 1.5."""
+
+MESHES = ("default", "wide")
+"""Mesh families of :func:`level_options` (``FemOptions.mesh``)."""
+WIDE_COLUMNS = 1.5
+"""Column cap of the "wide" family, in prestretched thicknesses h."""
+
+
+def level_options(mesh: str, level: int) -> dict:
+    """Keyword arguments of :func:`build_mesh` for level ``level`` of the mesh family ``mesh``.
+
+    "default": none (columns capped at :data:`COLUMN_CAP` row heights, h / (n/4) each).  "wide": columns
+    capped at max(COLUMN_CAP row heights, WIDE_COLUMNS h): levels 0 and 1 are the default meshes (so the
+    load continuation of the nested solve, which runs on level 0, is the default one), and from level 2 on
+    the columns stop at 1.5 h instead of 0.375 h (level 2) or 0.19 h (level 3).  Far from the contact line
+    the field varies on the scale h in r' (the n/4 rows resolve its depth dependence); on the paper's scene
+    the wide columns change the level-3 values by <= 0.002 % in height and 1e-5 deg in angle at lam 0.75-2
+    with 37-58 % fewer unknowns (benchmarks/README.md, "Mesh sized for the target").
+    """
+    if mesh == "default":
+        return {}
+    if mesh == "wide":
+        return {"column_cap": max(COLUMN_CAP, WIDE_COLUMNS * divisions_for(level) / 4)}
+    raise ValueError(f"mesh must be one of {MESHES}, got {mesh!r}")
 
 
 @dataclass(frozen=True, eq=False)
@@ -177,6 +200,39 @@ def _half_square(rho, h, radius, m, grading=1.0):
     return rho + radius * x, h + radius * z
 
 
+SMALL_DROP_ZONE = 0.5
+"""A small drop (rho < 2 h): radius of the undistorted zone around the contact line, min(h,
+SMALL_DROP_ZONE rho) (see :func:`_compress_left`)."""
+
+
+def _area2(xy, tri):
+    """Twice the signed areas of the triangles ``tri`` (n, 3) with vertices ``xy``."""
+    v = xy[tri]
+    return (v[:, 1, 0] - v[:, 0, 0]) * (v[:, 2, 1] - v[:, 0, 1]) - (v[:, 2, 0] - v[:, 0, 0]) * (v[:, 1, 1] - v[:, 0, 1])
+
+
+def _compress_left(xy, rho_c, rho, h, core):
+    """Map a mesh built with its contact line at ``rho_c`` = 2 h onto a small drop's rho < 2 h.
+
+    Points within d0 = min(h, SMALL_DROP_ZONE rho) to the left of the contact line, and every point to the
+    right of it, are shifted by rho - rho_c (unchanged shape); the points farther left, r' in [0, rho_c - d0],
+    are compressed uniformly onto [0, rho - d0].  The rings around the contact line thus stay square up to
+    the distance d0 (and on the right and below the contact line up to h), the rest of the wet side is
+    compressed horizontally by (rho - d0) / (rho_c - d0); the topology and every boundary tag are unchanged.
+    ``core`` (m): the innermost rings (up to the first with all divisions), which must lie inside d0.
+    """
+    d0 = min(h, SMALL_DROP_ZONE * rho)
+    if d0 <= core:
+        raise ValueError(f"drop_radius {rho!r} m is too small for the FEM mesh: its undistorted zone "
+                         f"{SMALL_DROP_ZONE:g} rho must contain the innermost rings (radius {core:.3g} m, "
+                         f"set by h_min)")
+    x = xy[:, 0]
+    out = xy.copy()
+    near = x >= rho_c - d0
+    out[:, 0] = np.where(near, x - (rho_c - rho), x * ((rho - d0) / (rho_c - d0)))
+    return out
+
+
 # radial gap of a transition strip (m -> 2m divisions), in units of the inner spacing 4R/m (tuned for the
 # minimum angle: >= 22 degrees for refinement 1..5)
 _TRANSITION_GAP = {4: 0.9, 8: 0.6}
@@ -185,7 +241,8 @@ _TRANSITION_GAP = {4: 0.9, 8: 0.6}
 def build_mesh(drop_radius: float, thickness: float, length: float, *, refinement: int = 3,
                h_min: float, ring_ratio: float | None = None, column_cap: float | None = None,
                inner_divisions: int | None = None, inner_ratio: float | None = None,
-               switch_radius: float | None = None, grading: float = 1.0) -> Mesh:
+               switch_radius: float | None = None, grading: float = 1.0, far_cap: float | None = None,
+               far_cap_from: float = 0.0, end_cap: float | None = None, end_zone: float = 0.0) -> Mesh:
     """Build the graded mesh (see the module docstring).
 
     Parameters
@@ -206,24 +263,27 @@ def build_mesh(drop_radius: float, thickness: float, length: float, *, refinemen
         Largest column width of the structured blocks in row heights h/(n/4) (default :data:`COLUMN_CAP`).
     """
     kw = {"ring_ratio": ring_ratio, "column_cap": column_cap, "inner_divisions": inner_divisions,
-          "inner_ratio": inner_ratio, "switch_radius": switch_radius, "grading": grading}
+          "inner_ratio": inner_ratio, "switch_radius": switch_radius, "grading": grading, "far_cap": far_cap,
+          "far_cap_from": far_cap_from, "end_cap": end_cap, "end_zone": end_zone}
     first = _build(drop_radius, thickness, length, refinement, h_min, **kw)
     # the shortest edge lies in the first rings, which scale with the core radius: rescale it once
     return _build(drop_radius, thickness, length, refinement, h_min * h_min / first.h_min, **kw)
 
 
 def _build(drop_radius, thickness, length, refinement, h_min, ring_ratio=None, column_cap=None,
-           inner_divisions=None, inner_ratio=None, switch_radius=None, grading=1.0):
+           inner_divisions=None, inner_ratio=None, switch_radius=None, grading=1.0, far_cap=None, far_cap_from=0.0,
+           end_cap=None, end_zone=0.0):
     rho, h, L = float(drop_radius), float(thickness), float(length)
     n = divisions_for(refinement)
     for name, v in (("drop_radius", rho), ("thickness", h), ("length", L), ("h_min", h_min)):
         if not (math.isfinite(v) and v > 0):
             raise ValueError(f"{name} must be finite and > 0, got {v!r}")
-    if rho < 2.0 * h:
-        raise ValueError(f"drop_radius must be >= 2 prestretched thicknesses ({2 * h:.3g} m) for the FEM "
-                         f"mesh, got {rho!r}")
     if L - rho < 2.0 * h:
         raise ValueError(f"length must be >= drop_radius + 2 h ({rho + 2 * h:.3g} m), got {L!r}")
+    # a small drop (rho < 2 h) is built at rho_c = 2 h and then compressed toward the axis (_compress_left)
+    rho_true, L_true = rho, L
+    rho = max(rho, 2.0 * h)
+    L = L_true + (rho - rho_true)
 
     # ---- ring radii ------------------------------------------------------------------------------
     divs = [4]
@@ -286,12 +346,18 @@ def _build(drop_radius, thickness, length, refinement, h_min, ring_ratio=None, c
     cap = (COLUMN_CAP if column_cap is None else float(column_cap)) * dz
     w0 = h * (1.0 - 1.0 / q)
 
-    def column_offsets(span):
+    def cap_at(pos, span, far_end):
+        c = cap if far_cap is None or pos < far_cap_from * h else far_cap * dz
+        if far_end and end_cap is not None:  # graded back down to end_cap within end_zone h of r' = L
+            c = min(c, end_cap * dz + (q - 1.0) * max(0.0, span - end_zone * h - pos))
+        return c
+
+    def column_offsets(span, far_end):
         """Distances from the ring side to the column lines, last one = span exactly."""
         d, w = [], w0
         pos = 0.0
         while True:
-            w = min(w * q, cap)
+            w = min(w * q, cap_at(pos, span, far_end))
             if pos + w >= span - 0.3 * w:
                 break
             pos += w
@@ -304,7 +370,7 @@ def _build(drop_radius, thickness, length, refinement, h_min, ring_ratio=None, c
     right_side = [ring[n - j] for j in range(rows + 1)]  # z from h down to 0
 
     def block(side_ids, x_side, direction, span, outer_tag):
-        offs = column_offsets(span)
+        offs = column_offsets(span, outer_tag == FAR)
         cols = [side_ids]
         for ci, d in enumerate(offs):
             x = x_side + direction * d
@@ -330,12 +396,14 @@ def _build(drop_radius, thickness, length, refinement, h_min, ring_ratio=None, c
     tag = np.array(b.tag, dtype=np.int64)
     tri = np.array(b.tris, dtype=np.int64)
     # counter-clockwise orientation
-    v = xy[tri]
-    area2 = (v[:, 1, 0] - v[:, 0, 0]) * (v[:, 2, 1] - v[:, 0, 1]) - (v[:, 2, 0] - v[:, 0, 0]) * (v[:, 1, 1] - v[:, 0, 1])
-    if np.any(area2 == 0.0):
-        raise RuntimeError("degenerate triangle in the FEM mesh")
-    flip = area2 < 0
+    flip = _area2(xy, tri) < 0
     tri[flip] = tri[flip][:, [0, 2, 1]]
+    if rho_true < rho:
+        n_full = radii[divs.index(n)]  # the rings with all n divisions start here
+        xy = _compress_left(xy, rho, rho_true, h, n_full)
+        rho, L = rho_true, L_true
+    if np.any(_area2(xy, tri) <= 0.0):
+        raise RuntimeError("degenerate or inverted triangle in the FEM mesh")
 
     # ---- P2 mid-edge nodes -----------------------------------------------------------------------
     nv = len(xy)

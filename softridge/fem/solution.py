@@ -36,7 +36,7 @@ import numpy as np
 from .assembly import TIP_MODELS, Assembler, fixed_dofs
 from .geometry import KINEMATICS
 from .estimate import transfer
-from .mesh import Mesh, build_mesh
+from .mesh import MESHES, Mesh, build_mesh, level_options
 from .post import angle_at as _angle_at
 from .post import height as _height
 from .post import kink_force as _kink_force
@@ -111,6 +111,12 @@ class FemOptions:
         continuation runs on the cheap level-0 mesh, the finer levels need one Newton solve each at the full
         load; the level below is then the error estimate's parent, :func:`_nested`).  False: the load
         continuation on the requested level only.  Both give the same solution where it is unique.
+    mesh : {"default", "wide"}
+        Mesh family of the levels (``softridge.fem.mesh.level_options``): "wide" caps the columns of the
+        structured blocks at 1.5 h instead of 1.5 row heights (the same mesh at levels 0 and 1, fewer
+        unknowns from level 2 on); refinement 3 with "wide" meets theta(1 um) within 0.05 deg, the tip
+        angle within 0.1 deg and the height within 0.05 % on the paper's scene at lam 0.75-2
+        (benchmarks/README.md).
     max_time : float or None
         Time budget of the solve (s); beyond it :class:`FemConvergenceError` (reason "time") is raised.
         Default (None): 60 s at refinement 1, times 4 per refinement level (reported in
@@ -133,6 +139,7 @@ class FemOptions:
     error_estimate: bool = True
     linear_solver: str = "superlu"
     nested: bool = True
+    mesh: str = "default"
 
 
 @dataclass(eq=False)
@@ -321,6 +328,8 @@ def _options(kwargs) -> FemOptions:
         raise ValueError("tip_tie applies to tip='sliding' only")
     if o.geometry not in KINEMATICS:
         raise ValueError(f"geometry must be 'axi' or 'plane', got {o.geometry!r}")
+    if o.mesh not in MESHES:
+        raise ValueError(f"mesh must be one of {MESHES}, got {o.mesh!r}")
     if o.linear_solver not in ("superlu", "pardiso"):
         raise ValueError(f"linear_solver must be 'superlu' or 'pardiso', got {o.linear_solver!r}")
     if not (o.rtol > 0 and o.rtol < 1e-3):
@@ -535,11 +544,6 @@ def solve(scene, *, progress=None, **options) -> FemResult:
     nopts = NewtonOptions(rtol=o.rtol, max_iter=o.max_iter, initial_step=o.initial_step, min_step=o.min_step,
                           max_step=o.max_step, deadline=t_start + max_time, linear_solver=backend)
     f_ref = m_tip * scene.gamma_s
-    if not plane and rho < 2.0 * h:
-        raise ValueError(f"the axisymmetric FEM needs drop_radius >= 2 prestretched thicknesses 2 H/lam^2 = "
-                         f"{2e6 * h:.4g} um, got {1e6 * rho:.4g} um (the graded zone around the contact line has "
-                         f"radius h and must fit between the axis and the contact line); small drops on thick "
-                         f"layers are not served (the plane model, geometry='plane', gives the straight-contact-line limit)")
     if not scene.gamma_sl > 0.0:
         raise ValueError(f"gamma_sl must be > 0 for the FEM, got {1e3 * scene.gamma_sl:.4g} mN/m (Young's gamma_sv - "
                          f"gamma_l cos(alpha))")
@@ -551,7 +555,7 @@ def solve(scene, *, progress=None, **options) -> FemResult:
             nonlocal t_mesh
             t_m = time.perf_counter()
             m = build_mesh(far_gap if plane else rho, h, (far_gap if plane else rho) + far_gap,
-                           refinement=level, h_min=h_min)
+                           refinement=level, h_min=h_min, **level_options(o.mesh, level))
             t_mesh += time.perf_counter() - t_m
             return m
         try:
@@ -635,7 +639,8 @@ def _parent_solve(scene, o, mesh, u, p, tie, tip_r, h, far_gap, nopts, f_ref, no
     t0 = time.perf_counter()
     failures = []
     for factor in _PARENT_H_MIN:
-        pmesh = build_mesh(tip_r, h, tip_r + far_gap, refinement=o.refinement - 1, h_min=factor * mesh.h_min)
+        pmesh = build_mesh(tip_r, h, tip_r + far_gap, refinement=o.refinement - 1, h_min=factor * mesh.h_min,
+                           **level_options(o.mesh, o.refinement - 1))
         pasm = Assembler(pmesh, scene.shear_modulus, scene.stretch, scene.gamma_s, scene.contact_angle,
                          geometry=o.geometry, drop_radius=scene.drop_radius, tip=o.tip, tip_tie=tie,
                          laplace_pressure=o.laplace_pressure, gamma_sl=scene.gamma_sl, surface_law=law_of(scene))
