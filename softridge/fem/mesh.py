@@ -46,9 +46,9 @@ def level_options(mesh: str, level: int) -> dict:
     """Keyword arguments of :func:`build_mesh` for level ``level`` of the mesh family ``mesh``.
 
     "default": none (columns capped at :data:`COLUMN_CAP` row heights, h / (n/4) each).  "wide": columns
-    capped at max(COLUMN_CAP row heights, WIDE_COLUMNS h): levels 0 and 1 are the default meshes (so the
-    load continuation of the nested solve, which runs on level 0, is the default one), and from level 2 on
-    the columns stop at 1.5 h instead of 0.375 h (level 2) or 0.19 h (level 3).  Far from the contact line
+    capped at max(COLUMN_CAP row heights, WIDE_COLUMNS h): level 0 is the default mesh (so the load
+    continuation of the nested solve, which runs on level 0, is the default one), and from level 1 on the
+    columns stop at 1.5 h instead of 0.75 h (level 1), 0.375 h (level 2) or 0.19 h (level 3).  Far from the contact line
     the field varies on the scale h in r' (the n/4 rows resolve its depth dependence); on the paper's scene
     the wide columns change the level-3 values by <= 0.002 % in height and 1e-5 deg in angle at lam 0.75-2
     with 37-58 % fewer unknowns (benchmarks/README.md, "Mesh sized for the target").
@@ -212,7 +212,7 @@ def _area2(xy, tri):
 
 
 def _compress_left(xy, rho_c, rho, h, core):
-    """Map a mesh built with its contact line at ``rho_c`` = 2 h onto a small drop's rho < 2 h.
+    """Map a mesh built with its contact line at ``rho_c`` = min(2 h, h + rho) onto a small drop's rho < 2 h.
 
     Points within d0 = min(h, SMALL_DROP_ZONE rho) to the left of the contact line, and every point to the
     right of it, are shifted by rho - rho_c (unchanged shape); the points farther left, r' in [0, rho_c - d0],
@@ -280,9 +280,10 @@ def _build(drop_radius, thickness, length, refinement, h_min, ring_ratio=None, c
             raise ValueError(f"{name} must be finite and > 0, got {v!r}")
     if L - rho < 2.0 * h:
         raise ValueError(f"length must be >= drop_radius + 2 h ({rho + 2 * h:.3g} m), got {L!r}")
-    # a small drop (rho < 2 h) is built at rho_c = 2 h and then compressed toward the axis (_compress_left)
+    # a small drop (rho < 2 h) is built at rho_c = min(2 h, h + rho) and then compressed toward the axis
+    # (_compress_left)
     rho_true, L_true = rho, L
-    rho = max(rho, 2.0 * h)
+    rho = max(rho, min(2.0 * h, h + rho))
     L = L_true + (rho - rho_true)
 
     # ---- ring radii ------------------------------------------------------------------------------
@@ -402,6 +403,8 @@ def _build(drop_radius, thickness, length, refinement, h_min, ring_ratio=None, c
         n_full = radii[divs.index(n)]  # the rings with all n divisions start here
         xy = _compress_left(xy, rho, rho_true, h, n_full)
         rho, L = rho_true, L_true
+        xy[tip, 0] = rho  # exact after the shift, as the far end
+        xy[(tag & FAR) != 0, 0] = L
     if np.any(_area2(xy, tri) <= 0.0):
         raise RuntimeError("degenerate or inverted triangle in the FEM mesh")
 

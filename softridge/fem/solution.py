@@ -113,8 +113,8 @@ class FemOptions:
         continuation on the requested level only.  Both give the same solution where it is unique.
     mesh : {"default", "wide"}
         Mesh family of the levels (``softridge.fem.mesh.level_options``): "wide" caps the columns of the
-        structured blocks at 1.5 h instead of 1.5 row heights (the same mesh at levels 0 and 1, fewer
-        unknowns from level 2 on); refinement 3 with "wide" meets theta(1 um) within 0.05 deg, the tip
+        structured blocks at 1.5 h instead of 1.5 row heights (the same mesh at level 0, fewer unknowns
+        from level 1 on); refinement 3 with "wide" meets theta(1 um) within 0.05 deg, the tip
         angle within 0.1 deg and the height within 0.05 % on the paper's scene at lam 0.75-2
         (benchmarks/README.md).
     max_time : float or None

@@ -1,0 +1,71 @@
+"""Mesh families of the FEM (``softridge.fem.mesh.level_options``, ``FemOptions.mesh``)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from softridge.fem import solve
+from softridge.fem.mesh import build_mesh, level_options
+from softridge.scene import PAPER_SCENE
+
+
+def _mesh(scene, level, family="default"):
+    h = scene.prestretched_thickness
+    rho = scene.drop_radius
+    return build_mesh(rho, h, rho + 40 * h, refinement=level, h_min=1e-4 * scene.elastocapillary_length,
+                      **level_options(family, level))
+
+
+def _ndofs(m):
+    return 2 * m.n_nodes + m.n_vertices
+
+
+@pytest.mark.parametrize("lam, level, ndofs", [(0.75, 2, 12191), (1.0, 1, 3832), (1.0, 2, 12713), (1.0, 3, 44526),
+                                               (2.0, 2, 17123), (2.0, 3, 61569)])
+def test_default_levels_are_unchanged(lam, level, ndofs):
+    """The default family builds the meshes the fast table was made with.  Reference: the unknowns of
+    the default solves on the paper's scene in benchmarks/README.md ("The nested default FEM solve",
+    measured on main 7174470)."""
+    assert level_options("default", level) == {}
+    assert _ndofs(_mesh(PAPER_SCENE.replace(stretch=lam), level)) == ndofs
+
+
+def test_wide_family_keeps_the_coarse_levels_and_thins_the_fine_ones():
+    """'wide': level 0 is the default mesh node for node (the load continuation of the nested solve is
+    the default one); from level 1 on, the columns are at most 1.5 h wide, so fewer unknowns.
+    Reference: the default meshes; the level-3 counts at lam = 1 and 2 (26893, 25918, against 44526 and
+    61569) are those of benchmarks/README.md ("Mesh sized for the target")."""
+    for lam, wide3 in ((1.0, 26893), (2.0, 25918)):
+        scene = PAPER_SCENE.replace(stretch=lam)
+        for level in (0,):
+            a, b = _mesh(scene, level), _mesh(scene, level, "wide")
+            assert np.array_equal(a.nodes, b.nodes) and np.array_equal(a.triangles, b.triangles)
+        h = scene.prestretched_thickness
+        for level in (1, 2, 3):
+            m = _mesh(scene, level, "wide")
+            tip_r = m.drop_radius
+            xv = np.sort(m.nodes[: m.n_vertices][m.nodes[: m.n_vertices, 1] == 0.0, 0])  # base vertices
+            far = xv[(xv > tip_r + 3 * h) & (xv < m.length - 3 * h)]
+            assert np.diff(far).max() <= 1.5 * h * (1 + 1e-12)
+            assert _ndofs(m) < _ndofs(_mesh(scene, level))
+        assert _ndofs(_mesh(scene, 3, "wide")) == wide3
+
+
+def test_wide_mesh_changes_values_within_the_discretisation_error():
+    """A solve on the wide family agrees with the default one of the same refinement within the default's
+    own error estimate (lam = 1.5, gamma_l/2gamma_s = 0.3, refinement 2; reference: the default solve)."""
+    scene = PAPER_SCENE.replace(stretch=1.5, gamma_l=2 * PAPER_SCENE.gamma_s * 0.3)
+    d, w = solve(scene, refinement=2), solve(scene, refinement=2, mesh="wide")
+    assert w.ndofs < d.ndofs
+    assert abs(w.height - d.height) <= d.error["height"]
+    assert abs(w.angle_at(1e-6) - d.angle_at(1e-6)) <= d.error["theta_1um"]
+    assert abs(w.theta - d.theta) <= d.error["theta"]
+    assert math.isfinite(w.error["height"])  # its parent (level 1, the default mesh) was solved on the way
+
+
+def test_unknown_mesh_family_is_refused():
+    with pytest.raises(ValueError, match="mesh must be one of"):
+        solve(PAPER_SCENE, mesh="fine")
+    with pytest.raises(ValueError, match="mesh must be one of"):
+        level_options("fine", 2)
