@@ -12,9 +12,9 @@ heights), the far gap (``far_gap``, in prestretched thicknesses), and coarser in
 radius (``inner_divisions``/``switch_radius``).  Prints theta at the tip, theta(1 um), the height, the
 unknowns, the factorisations and the wall time of each (error estimate off).  Compare the values with the
 converged ones (tests/data/fem_reference.json) to see which zone carries the error.  Variants whose
-label starts with "W" apply their column cap in prestretched thicknesses at every level (``cap_h``: the
-cap in row heights is max(1.5, cap_h n/4), so levels 0 and 1 are the default meshes); the others apply
-their options at every level.
+label starts with "W" apply their column cap in prestretched thicknesses (``cap_h``: the cap in row
+heights is max(1.5, cap_h n/4), so level 0 is the default mesh) from level ``from_level`` on (default 0;
+the coarser levels are the default meshes); the others apply their options at every level.
 
 ``--target``: the mesh sized for the accuracy target (``FemOptions.mesh = "wide"`` at refinement 3) side
 by side with the default refinements 2 and 3, interleaved, best of ``--rounds`` wall times, on the scenes
@@ -45,12 +45,14 @@ VARIANTS = [("ref 1", 1, {}), ("ref 1, q = 1.25", 1, {"ring_ratio": 1.25}), ("re
             ("ref 2, cap 3 + grading 1.5", 2, {"column_cap": 3.0, "grading": 1.5}), ("ref 3", 3, {}),
             ("ref 2, far-end columns 0.75 within 5 h", 2, {"end_cap": 0.75, "end_zone": 5.0}),
             ("ref 3, cap 3", 3, {"column_cap": 3.0}), ("ref 3, cap 6", 3, {"column_cap": 6.0}),
-            ("ref 3, cap 12", 3, {"column_cap": 12.0}), ("ref 3, cap 6 beyond 2 h", 3, {"far_cap": 6.0, "far_cap_from": 2.0}),
-            ("ref 3, q = 1.25", 3, {"ring_ratio": 1.25}), ("ref 3, cap 6, q = 1.25", 3, {"column_cap": 6.0, "ring_ratio": 1.25}),
+            ("ref 3, cap 12", 3, {"column_cap": 12.0}), ("ref 3, q = 1.25", 3, {"ring_ratio": 1.25}), ("ref 3, cap 6, q = 1.25", 3, {"column_cap": 6.0, "ring_ratio": 1.25}),
             ("ref 3, cap 12, q = 1.25", 3, {"column_cap": 12.0, "ring_ratio": 1.25}),
             ("ref 3, n = 16 inside 0.01 h", 3, {"inner_divisions": 16, "switch_radius_h": 0.01}),
-            ("W ref 3, columns <= 0.75 h", 3, {"cap_h": 0.75}), ("W ref 3, columns <= 1.5 h (wide)", 3, {"cap_h": 1.5}),
-            ("W ref 3, columns <= 3 h", 3, {"cap_h": 3.0})]
+            ("W ref 3, columns <= 0.75 h", 3, {"cap_h": 0.75}), ("W ref 3, columns <= 1.5 h", 3, {"cap_h": 1.5}),
+            ("W ref 3, columns <= 3 h", 3, {"cap_h": 3.0}),
+            ("W3 ref 3, columns <= 1.5 h at level 3 only (mesh='wide')", 3, {"cap_h": 1.5, "from_level": 3}),
+            ("W3 ref 3, columns <= 3 h at level 3 only", 3, {"cap_h": 3.0, "from_level": 3}),
+            ("W3 ref 3, columns <= 1.5 h, q = 1 + 6/n at level 3 only", 3, {"cap_h": 1.5, "from_level": 3, "ring_a": 6.0})]
 DATA = Path(__file__).resolve().parents[1] / "tests" / "data" / "fem_reference.json"
 
 
@@ -61,11 +63,16 @@ def _mesh_options(scene, kw):
     if "switch_radius_h" in kw:
         kw["switch_radius"] = kw.pop("switch_radius_h") * h
     cap_h = kw.pop("cap_h", None)
+    from_level = kw.pop("from_level", 0)
+    ring_a = kw.pop("ring_a", None)
 
     def options(level):
         if cap_h is None:
             return kw
-        return {**kw, "column_cap": max(1.5, cap_h * 2 ** level)}
+        if level < from_level:
+            return {}
+        ring = {} if ring_a is None else {"ring_ratio": 1.0 + ring_a / (4 * 2 ** level)}
+        return {**kw, **ring, "column_cap": max(1.5, cap_h * 2 ** level)}
     return options
 
 
@@ -124,7 +131,7 @@ def target(scenes, rounds):
                   f"{'met' if ok else 'missed'} |", flush=True)
 
 
-def main(argv=None):def main(argv=None):
+def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--lam", type=float, nargs="+", default=[0.75, 1.0, 1.5, 2.0])
     ap.add_argument("--ratio", type=float, default=0.8)

@@ -7,6 +7,7 @@ import pytest
 
 from softridge.fem import solve
 from softridge.fem.mesh import build_mesh, level_options
+from softridge.fem.post import height
 from softridge.scene import PAPER_SCENE
 
 
@@ -32,36 +33,36 @@ def test_default_levels_are_unchanged(lam, level, ndofs):
 
 
 def test_wide_family_keeps_the_coarse_levels_and_thins_the_fine_ones():
-    """'wide': level 0 is the default mesh node for node (the load continuation of the nested solve is
-    the default one); from level 1 on, the columns are at most 1.5 h wide, so fewer unknowns.
-    Reference: the default meshes; the level-3 counts at lam = 1 and 2 (26893, 25918, against 44526 and
-    61569) are those of benchmarks/README.md ("Mesh sized for the target")."""
-    for lam, wide3 in ((1.0, 26893), (2.0, 25918)):
+    """'wide': levels 0-2 are the default meshes node for node (the nested solve's continuation and the
+    error estimate's parent of level 3 are the default ones); from level 3 on, the columns of the blocks
+    are at most 1.5 h wide, so fewer unknowns.  Reference: the default meshes; the level-3 counts on the
+    paper's scene (27603, 26893, 25918 at lam 0.75, 1, 2, against 42695, 44526, 61569) are those of
+    benchmarks/README.md ("Mesh sized for the target")."""
+    for lam, wide3 in ((0.75, 27603), (1.0, 26893), (2.0, 25918)):
         scene = PAPER_SCENE.replace(stretch=lam)
-        for level in (0,):
+        for level in (0, 1, 2):
             a, b = _mesh(scene, level), _mesh(scene, level, "wide")
             assert np.array_equal(a.nodes, b.nodes) and np.array_equal(a.triangles, b.triangles)
         h = scene.prestretched_thickness
-        for level in (1, 2, 3):
-            m = _mesh(scene, level, "wide")
-            tip_r = m.drop_radius
-            xv = np.sort(m.nodes[: m.n_vertices][m.nodes[: m.n_vertices, 1] == 0.0, 0])  # base vertices
-            far = xv[(xv > tip_r + 3 * h) & (xv < m.length - 3 * h)]
-            assert np.diff(far).max() <= 1.5 * h * (1 + 1e-12)
-            assert _ndofs(m) < _ndofs(_mesh(scene, level))
-        assert _ndofs(_mesh(scene, 3, "wide")) == wide3
+        m = _mesh(scene, 3, "wide")
+        xv = np.sort(m.nodes[: m.n_vertices][m.nodes[: m.n_vertices, 1] == 0.0, 0])  # base vertices
+        far = xv[(xv > m.drop_radius + 3 * h) & (xv < m.length - 3 * h)]
+        assert 1.4 * h < np.diff(far).max() <= 1.5 * h * (1 + 1e-12)
+        assert _ndofs(m) == wide3 < _ndofs(_mesh(scene, 3))
 
 
 def test_wide_mesh_changes_values_within_the_discretisation_error():
-    """A solve on the wide family agrees with the default one of the same refinement within the default's
-    own error estimate (lam = 1.5, gamma_l/2gamma_s = 0.3, refinement 2; reference: the default solve)."""
-    scene = PAPER_SCENE.replace(stretch=1.5, gamma_l=2 * PAPER_SCENE.gamma_s * 0.3)
-    d, w = solve(scene, refinement=2), solve(scene, refinement=2, mesh="wide")
+    """A refinement-3 solve on the wide family agrees with the default one within the default's own error
+    estimate, and its estimate comes from the default level 2 (lam = 1.2, gamma_l/2gamma_s = 0.5;
+    reference: the default refinement-3 and refinement-2 solves)."""
+    scene = PAPER_SCENE.replace(stretch=1.2, gamma_l=2 * PAPER_SCENE.gamma_s * 0.5)
+    d, w = solve(scene, refinement=3), solve(scene, refinement=3, mesh="wide")
     assert w.ndofs < d.ndofs
     assert abs(w.height - d.height) <= d.error["height"]
     assert abs(w.angle_at(1e-6) - d.angle_at(1e-6)) <= d.error["theta_1um"]
     assert abs(w.theta - d.theta) <= d.error["theta"]
-    assert math.isfinite(w.error["height"])  # its parent (level 1, the default mesh) was solved on the way
+    pm, pu, _ = d._parent
+    assert w.error["height"] == pytest.approx(abs(w.height - height(pm, pu)), rel=1e-9)
 
 
 def test_unknown_mesh_family_is_refused():

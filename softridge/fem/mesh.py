@@ -13,6 +13,10 @@ Construction (no mesh generator, every boundary tag set by construction, never f
   fill [0, rho - h] and [rho + h, L]; the column width grows geometrically away from the tip and is
   capped at ``COLUMN_CAP h * 4/n`` (1.5 row heights).  Corner quads are split by the diagonal through the corner, so no triangle
   has edges on two constrained sides.
+* a small drop, rho < 2 h: the mesh is built with its contact line at rho_c = min(2 h, h + rho) and its
+  wet side is then compressed toward the axis (:func:`_compress_left`): unchanged within
+  min(h, rho/2) of the contact line and on the dry side, uniformly compressed in r' beyond (elements up
+  to (rho_c - rho/2)/(rho/2) times taller than wide there, 41 at rho/h = 0.05).
 
 Node tags are bit masks (AXIS r'=0, BASE z'=0, FAR r'=L, TOP z'=h).  P2 mid-edge nodes carry the AND of
 their end tags, which is exact because every boundary edge joins two consecutive boundary vertices.
@@ -40,24 +44,28 @@ MESHES = ("default", "wide")
 """Mesh families of :func:`level_options` (``FemOptions.mesh``)."""
 WIDE_COLUMNS = 1.5
 """Column cap of the "wide" family, in prestretched thicknesses h."""
+WIDE_FROM = 3
+"""First level of the "wide" family that differs from the default one."""
 
 
 def level_options(mesh: str, level: int) -> dict:
     """Keyword arguments of :func:`build_mesh` for level ``level`` of the mesh family ``mesh``.
 
-    "default": none (columns capped at :data:`COLUMN_CAP` row heights, h / (n/4) each).  "wide": columns
-    capped at max(COLUMN_CAP row heights, WIDE_COLUMNS h): level 0 is the default mesh (so the load
-    continuation of the nested solve, which runs on level 0, is the default one), and from level 1 on the
-    columns stop at 1.5 h instead of 0.75 h (level 1), 0.375 h (level 2) or 0.19 h (level 3).  Far from the contact line
-    the field varies on the scale h in r' (the n/4 rows resolve its depth dependence); on the paper's scene
-    the wide columns change the level-3 values by <= 0.002 % in height and 1e-5 deg in angle at lam 0.75-2
-    with 37-58 % fewer unknowns (benchmarks/README.md, "Mesh sized for the target").
+    "default": none (columns capped at :data:`COLUMN_CAP` row heights, h / (n/4) each).  "wide": the
+    default meshes up to level 2 (the nested solve's continuation and its first full-load levels are the
+    default ones, and the error estimate of level 3 has the default refinement-2 mesh as its parent); from
+    level 3 on the columns of the structured blocks are capped at WIDE_COLUMNS h instead of 1.5 row heights
+    (0.19 h at level 3).  Away from the contact line the field varies on the scale h along r', and the
+    n/4 rows resolve its depth: on the paper's scene the wide level 3 is within 0.002 % in height and
+    1e-4 deg in angle of the default level 3 at lam 0.75-2, with 35-58 % fewer unknowns
+    (benchmarks/README.md, "Mesh sized for the target").  Only the columns change: a different ring ratio
+    on the finest level alone (1 + 6/n) made its full-load Newton from level 2 stall at lam = 0.75.
     """
-    if mesh == "default":
+    if mesh not in MESHES:
+        raise ValueError(f"mesh must be one of {MESHES}, got {mesh!r}")
+    if mesh == "default" or level < WIDE_FROM:
         return {}
-    if mesh == "wide":
-        return {"column_cap": max(COLUMN_CAP, WIDE_COLUMNS * divisions_for(level) / 4)}
-    raise ValueError(f"mesh must be one of {MESHES}, got {mesh!r}")
+    return {"column_cap": WIDE_COLUMNS * divisions_for(level) / 4}
 
 
 @dataclass(frozen=True, eq=False)
@@ -241,8 +249,8 @@ _TRANSITION_GAP = {4: 0.9, 8: 0.6}
 def build_mesh(drop_radius: float, thickness: float, length: float, *, refinement: int = 3,
                h_min: float, ring_ratio: float | None = None, column_cap: float | None = None,
                inner_divisions: int | None = None, inner_ratio: float | None = None,
-               switch_radius: float | None = None, grading: float = 1.0, far_cap: float | None = None,
-               far_cap_from: float = 0.0, end_cap: float | None = None, end_zone: float = 0.0) -> Mesh:
+               switch_radius: float | None = None, grading: float = 1.0, end_cap: float | None = None,
+               end_zone: float = 0.0) -> Mesh:
     """Build the graded mesh (see the module docstring).
 
     Parameters
@@ -261,18 +269,26 @@ def build_mesh(drop_radius: float, thickness: float, length: float, *, refinemen
         Target ratio q of consecutive ring radii once the rings have n divisions (default 1 + 4/n).
     column_cap : float, optional
         Largest column width of the structured blocks in row heights h/(n/4) (default :data:`COLUMN_CAP`).
+    inner_divisions, inner_ratio, switch_radius : optional
+        Coarser self-similar rings (``inner_divisions`` < n divisions, ratio ``inner_ratio``) up to
+        ``switch_radius`` (m), then the doublings to n.
+    grading : float
+        Depths of the points on the rings' vertical sides and of the blocks' rows at t**grading (t uniform in
+        [0, 1]); 1: uniform.
+    end_cap, end_zone : float, optional
+        Columns of the far block within ``end_zone`` h of r' = L capped at ``end_cap`` row heights, graded
+        down to it with the ring ratio.
     """
     kw = {"ring_ratio": ring_ratio, "column_cap": column_cap, "inner_divisions": inner_divisions,
-          "inner_ratio": inner_ratio, "switch_radius": switch_radius, "grading": grading, "far_cap": far_cap,
-          "far_cap_from": far_cap_from, "end_cap": end_cap, "end_zone": end_zone}
+          "inner_ratio": inner_ratio, "switch_radius": switch_radius, "grading": grading, "end_cap": end_cap,
+          "end_zone": end_zone}
     first = _build(drop_radius, thickness, length, refinement, h_min, **kw)
     # the shortest edge lies in the first rings, which scale with the core radius: rescale it once
     return _build(drop_radius, thickness, length, refinement, h_min * h_min / first.h_min, **kw)
 
 
 def _build(drop_radius, thickness, length, refinement, h_min, ring_ratio=None, column_cap=None,
-           inner_divisions=None, inner_ratio=None, switch_radius=None, grading=1.0, far_cap=None, far_cap_from=0.0,
-           end_cap=None, end_zone=0.0):
+           inner_divisions=None, inner_ratio=None, switch_radius=None, grading=1.0, end_cap=None, end_zone=0.0):
     rho, h, L = float(drop_radius), float(thickness), float(length)
     n = divisions_for(refinement)
     for name, v in (("drop_radius", rho), ("thickness", h), ("length", L), ("h_min", h_min)):
@@ -348,10 +364,9 @@ def _build(drop_radius, thickness, length, refinement, h_min, ring_ratio=None, c
     w0 = h * (1.0 - 1.0 / q)
 
     def cap_at(pos, span, far_end):
-        c = cap if far_cap is None or pos < far_cap_from * h else far_cap * dz
         if far_end and end_cap is not None:  # graded back down to end_cap within end_zone h of r' = L
-            c = min(c, end_cap * dz + (q - 1.0) * max(0.0, span - end_zone * h - pos))
-        return c
+            return min(cap, end_cap * dz + (q - 1.0) * max(0.0, span - end_zone * h - pos))
+        return cap
 
     def column_offsets(span, far_end):
         """Distances from the ring side to the column lines, last one = span exactly."""

@@ -113,10 +113,10 @@ class FemOptions:
         continuation on the requested level only.  Both give the same solution where it is unique.
     mesh : {"default", "wide"}
         Mesh family of the levels (``softridge.fem.mesh.level_options``): "wide" caps the columns of the
-        structured blocks at 1.5 h instead of 1.5 row heights (the same mesh at level 0, fewer unknowns
-        from level 1 on); refinement 3 with "wide" meets theta(1 um) within 0.05 deg, the tip
-        angle within 0.1 deg and the height within 0.05 % on the paper's scene at lam 0.75-2
-        (benchmarks/README.md).
+        structured blocks at 1.5 h instead of 1.5 row heights from level 3 on (levels 0-2 are the default
+        meshes).  Refinement 3 with "wide" meets theta(1 um) within 0.05 deg, the tip angle within 0.1 deg
+        and the height within 0.05 % of refinement 4 on the paper's scene at lam 0.75-2 with 26-28k
+        unknowns (benchmarks/README.md).
     max_time : float or None
         Time budget of the solve (s); beyond it :class:`FemConvergenceError` (reason "time") is raised.
         Default (None): 60 s at refinement 1, times 4 per refinement level (reported in
