@@ -13,10 +13,13 @@ Construction (no mesh generator, every boundary tag set by construction, never f
   fill [0, rho - h] and [rho + h, L]; the column width grows geometrically away from the tip and is
   capped at ``COLUMN_CAP h * 4/n`` (1.5 row heights).  Corner quads are split by the diagonal through the corner, so no triangle
   has edges on two constrained sides.
-* a small drop, rho < 2 h: the mesh is built with its contact line at rho_c = min(2 h, h + rho) and its
-  wet side is then compressed toward the axis (:func:`_compress_left`): unchanged within
-  min(h, rho/2) of the contact line and on the dry side, uniformly compressed in r' beyond (elements up
-  to (rho_c - rho/2)/(rho/2) times taller than wide there, 41 at rho/h = 0.05).
+* small drops.  rho <= h / CLIP_RATIO: the rings grow up to radius rho exactly (that ring's left side is a
+  piece of the axis), and every ring beyond is clipped by the axis: it starts there, at (0, h - R), and
+  the strip between two clipped rings is triangulated along their arc parameter (:func:`_zipper`); the
+  last ring (radius h) reaches the base, and there is no left block.  h / CLIP_RATIO < rho < 2 h: the mesh
+  is built with its contact line at rho_c = min(2 h, h + rho) and its wet side is then compressed toward
+  the axis (:func:`_compress_left`; unchanged within rho/2 of the contact line and on the dry side,
+  elements at most 4 times taller than wide beyond).
 
 Node tags are bit masks (AXIS r'=0, BASE z'=0, FAR r'=L, TOP z'=h).  P2 mid-edge nodes carry the AND of
 their end tags, which is exact because every boundary edge joins two consecutive boundary vertices.
@@ -199,15 +202,19 @@ def _side_depths(t, grading):
 
 def _half_square(rho, h, radius, m, grading=1.0):
     """Points j = 0..m along the half-square of L-inf radius ``radius`` around (rho, h), from the top-left
-    end (rho - R, h) down, along the bottom, and up to the top-right end (rho + R, h)."""
+    end (rho - R, h) down, along the bottom, and up to the top-right end (rho + R, h); and their arc
+    parameters s in [0, 4] (units of R)."""
     s = np.arange(m + 1) * (4.0 / m)  # arc parameter in units of R, 0..4
     if grading != 1.0:
         s = np.where(s <= 1, _side_depths(s, grading), np.where(s >= 3, 4.0 - _side_depths(4.0 - s, grading), s))
     x = np.where(s <= 1, -1.0, np.where(s <= 3, s - 2.0, 1.0))
     z = np.where(s <= 1, -s, np.where(s <= 3, -1.0, s - 4.0))
-    return rho + radius * x, h + radius * z
+    return rho + radius * x, h + radius * z, s
 
 
+CLIP_RATIO = 1.5
+"""Drops with rho <= h / CLIP_RATIO get rings clipped by the axis; larger ones up to 2 h the compressed
+left side (module docstring)."""
 SMALL_DROP_ZONE = 0.5
 """A small drop (rho < 2 h): radius of the undistorted zone around the contact line, min(h,
 SMALL_DROP_ZONE rho) (see :func:`_compress_left`)."""
@@ -219,21 +226,30 @@ def _area2(xy, tri):
     return (v[:, 1, 0] - v[:, 0, 0]) * (v[:, 2, 1] - v[:, 0, 1]) - (v[:, 2, 0] - v[:, 0, 0]) * (v[:, 1, 1] - v[:, 0, 1])
 
 
-def _compress_left(xy, rho_c, rho, h, core):
-    """Map a mesh built with its contact line at ``rho_c`` = min(2 h, h + rho) onto a small drop's rho < 2 h.
+def _zipper(b, a, sa, c, sc):
+    """Triangulate the strip between two chains of vertices ``a`` (inner) and ``c`` (outer), both running from
+    the axis to the top surface, advancing along the one whose next arc parameter (``sa``, ``sc``) is smaller."""
+    i = j = 0
+    while i < len(a) - 1 or j < len(c) - 1:
+        if j == len(c) - 1 or (i < len(a) - 1 and sa[i + 1] <= sc[j + 1]):
+            b.tri(a[i], c[j], a[i + 1])
+            i += 1
+        else:
+            b.tri(a[i], c[j], c[j + 1])
+            j += 1
+
+
+def _compress_left(xy, rho_c, rho, h):
+    """Map a mesh built with its contact line at ``rho_c`` = min(2 h, h + rho) onto a drop's rho < 2 h.
 
     Points within d0 = min(h, SMALL_DROP_ZONE rho) to the left of the contact line, and every point to the
     right of it, are shifted by rho - rho_c (unchanged shape); the points farther left, r' in [0, rho_c - d0],
     are compressed uniformly onto [0, rho - d0].  The rings around the contact line thus stay square up to
     the distance d0 (and on the right and below the contact line up to h), the rest of the wet side is
-    compressed horizontally by (rho - d0) / (rho_c - d0); the topology and every boundary tag are unchanged.
-    ``core`` (m): the innermost rings (up to the first with all divisions), which must lie inside d0.
+    compressed horizontally by (rho - d0) / (rho_c - d0) (>= 1/4 for rho >= h / CLIP_RATIO); the topology
+    and every boundary tag are unchanged.
     """
     d0 = min(h, SMALL_DROP_ZONE * rho)
-    if d0 <= core:
-        raise ValueError(f"drop_radius {rho!r} m is too small for the FEM mesh: its undistorted zone "
-                         f"{SMALL_DROP_ZONE:g} rho must contain the innermost rings (radius {core:.3g} m, "
-                         f"set by h_min)")
     x = xy[:, 0]
     out = xy.copy()
     near = x >= rho_c - d0
@@ -296,11 +312,13 @@ def _build(drop_radius, thickness, length, refinement, h_min, ring_ratio=None, c
             raise ValueError(f"{name} must be finite and > 0, got {v!r}")
     if L - rho < 2.0 * h:
         raise ValueError(f"length must be >= drop_radius + 2 h ({rho + 2 * h:.3g} m), got {L!r}")
-    # a small drop (rho < 2 h) is built at rho_c = min(2 h, h + rho) and then compressed toward the axis
-    # (_compress_left)
+    # h / CLIP_RATIO < rho < 2 h: built at rho_c = min(2 h, h + rho), then compressed toward the axis
+    # (_compress_left); rho <= h / CLIP_RATIO: the rings beyond radius rho are clipped by the axis
+    clipped = rho * CLIP_RATIO <= h
     rho_true, L_true = rho, L
-    rho = max(rho, min(2.0 * h, h + rho))
-    L = L_true + (rho - rho_true)
+    if not clipped:
+        rho = max(rho, min(2.0 * h, h + rho))
+        L = L_true + (rho - rho_true)
 
     # ---- ring radii ------------------------------------------------------------------------------
     divs = [4]
@@ -324,25 +342,53 @@ def _build(drop_radius, thickness, length, refinement, h_min, ring_ratio=None, c
     if radii[-1] * q_target > h:
         raise ValueError(f"h_min must be <= {h / (radii[-1] / h_min * q_target):.3g} m for refinement "
                          f"{refinement}, got {h_min!r}")
-    n_reg = max(1, math.ceil(math.log(h / radii[-1]) / math.log(q_target)))
-    q = (h / radii[-1]) ** (1.0 / n_reg)
-    for _ in range(n_reg):
-        radii.append(radii[-1] * q)
-        divs.append(n)
-    radii[-1] = h  # exact
+    if clipped and radii[-1] * q_target > rho:
+        raise ValueError(f"drop_radius {rho!r} m is too small for the FEM mesh: the innermost rings around the "
+                         f"contact line (radius {radii[-1] * q_target:.3g} m, set by h_min) must fit between it and "
+                         f"the axis")
+
+    def geometric_to(target):
+        n_reg = max(1, math.ceil(math.log(target / radii[-1]) / math.log(q_target)))
+        ratio = (target / radii[-1]) ** (1.0 / n_reg)
+        for _ in range(n_reg):
+            radii.append(radii[-1] * ratio)
+            divs.append(n)
+        radii[-1] = target  # exact
+        return ratio
+
+    q = geometric_to(rho if clipped else h)  # clipped: one ring of radius rho exactly (its left side is the axis)
+    if clipped and rho < h:
+        q = geometric_to(h)
 
     b = _Builder()
     tip = b.add(rho, h, TOP)
     prev = None
+    prev_s = None
     for k, (R, m) in enumerate(zip(radii, divs)):
-        x, z = _half_square(rho, h, R, m, grading)
+        x, z, s_arc = _half_square(rho, h, R, m, grading)
         last = k == len(radii) - 1
         ids = []
-        for j in range(m + 1):
+        keep = range(m + 1)
+        if clipped and R > rho:  # clipped by the axis: it starts there, at arc parameter s0
+            s0 = 2.0 - rho / R
+            keep = [j for j in range(m + 1) if s_arc[j] > s0 + 0.3 * 4.0 / m]
+            ids.append(b.add(0.0, h - R, AXIS | (BASE if last else 0)))
+            s_ids = [s0] + [s_arc[j] for j in keep]
+        else:
+            s_ids = list(s_arc)
+        for j in keep:
             tag = TOP if j in (0, m) else 0
             if last and m // 4 <= j <= 3 * m // 4:
                 tag |= BASE
+            if clipped and R == rho and j <= m // 4:  # the ring of radius rho: its left side is the axis
+                tag |= AXIS
             ids.append(b.add(x[j], z[j], tag))
+        if clipped and R > rho:  # strip to the previous ring, which starts on the axis at its first point
+            a, sa = (prev[m // 4:], prev_s[m // 4:]) if radii[k - 1] == rho else (prev, prev_s)
+            _zipper(b, a, sa, ids, s_ids)
+            prev, prev_s = ids, s_ids
+            continue
+        prev_s = s_ids
         if prev is None:
             for j in range(m):
                 b.tri(tip, ids[j], ids[j + 1])
@@ -357,7 +403,7 @@ def _build(drop_radius, thickness, length, refinement, h_min, ring_ratio=None, c
                 b.tri(a0, A1, a1)
                 b.tri(a1, A1, A2)
         prev = ids
-    ring = prev  # last ring: left side is ring[0..n/4] (top->base), right side ring[3n/4..n] (base->top)
+    ring = prev  # last ring: left side is ring[0..n/4] (top->base), right side ring[-1-n/4..-1] (base->top)
     rows = n // 4
     dz = h / rows
     cap = (COLUMN_CAP if column_cap is None else float(column_cap)) * dz
@@ -383,7 +429,7 @@ def _build(drop_radius, thickness, length, refinement, h_min, ring_ratio=None, c
         return d
 
     left_side = [ring[j] for j in range(rows + 1)]  # z from h down to 0
-    right_side = [ring[n - j] for j in range(rows + 1)]  # z from h down to 0
+    right_side = [ring[len(ring) - 1 - j] for j in range(rows + 1)]  # z from h down to 0
 
     def block(side_ids, x_side, direction, span, outer_tag):
         offs = column_offsets(span, outer_tag == FAR)
@@ -405,7 +451,8 @@ def _build(drop_radius, thickness, length, refinement, h_min, ring_ratio=None, c
                 b.quad(a, bb, c, d, diagonal="ac")
         return cols
 
-    block(left_side, rho - h, -1.0, rho - h, AXIS)
+    if not clipped:
+        block(left_side, rho - h, -1.0, rho - h, AXIS)
     block(right_side, rho + h, +1.0, L - rho - h, FAR)
 
     xy = np.array(b.xy)
@@ -415,8 +462,7 @@ def _build(drop_radius, thickness, length, refinement, h_min, ring_ratio=None, c
     flip = _area2(xy, tri) < 0
     tri[flip] = tri[flip][:, [0, 2, 1]]
     if rho_true < rho:
-        n_full = radii[divs.index(n)]  # the rings with all n divisions start here
-        xy = _compress_left(xy, rho, rho_true, h, n_full)
+        xy = _compress_left(xy, rho, rho_true, h)
         rho, L = rho_true, L_true
         xy[tip, 0] = rho  # exact after the shift, as the far end
         xy[(tag & FAR) != 0, 0] = L
