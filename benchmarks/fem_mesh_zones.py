@@ -3,7 +3,7 @@
 Usage::
 
     python benchmarks/fem_mesh_zones.py [--lam 0.75 1 1.5 2] [--ratio 0.8] [--variants LABEL ...]
-    python benchmarks/fem_mesh_zones.py --target [--rounds 3] [--scenes lam0.75_r0.8 ...]
+    python benchmarks/fem_mesh_zones.py --target [--rounds 3] [--scenes lam0.75_r0.8 ...] [--extra 1:0.5]
 
 For each lam on the paper's scene, the default solve's mesh family (``softridge.fem.mesh.build_mesh``) at
 refinement 1 and 2 with one zone changed: the ring ratio q (radial resolution of the graded rings around
@@ -99,11 +99,20 @@ TARGET = {"theta": 0.1, "theta_1um": 0.05, "height": 0.05}  # deg, deg, %
 CODES = [("ref 2", {"refinement": 2}), ("ref 3", {"refinement": 3}), ("wide ref 3", {"refinement": 3, "mesh": "wide"})]
 
 
-def target(scenes, rounds):
-    """The mesh sized for the target beside refinements 2 and 3 (module docstring)."""
+def target(scenes, rounds, extra=()):
+    """The mesh sized for the target beside refinements 2 and 3 (module docstring); ``extra``: "lam:ratio"
+    scenes of the paper's, their refinement-4 reference solved in this run."""
     from softridge.scene import Scene
 
     data = json.loads(DATA.read_text())["scenes"]
+    for spec in extra:
+        lam, ratio = map(float, spec.split(":"))
+        scene = P.replace(stretch=lam, gamma_l=2 * ratio * P.gamma_s)
+        r4 = sol.solve(scene, refinement=4, error_estimate=False)
+        name = f"lam{lam:g}_r{ratio:g} (ref 4 solved here)"
+        data[name] = {"scene": {k: getattr(scene, k) for k in data[scenes[0]]["scene"]},
+                      "reference": {"theta": r4.theta, "theta_1um": r4.angle_at(1e-6), "height": r4.height}}
+        scenes = [*scenes, name]
     print("| scene | mesh | dofs | time [s] (best of %d) | factorisations | theta tip err [deg] | est. (eff.) | "
           "theta(1um) err [deg] | est. (eff.) | height err [%%] | est. (eff.) | target |" % rounds)
     print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|", flush=True)
@@ -138,12 +147,14 @@ def main(argv=None):
     ap.add_argument("--variants", nargs="+", help="labels (prefixes) of the variants to run (default all)")
     ap.add_argument("--target", action="store_true", help="the target mesh beside refinements 2 and 3")
     ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--extra", nargs="*", default=[], metavar="LAM:RATIO",
+                    help="--target: more scenes, their refinement-4 reference solved in the run (e.g. 1:0.5)")
     ap.add_argument("--scenes", nargs="+", default=["lam0.75_r0.8", "lam1_r0.8", "lam1.5_r0.8", "lam2_r0.8",
                                                      "lam1_r0.9", "lam1.2_r0.5"])
     args = ap.parse_args(argv)
     sol.solve(P.replace(gamma_l=1e-3), refinement=1)  # compile / load the Numba cache
     if args.target:
-        return target(args.scenes, args.rounds)
+        return target(args.scenes, args.rounds, args.extra)
     variants = [v for v in VARIANTS if not args.variants or any(v[0].startswith(p) for p in args.variants)]
     for lam in args.lam:
         s = P.replace(stretch=lam, gamma_l=2 * args.ratio * P.gamma_s)

@@ -216,8 +216,8 @@ CLIP_RATIO = 1.5
 """Drops with rho <= h / CLIP_RATIO get rings clipped by the axis; larger ones up to 2 h the compressed
 left side (module docstring)."""
 SMALL_DROP_ZONE = 0.5
-"""A small drop (rho < 2 h): radius of the undistorted zone around the contact line, min(h,
-SMALL_DROP_ZONE rho) (see :func:`_compress_left`)."""
+"""The compressed wet side (h / CLIP_RATIO < rho < 2 h): radius of the undistorted zone around the contact
+line, min(h, SMALL_DROP_ZONE rho) (see :func:`_compress_left`)."""
 
 
 def _area2(xy, tri):
