@@ -1,5 +1,6 @@
-"""Numba kernel of the bulk element loop, both kinematics (same maths as ``forms.bulk_density`` and the
-B-matrix products of the numpy path in ``assembly``, which is the reference it is tested against).
+"""Numba kernels of the assembly: the bulk element loop, both kinematics (same maths as ``forms.bulk_density`` and the
+B-matrix products of the numpy path in ``assembly``, which is the reference it is tested against), the CSR pattern with the scatter map of the element entries, and the
+scatter itself.
 
 Imported lazily by ``softridge.fem.assembly`` (Numba is never imported by light commands).
 """
@@ -139,3 +140,67 @@ def scatter_add(data, slots, vals):
         k = slots[i]
         if k >= 0:
             data[k] += vals[i]
+
+
+@njit(cache=True)
+def csr_pattern(eptr, erow, ecol, n):
+    """CSR pattern of an assembled matrix and the slot of every element entry in its data array.
+
+    Element k has the dofs ``erow[eptr[k]:eptr[k + 1]]`` (rows) and ``ecol[...]`` (columns, same length m_k)
+    and contributes the m_k x m_k entries (a, b) -> (erow[a], ecol[b]), row-major, element after element; a
+    negative row or column drops the entry.  Returns ``indptr`` (n + 1,), ``indices`` (columns sorted within
+    each row) and ``slots`` (one per entry in that order: its index in the CSR data array, -1 if dropped),
+    the same as sorting the keys row * n + col of the kept entries (``np.unique``) but in O(entries).
+    """
+    n_el = len(eptr) - 1
+    m = 0
+    for k in range(n_el):
+        w = eptr[k + 1] - eptr[k]
+        m += w * w
+    count = np.zeros(n + 1, np.int64)
+    for k in range(n_el):
+        for a in range(eptr[k], eptr[k + 1]):
+            r = erow[a]
+            if r < 0:
+                continue
+            for b in range(eptr[k], eptr[k + 1]):
+                if ecol[b] >= 0:
+                    count[r + 1] += 1
+    for r in range(n):
+        count[r + 1] += count[r]
+    # the kept entries bucketed by row (entry index and column), in entry order within a row
+    fill = count[:n].copy()
+    ent = np.empty(count[n], np.int64)
+    col = np.empty(count[n], np.int64)
+    i = 0
+    for k in range(n_el):
+        for a in range(eptr[k], eptr[k + 1]):
+            r = erow[a]
+            for b in range(eptr[k], eptr[k + 1]):
+                c = ecol[b]
+                if r >= 0 and c >= 0:
+                    ent[fill[r]] = i
+                    col[fill[r]] = c
+                    fill[r] += 1
+                i += 1
+    slots = np.full(m, -1, np.int64)
+    indptr = np.zeros(n + 1, np.int64)
+    indices = np.empty(count[n], np.int64)
+    mark = np.full(n, -1, np.int64)
+    pos = np.empty(n, np.int64)
+    nnz = 0
+    for r in range(n):
+        start = nnz
+        for j in range(count[r], count[r + 1]):
+            c = col[j]
+            if mark[c] != r:
+                mark[c] = r
+                indices[nnz] = c
+                nnz += 1
+        indices[start:nnz] = np.sort(indices[start:nnz])
+        for j in range(start, nnz):
+            pos[indices[j]] = j
+        for j in range(count[r], count[r + 1]):
+            slots[ent[j]] = pos[col[j]]
+        indptr[r + 1] = nnz
+    return indptr, indices[:nnz].copy(), slots

@@ -34,7 +34,7 @@ tied one stalled near gamma_l/2gamma_s = 0.7 at refinements 1 and 2), so :func:`
 untied and ties only on a stall.
 
 The tangent is assembled directly into the CSR matrix of the free dofs (Dirichlet dofs removed), through
-a scatter map computed once.
+a scatter map computed once, in one pass over the element entries (``_numba_bulk.csr_pattern``).
 """
 
 from __future__ import annotations
@@ -128,14 +128,14 @@ class Assembler:
         self.dNdx = emap.gradients(dNr)  # (ne, nq, 6, 2)
         self.rq = emap.points(N)[..., 0]  # r' at quadrature points (> 0)
         self.wt = wq[None, :] * emap.det[:, None] * kin.measure(self.rq)
-        nq = len(wq)
-        B = np.zeros((ne, nq, 5, 12))
-        for i in range(2):
-            for j in range(2):
-                B[:, :, 2 * i + j, i::2] = self.dNdx[:, :, :, j]
-        B[:, :, 4, 0::2] = kin.hoop_row(N[None, :, :], self.rq[:, :, None])
-        self.B = B
-        self._Bt = np.ascontiguousarray(B.transpose(0, 1, 3, 2))
+        if backend == "numpy":  # the B matrices of the vectorised reference (the compiled loop forms its own)
+            B = np.zeros((ne, len(wq), 5, 12))
+            for i in range(2):
+                for j in range(2):
+                    B[:, :, 2 * i + j, i::2] = self.dNdx[:, :, :, j]
+            B[:, :, 4, 0::2] = kin.hoop_row(N[None, :, :], self.rq[:, :, None])
+            self.B = B
+            self._Bt = np.ascontiguousarray(B.transpose(0, 1, 3, 2))
         # lumped volume of each pressure node (to normalise the constraint residual)
         self.p_volume = np.bincount(tri[:, :3].ravel(), weights=np.einsum("eq,qa->ea", self.wt, self.Np).ravel(),
                                     minlength=nv)
@@ -160,27 +160,23 @@ class Assembler:
             (np.zeros(0, dtype=np.int64), np.zeros(0), 0.0)
 
         # ---- sparsity and scatter map -------------------------------------------------------------
+        # element dof lists (bulk 15, surface 6, tie), rows and columns in free-dof numbering (-1: dropped)
         td = self._tie_dofs
-        rows = np.concatenate([np.broadcast_to(self.edofs[:, :, None], (ne, 15, 15)).ravel(),
-                               np.broadcast_to(self.sdofs[:, :, None], (len(te), 6, 6)).ravel(),
-                               np.repeat(td, len(td))])
-        cols = np.concatenate([np.broadcast_to(self.edofs[:, None, :], (ne, 15, 15)).ravel(),
-                               np.broadcast_to(self.sdofs[:, None, :], (len(te), 6, 6)).ravel(),
-                               np.tile(td, len(td))])
-        keep = (gidx[rows] >= 0) & (gidx[cols] >= 0)
+        ecol = gidx[np.concatenate([self.edofs.ravel(), self.sdofs.ravel(), td])]
+        erow = ecol.copy()
         if tip == "sliding":  # surface entries in the tip's horizontal row are dropped for the sliding tip
-            keep[ne * 225: ne * 225 + len(te) * 36] &= rows[ne * 225: ne * 225 + len(te) * 36] != self.tip_rdof
-        kept = np.nonzero(keep)[0]
-        keys = gidx[rows[kept]] * self.nfree + gidx[cols[kept]]
-        ukeys, inverse = np.unique(keys, return_inverse=True)
+            s0 = self.edofs.size
+            erow[s0: s0 + self.sdofs.size][self.sdofs.ravel() == self.tip_rdof] = -1
+        widths = np.repeat([15, 6, len(td)], [ne, len(te), 1 if len(td) else 0])
+        eptr = np.concatenate([[0], np.cumsum(widths)]).astype(np.int64)
+        from ._numba_bulk import csr_pattern
+
+        indptr, indices, self._slots = csr_pattern(eptr, erow, ecol, self.nfree)
         # slot in the CSR data array of every element entry (bulk 15 x 15, surface 6 x 6, tie), -1 if dropped
-        self._slots = np.full(len(rows), -1, dtype=np.int64)
-        self._slots[kept] = inverse.ravel()
         self._n_bulk_entries = ne * 225
-        r_ = ukeys // self.nfree
-        self._indices = (ukeys % self.nfree).astype(np.int32)
-        self._indptr = np.concatenate([[0], np.cumsum(np.bincount(r_, minlength=self.nfree))]).astype(np.int32)
-        self._nnz = len(ukeys)
+        self._indices = indices.astype(np.int32)
+        self._indptr = indptr.astype(np.int32)
+        self._nnz = len(indices)
 
         self.f_unit = np.zeros(self.ndof)
         self.f_unit[: self.n_u] = kin.dead_loads(mesh, contact_angle, drop_radius, laplace_pressure=laplace_pressure)
