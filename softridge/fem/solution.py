@@ -55,6 +55,14 @@ FULL_LOAD_CHORD = True
 with chord steps also for the untied tip, whose continuation runs without them (``solver.CAUTIOUS``):
 measured on the paper's scene, 1-2 instead of 3-4 factorisations on the finest level, the same values
 (benchmarks/README.md)."""
+KRYLOV_MIN_DOFS = 8000
+"""Newton at the full load from a coarser level's state on a level with at least this many free unknowns solves
+each new tangent by GMRES preconditioned with the level's latest factorisation (``NewtonOptions.krylov``) and
+factorises it only when GMRES does not converge: measured on the paper's scene at refinement 3, one
+factorisation on each of levels 2 and 3 instead of 1-2 (0.35 s each on level 3), the same values to the Newton
+tolerance.  Below, a factorisation costs about as much as the GMRES iterations that would replace it, and on the
+continuation of level 0 the inexact steps change the path (stalls and tip switches move), so both keep the
+factorisations (benchmarks/README.md, "FEM speed (session 6)")."""
 COARSE_CUTS = 3
 """A coarse level of the nested continuation hands over after this many consecutive step cuts (measured on
 the paper's scene: 1 and 2 hand over too early at lam = 0.75 and 1, where the finest level then runs most of
@@ -353,8 +361,10 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
     once); a tied stall is handed over to the next level.  Returns (x, assembler, stats, steps).
     """
     def run(asm, **kw):
-        full_load_newton = kw.get("t0", 0.0) >= 1.0 and FULL_LOAD_CHORD
-        opts = nopts if asm.tip_tie or full_load_newton else dataclasses.replace(nopts, **CAUTIOUS)
+        full_load = kw.get("t0", 0.0) >= 1.0
+        opts = nopts if asm.tip_tie or (full_load and FULL_LOAD_CHORD) else dataclasses.replace(nopts, **CAUTIOUS)
+        if full_load and asm.nfree >= KRYLOV_MIN_DOFS:
+            opts = dataclasses.replace(opts, krylov=True)
         return continuation(asm, scene.gamma_l, opts, f_ref=f_ref, progress=progress, stats=stats, **kw)
 
     def assembler(tie):
@@ -425,17 +435,20 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
     tie0 = bool(o.tip_tie) if (o.tip_tie is not None or o.tip != "sliding") else scene.stretch > 1.1
     tie = tie0
     state = None  # (mesh, x-vector of that mesh's assembler, load fraction)
-    totals = {"factor": 0, "newton": 0, "chord": 0, "solve": 0.0, "assembly": 0.0, "n_assembly": 0,
+    totals = {"factor": 0, "newton": 0, "chord": 0, "krylov": 0, "krylov_steps": 0, "solve": 0.0, "assembly": 0.0, "n_assembly": 0,
               "history": [], "levels": []}
     steps_all, levels = [], {}
 
     def account(stats, asm_timings, level, t_from, t_to, t_wall):
         totals["levels"].append({"level": level, "ndofs": 2 * mesh.n_nodes + mesh.n_vertices, "from": t_from,
                                  "to": t_to, "factorisations": stats.factor_count,
-                                 "newton_iterations": stats.newton_iterations, "time": t_wall})
+                                 "newton_iterations": stats.newton_iterations,
+                                 "krylov_iterations": stats.krylov_iterations, "time": t_wall})
         totals["factor"] += stats.factor_count
         totals["newton"] += stats.newton_iterations
         totals["chord"] += stats.chord_iterations
+        totals["krylov"] += stats.krylov_iterations
+        totals["krylov_steps"] += stats.krylov_steps
         totals["solve"] += stats.solve
         totals["assembly"] += asm_timings["assembly"]
         totals["n_assembly"] += asm_timings["n_assembly"]
@@ -602,6 +615,7 @@ def solve(scene, *, progress=None, **options) -> FemResult:
     timings = {"mesh": t_mesh, "assembly": totals["assembly"], "solve": totals["solve"],
                "total": t_end - t_start, "n_assembly": totals["n_assembly"], "n_factor": totals["factor"],
                "newton_iterations": totals["newton"], "chord_iterations": totals["chord"],
+               "krylov_iterations": totals["krylov"], "krylov_steps": totals["krylov_steps"],
                "max_time": max_time, "estimate": t_end - t_fine, "levels": totals["levels"]}
     res = FemResult(
         scene=scene, options=o, mesh=mesh, u=u, p=p, r=r, zeta=zeta, r_current=rc, z_current=zc,

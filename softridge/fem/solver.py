@@ -94,6 +94,9 @@ class NewtonOptions:
     symmetric_mode: bool = True  # SuperLU symmetric mode (diagonal pivots preferred, threshold 0.1)
     linear_solver: str = "superlu"  # or "pardiso" (pypardiso; see pardiso_available)
     stagnation: int = 0  # from this iteration on, give up when 4 iterations did not halve the best residual (0: off)
+    krylov: bool = False  # a new tangent is first solved by GMRES preconditioned with the latest factorisation
+    krylov_rtol: float = 1e-4  # its relative residual in the scaled norm ||D (K dx + R)|| / ||D R||
+    krylov_maxiter: int = 12  # GMRES iterations before the tangent is factorised after all
 
 
 CAUTIOUS = {"secant": False, "cautious": True, "chord_contraction": 0.0, "max_backtracks": 12,
@@ -111,6 +114,8 @@ class _Stats:
     factor_count: int = 0
     newton_iterations: int = 0
     chord_iterations: int = 0
+    krylov_iterations: int = 0  # Newton iterations solved by GMRES with an older factorisation
+    krylov_steps: int = 0  # GMRES iterations (one triangular solve and one product with K each)
     history: list = field(default_factory=list)
     lin: object = None  # last factorisation (_Linear)
     checkpoints: list = field(default_factory=list)  # (load fraction, state) of converged steps
@@ -216,9 +221,51 @@ class _Linear:
             raise np.linalg.LinAlgError("non-finite solution of the linear system")
         return y
 
+    def solve_scaled(self, b):
+        """(D K D)^-1 b with the factorised scaled matrix (no D on either side)."""
+        return self._pardiso.solve(b) if self._pardiso is not None else self.lu.solve(b)
+
     def merit(self, R, free):
         """||D R_free||: the line-search merit (an energy-like norm of the residual)."""
         return _norm2(self.D * R[free])
+
+
+def _krylov(K, lin, b, rtol, maxiter, stats):
+    """dx with K dx = b by GMRES on the scaled system (D K D) y = D b, dx = D y, right-preconditioned with an
+    older factorisation ``lin`` of the same pattern (its D); None if ||D (K dx - b)|| > rtol ||D b|| after
+    ``maxiter`` iterations or on a non-finite value."""
+    t0 = time.perf_counter()
+    D = lin.D
+    r0 = D * b
+    beta = _norm2(r0)
+    if beta == 0.0:
+        return np.zeros_like(b)
+    n = len(b)
+    V = np.empty((maxiter + 1, n))
+    Z = np.empty((maxiter, n))
+    H = np.zeros((maxiter + 1, maxiter))
+    V[0] = r0 / beta
+    e1 = np.zeros(maxiter + 1)
+    e1[0] = beta
+    out = None
+    for j in range(maxiter):
+        Z[j] = lin.solve_scaled(V[j])
+        w = D * (K @ (D * Z[j]))
+        for i in range(j + 1):  # modified Gram-Schmidt
+            H[i, j] = float(np.sum(V[i] * w))
+            w -= H[i, j] * V[i]
+        H[j + 1, j] = _norm2(w)
+        y = np.linalg.lstsq(H[: j + 2, : j + 1], e1[: j + 2], rcond=None)[0]
+        res = _norm2(e1[: j + 2] - H[: j + 2, : j + 1] @ y)
+        stats.krylov_steps += 1
+        if not math.isfinite(res):
+            break
+        if res <= rtol * beta or H[j + 1, j] <= 1e-14 * beta:
+            out = D * (y @ Z[: j + 1])
+            break
+        V[j + 1] = w / H[j + 1, j]
+    stats.solve += time.perf_counter() - t0
+    return out if out is not None and np.all(np.isfinite(out)) else None
 
 
 def _factor(asm, K, stats, symmetric=True, backend="superlu"):
@@ -275,15 +322,23 @@ def newton(asm, x0, load, opts: NewtonOptions, stats: _Stats, f_ref, *, merit="s
         if time.perf_counter() > opts.deadline:
             raise _Failure("time", "time budget exhausted", hist)
         chord = lin is not None and K is None
+        dx = krylov = None
         if lin is None or not chord:
             if K is None:
                 _, K, _ = asm.evaluate(x, load)
-            try:
-                lin = last_lin = _factor(asm, K, stats, opts.symmetric_mode, opts.linear_solver)
-            except _Failure as f:
-                raise _Failure(f.kind, f.detail, hist) from None
+            if opts.krylov and last_lin is not None:  # the new tangent, preconditioned by the last factorisation
+                dx = _krylov(K, last_lin, -R[asm.free], opts.krylov_rtol, opts.krylov_maxiter, stats)
+                krylov = dx is not None
+            if dx is None:
+                try:
+                    lin = last_lin = _factor(asm, K, stats, opts.symmetric_mode, opts.linear_solver)
+                except _Failure as f:
+                    raise _Failure(f.kind, f.detail, hist) from None
+            else:
+                lin = last_lin
         try:
-            dx = lin.solve(-R[asm.free])
+            if dx is None:
+                dx = lin.solve(-R[asm.free])
         except np.linalg.LinAlgError as exc:
             raise _Failure("linear solve", str(exc), hist) from None
         m0 = meritf(lin, R)
@@ -325,6 +380,8 @@ def newton(asm, x0, load, opts: NewtonOptions, stats: _Stats, f_ref, *, merit="s
         it += 1
         if chord:
             stats.chord_iterations += 1
+        elif krylov:
+            stats.krylov_iterations += 1
         else:
             stats.newton_iterations += 1
         if step == 1.0 and mt <= opts.chord_contraction * m0:
