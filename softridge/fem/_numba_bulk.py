@@ -204,3 +204,38 @@ def csr_pattern(eptr, erow, ecol, n):
             slots[ent[j]] = pos[col[j]]
         indptr[r + 1] = nnz
     return indptr, indices[:nnz].copy(), slots
+
+
+@njit(cache=True)
+def scaled_csc(data, indices, indptr, n_u, to_csc):
+    """Symmetric diagonal scaling D K D of a CSR u-p tangent and its values in CSC order.
+
+    D = |diag K|^-1/2 on the first ``n_u`` (displacement) rows, (sum_j K_pj^2 / |K_jj|)^-1/2 over the
+    displacement columns j of each pressure row p (1 where that sum is 0).  ``to_csc[k]``: the CSR position of
+    the k-th CSC value of the pattern.  Returns (D, CSC data of D K D); a displacement diagonal <= 0 gives
+    D = inf there (the caller refuses it).
+    """
+    n = len(indptr) - 1
+    du = np.zeros(n_u)
+    for r in range(n_u):
+        for k in range(indptr[r], indptr[r + 1]):
+            if indices[k] == r:
+                du[r] = abs(data[k])
+    D = np.empty(n)
+    for r in range(n_u):
+        D[r] = 1.0 / np.sqrt(du[r]) if du[r] > 0 else np.inf
+    for r in range(n_u, n):
+        s = 0.0
+        for k in range(indptr[r], indptr[r + 1]):
+            c = indices[k]
+            if c < n_u:
+                s += data[k] ** 2 / du[c]
+        D[r] = 1.0 / np.sqrt(s if s > 0 else 1.0)
+    scaled = np.empty(len(data))
+    for r in range(n):
+        for k in range(indptr[r], indptr[r + 1]):
+            scaled[k] = data[k] * (D[r] * D[indices[k]])
+    out = np.empty(len(data))
+    for k in range(len(data)):
+        out[k] = scaled[to_csc[k]]
+    return D, out

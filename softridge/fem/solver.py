@@ -120,6 +120,7 @@ class _Stats:
     lin: object = None  # last factorisation (_Linear)
     checkpoints: list = field(default_factory=list)  # (load fraction, state) of converged steps
     pardiso: dict = None  # {pattern key: _Pardiso} of the PARDISO backend
+    csc: tuple = None  # (CSR indices, indptr, CSR position of each CSC value, CSC indices, indptr) of the pattern
 
 
 
@@ -178,23 +179,22 @@ class _Linear:
     """Scaled LU factorisation of the free-dof tangent: solve(b) = K^-1 b."""
 
     def __init__(self, K, n_u_free, stats, symmetric=True, backend="superlu"):
+        from ._numba_bulk import scaled_csc
+
         t0 = time.perf_counter()
         K = K.tocsr()
-        n = K.shape[0]
-        d = np.abs(K.diagonal())
-        du = d[:n_u_free]
-        if np.any(du <= 0):
+        if stats.csc is None or stats.csc[0] is not K.indices or stats.csc[1] is not K.indptr:
+            # CSC structure of the fixed pattern, once per pattern: the CSR position of every CSC value
+            P = sp.csr_matrix((np.arange(K.nnz, dtype=float), K.indices, K.indptr), shape=K.shape).tocsc()
+            stats.csc = (K.indices, K.indptr, P.data.astype(np.int64), P.indices, P.indptr)
+        D, data = scaled_csc(K.data, K.indices, K.indptr, n_u_free, stats.csc[2])
+        if not np.all(np.isfinite(D[:n_u_free])):
             raise np.linalg.LinAlgError("zero diagonal in the displacement block")
-        rows = np.repeat(np.arange(n), np.diff(K.indptr))
-        cols = K.indices
-        pu = (rows >= n_u_free) & (cols < n_u_free)  # the pressure-displacement block
-        sp_ = np.bincount(rows[pu] - n_u_free, weights=K.data[pu] ** 2 / du[cols[pu]], minlength=n - n_u_free)
-        sp_ = np.where(sp_ > 0, sp_, 1.0)
-        D = 1.0 / np.sqrt(np.concatenate([du, sp_]))
-        # D K D on the fixed pattern (no sparse products)
-        Ks = sp.csr_matrix((K.data * (D[rows] * D[cols]), K.indices, K.indptr), shape=K.shape)
+        # D K D on the fixed pattern (no sparse products), in CSC order
+        Kc = sp.csc_matrix((data, stats.csc[3], stats.csc[4]), shape=K.shape)
         self._pardiso = None
         if backend == "pardiso":
+            Ks = Kc.tocsr()
             key = (Ks.shape, Ks.indptr.tobytes(), Ks.indices.tobytes())
             pd = stats.pardiso.get(key) if stats.pardiso is not None else None
             if pd is None:
@@ -203,10 +203,9 @@ class _Linear:
             pd.factor(Ks)
             self._pardiso = pd
         elif symmetric:
-            self.lu = spla.splu(Ks.tocsc(), permc_spec="COLAMD", diag_pivot_thresh=0.1,
-                                options={"SymmetricMode": True})
+            self.lu = spla.splu(Kc, permc_spec="COLAMD", diag_pivot_thresh=0.1, options={"SymmetricMode": True})
         else:
-            self.lu = spla.splu(Ks.tocsc(), permc_spec="COLAMD")
+            self.lu = spla.splu(Kc, permc_spec="COLAMD")
         self.D = D
         stats.factor_count += 1
         stats.solve += time.perf_counter() - t0
