@@ -120,7 +120,7 @@ class _Stats:
     lin: object = None  # last factorisation (_Linear)
     checkpoints: list = field(default_factory=list)  # (load fraction, state) of converged steps
     pardiso: dict = None  # {pattern key: _Pardiso} of the PARDISO backend
-    csc: tuple = None  # (CSR indices, indptr, CSR position of each CSC value, CSC indices, indptr) of the pattern
+    csc: tuple = None  # (CSR indptr, CSR position of each CSC value, CSC indices, indptr) of the pattern
 
 
 
@@ -183,15 +183,15 @@ class _Linear:
 
         t0 = time.perf_counter()
         K = K.tocsr()
-        if stats.csc is None or stats.csc[0] is not K.indices or stats.csc[1] is not K.indptr:
+        if stats.csc is None or stats.csc[0] is not K.indptr:  # the assembler's pattern keeps its indptr array
             # CSC structure of the fixed pattern, once per pattern: the CSR position of every CSC value
             P = sp.csr_matrix((np.arange(K.nnz, dtype=float), K.indices, K.indptr), shape=K.shape).tocsc()
-            stats.csc = (K.indices, K.indptr, P.data.astype(np.int64), P.indices, P.indptr)
-        D, data = scaled_csc(K.data, K.indices, K.indptr, n_u_free, stats.csc[2])
+            stats.csc = (K.indptr, P.data.astype(np.int64), P.indices, P.indptr)
+        D, data = scaled_csc(K.data, K.indices, K.indptr, n_u_free, stats.csc[1])
         if not np.all(np.isfinite(D[:n_u_free])):
             raise np.linalg.LinAlgError("zero diagonal in the displacement block")
         # D K D on the fixed pattern (no sparse products), in CSC order
-        Kc = sp.csc_matrix((data, stats.csc[3], stats.csc[4]), shape=K.shape)
+        Kc = sp.csc_matrix((data, stats.csc[2], stats.csc[3]), shape=K.shape)
         self._pardiso = None
         if backend == "pardiso":
             Ks = Kc.tocsr()
