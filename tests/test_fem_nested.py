@@ -53,3 +53,14 @@ def test_a_coarse_level_that_stalls_hands_over():
     assert levels[-1]["level"] == 1 and levels[-1]["from"] == levels[0]["to"]
     assert any(n.startswith("level 0 stalled") for n in r.notes)
     assert all(math.isfinite(v) for v in r.error.values())
+
+
+def test_a_coarse_level_switches_to_the_tied_tip_and_back():
+    """gamma_l/2gamma_s = 0.9 at lam = 1: on level 0 the untied tip stalls (near 0.45), the tied one further on
+    (near 0.8); level 0 then continues untied from a state before the second stall to the full load, and
+    level 1 needs only its Newton solve at the full load."""
+    r = solve(PAPER_SCENE.replace(gamma_l=2 * 0.9 * PAPER_SCENE.gamma_s), refinement=1)
+    assert [n.split(" at ")[0] for n in r.notes] == ["untied tip stalled", "tied tip stalled"]
+    levels = r.timings["levels"]
+    assert [(lv["level"], lv["to"]) for lv in levels] == [(0, 1.0), (1, 1.0)]
+    assert levels[-1]["from"] == 1.0 and not r.tip_tie

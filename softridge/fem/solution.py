@@ -357,8 +357,10 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
     Both treatments give the same solution (angles within 1e-6 deg, FemOptions.tip_tie).  A stall that the
     switch does not move past is diagnosed as a tip mode; the :class:`FemConvergenceError` then carries
     ``tip_tie`` (the treatment of its ``state``).  ``coarse``: a coarse level of :func:`_nested`: every
-    attempt gives up after ``COARSE_CUTS`` consecutive cuts, and only an untied tip switches (to the tied one,
-    once); a tied stall is handed over to the next level.  Returns (x, assembler, stats, steps).
+    attempt gives up after ``COARSE_CUTS`` consecutive cuts; a level that starts untied switches to the tied
+    tip and, should that stall further on, back to the untied one (gamma_l/2gamma_s = 0.9 and 0.95 at lam = 1:
+    the untied tip then reaches the full load on level 0, measured in benchmarks/README.md, "FEM speed
+    (session 6)"); any other stall is handed over to the next level.  Returns (x, assembler, stats, steps).
     """
     def run(asm, **kw):
         full_load = kw.get("t0", 0.0) >= 1.0
@@ -391,8 +393,8 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
             return x, asm, stats, steps_done + steps
         except FemConvergenceError as exc:
             exc.tip_tie, exc.stats, exc.asm_timings = tie, stats, asm.timings
-            if exc.reason == "time" or (coarse and (tie or stalls)):
-                raise  # a coarse level switches once, from untied to tied; else it hands over (_nested)
+            if exc.reason == "time" or (coarse and ((tie and not stalls) or len(stalls) >= 2)):
+                raise  # a coarse level switches from untied to tied and back, at most; else it hands over (_nested)
             if final:
                 exc.reason = (f"tip mode: untied and tied tip both stall at gamma_l fraction "
                               f"{exc.load_fraction:.4g} (last failure: {exc.reason})")
@@ -424,7 +426,7 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
     needs one Newton solve at the full load (1-4 factorisations on the paper's scene).  A coarse level that
     stalls (the level-0 tip elements invert near the full load at lam = 2) hands its last converged state and
     load fraction on after ``COARSE_CUTS`` consecutive step cuts (an untied tip first switches to the tied
-    one, once), and the next level continues from there; a level that makes no step past the coarser level's
+    one and back, :func:`_continuation_with_tip_treatment`), and the next level continues from there; a level that makes no step past the coarser level's
     stall switches the tip treatment itself (``FemOptions.tip_tie``).  Should the finest level stall from the
     coarser level's state, it runs its own continuation from zero (the plain, unnested solve).  Returns
     (x, assembler, totals, steps, levels) with ``levels`` = {level: (mesh, u, p)} of the
