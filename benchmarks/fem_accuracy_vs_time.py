@@ -29,7 +29,9 @@ Usage::
    those refinements (each with the tree's other defaults, the error estimate included where the tree has
    one); ``--reference-data tests/data/fem_reference.json`` takes the reference values from that file
    (made by tests/data/make_fem_reference.py) instead of solving them; ``--figure`` then draws the error
-   of each quantity against wall time for both trees.
+   of each quantity against wall time for both trees; ``--best-of N`` runs every solve N times, the two trees
+   alternating, and reports the fastest (factorisations: total, and on the finest level in brackets);
+   ``--solve-options '{"mesh": "wide"}'`` passes further options to both trees' solves.
 
 Timings are wall-clock on a shared machine: compare rows of one run, not runs.
 """
@@ -291,6 +293,7 @@ fem.solve(PAPER_SCENE.replace(gamma_l=1e-3), refinement=1)  # compile / load the
 s = PAPER_SCENE.replace(stretch=lam, gamma_l=2 * ratio * PAPER_SCENE.gamma_s)
 est = len(sys.argv) > 4 and sys.argv[4] == "est"  # a compared solve: the tree's own defaults otherwise
 opts = {} if ref == "default" else {"refinement": int(ref), **({} if est else {"error_estimate": False})}
+opts.update(json.loads(sys.argv[5]) if len(sys.argv) > 5 else {})  # --solve-options
 t0 = time.perf_counter()
 try:
     r = fem.solve(s, **opts)
@@ -303,18 +306,20 @@ its = [st["iterations"] for st in r.steps]
 import softridge
 out = {"file": softridge.__file__, "time": wall, "theta": r.theta, "theta_1um": r.angle_at(1e-6), "height": r.height, "ndofs": r.ndofs,
        "refinement": r.options.refinement, "steps": len(its), "newton": sum(its), "n_factor": tm.get("n_factor"),
+       "krylov": tm.get("krylov_iterations", 0), "fine_factor": tm["levels"][-1]["factorisations"] if "levels" in tm else None,
        "error": getattr(r, "error", None), "notes": r.notes}
 print(json.dumps(out, default=float))
 """
 
 
-def _child(pythonpath, lam, ratio, ref, est=False):
+def _child(pythonpath, lam, ratio, ref, est=False, options=None):
     import os
     import subprocess
 
     env = dict(os.environ, PYTHONPATH=pythonpath)
     # cwd = the tree itself: "python -c" puts the working directory first on sys.path
-    out = subprocess.run([sys.executable, "-c", _CHILD, str(lam), str(ratio), str(ref)] + (["est"] if est else []),
+    out = subprocess.run([sys.executable, "-c", _CHILD, str(lam), str(ratio), str(ref), "est" if est else "-",
+                          json.dumps(options or {})],
                          env=env,
                          capture_output=True, text=True, cwd=pythonpath)
     lines = [ln for ln in out.stdout.splitlines() if ln.startswith("{")]
@@ -332,7 +337,8 @@ def _print_rows(lam, ref, new, prev, deg):
                   f"{r.get('failed', ref.get('failed'))} |", flush=True)
             continue
         print(f"| {lam} | {name} | {r['refinement']} | {r['ndofs']} | {r['time']:.2f} | {r['steps']} | "
-              f"{r['newton'] / max(r['steps'], 1):.1f} | {r['n_factor']} | {deg(r['theta']):.4f} | "
+              f"{r['newton'] / max(r['steps'], 1):.1f} | {r['n_factor']}"
+              f"{'' if r.get('fine_factor') is None else ' (%d)' % r['fine_factor']} | {deg(r['theta']):.4f} | "
               f"{deg(r['theta'] - ref['theta']):+.4f} | {deg(r['theta_1um']):.4f} | "
               f"{deg(r['theta_1um'] - ref['theta_1um']):+.4f} | {r['height'] * 1e6:.5f} | "
               f"{100 * (r['height'] / ref['height'] - 1):+.4f} |", flush=True)
@@ -389,8 +395,17 @@ def compare_figure(path, rows, rev):
     fig.savefig(path, dpi=120)
 
 
-def compare(rev, lams, ratio, reference, log, levels=("default",), reference_data=None, figure=None):
-    """--compare REV (module docstring, item 4)."""
+def _best(runs):
+    """The fastest of repeated child runs of one solve (the others only give the spread, ``times``)."""
+    ok = [r for r in runs if "failed" not in r]
+    if not ok:
+        return runs[0]
+    return {**min(ok, key=lambda r: r["time"]), "times": [r["time"] for r in runs]}
+
+
+def compare(rev, lams, ratio, reference, log, levels=("default",), reference_data=None, figure=None, best_of=1,
+            options=None):
+    """--compare REV (module docstring, item 4); ``best_of``: each solve that many times, the trees alternating."""
     import os
     import subprocess
     import tempfile
@@ -417,11 +432,12 @@ def compare(rev, lams, ratio, reference, log, levels=("default",), reference_dat
                 ref = _child(here, lam, ratio, reference)
             runs = []
             for level in levels:
-                new = _child(here, lam, ratio, level, est=True)
-                prev = _child(old, lam, ratio, level, est=True)
+                pairs = [(_child(here, lam, ratio, level, est=True, options=options),
+                          _child(old, lam, ratio, level, est=True, options=options)) for _ in range(best_of)]
+                new, prev = _best([a for a, _ in pairs]), _best([b for _, b in pairs])
                 runs.append((level, new, prev))
-                log(f"lam = {lam}, {level}: new {new.get('time', float('nan')):.1f} s, "
-                    f"{rev} {prev.get('time', float('nan')):.1f} s")
+                log(f"lam = {lam}, {level}: new {new.get('times', new.get('time'))} s, "
+                    f"{rev} {prev.get('times', prev.get('time'))} s")
                 _print_rows(lam, ref, new, prev, deg)
             rows.append((lam, ref, runs))
     finally:
@@ -446,6 +462,8 @@ def main(argv=None):
     ap.add_argument("--reference", type=int, default=3, help="--compare: refinement of the reference solve")
     ap.add_argument("--compare-levels", nargs="+", default=["default"],
                     help="--compare: the solves compared (refinements and/or 'default'), each with the tree's defaults")
+    ap.add_argument("--best-of", type=int, default=1, help="--compare: each solve N times (trees alternating), the fastest")
+    ap.add_argument("--solve-options", default="{}", help="--compare: JSON of further fem.solve options of both trees")
     ap.add_argument("--reference-data", default=None,
                     help="--compare: take the reference values from this JSON (tests/data/fem_reference.json) "
                          "where it has the scene")
@@ -459,7 +477,8 @@ def main(argv=None):
     if args.compare:
         lams = args.lam if any(a.startswith("--lam") for a in (argv or sys.argv[1:])) else [0.75, 1.0, 1.5, 2.0]
         doc["compare"] = compare(args.compare, lams, args.ratio, args.reference, log, levels=args.compare_levels,
-                                 reference_data=args.reference_data, figure=args.figure)
+                                 reference_data=args.reference_data, figure=args.figure, best_of=args.best_of,
+                                 options=json.loads(args.solve_options))
         args.skip_study = True
     if not args.skip_study:
         for lam in args.lam:
