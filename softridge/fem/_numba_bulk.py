@@ -1,8 +1,9 @@
-"""Numba kernels of the assembly: the bulk element loop, both kinematics (same maths as ``forms.bulk_density`` and the
-B-matrix products of the numpy path in ``assembly``, which is the reference it is tested against), the CSR pattern with the scatter map of the element entries, and the
-scatter itself.
+"""Numba kernels of the assembly: the bulk element loop, both kinematics (same maths as ``forms.bulk_density``
+and the B-matrix products of the numpy path in ``assembly``, which is the reference it is tested against);
+the CSR pattern with the scatter map of the element entries, and the scatter; the scaling D K D of the
+linear solver (``solver._Linear``).
 
-Imported lazily by ``softridge.fem.assembly`` (Numba is never imported by light commands).
+Imported lazily by ``softridge.fem.assembly`` and ``solver`` (Numba is never imported by light commands).
 """
 
 from __future__ import annotations

@@ -9,6 +9,12 @@ compiled element loop) is rejected.  When a full step contracts the merit by at 
 the next step reuses the same factorisation (a chord step: no assembly of K, no factorisation); a chord step
 that does not contract as well is undone by assembling and factorising the tangent at the current iterate.
 
+With ``NewtonOptions.krylov`` a new tangent is not factorised at once: the step is first solved by GMRES on
+the scaled system, right-preconditioned with the latest factorisation (:func:`_krylov`; the tangent changes
+little between the iterates of one Newton solve, mostly near the tip, so a few iterations suffice), and the
+tangent is factorised only when GMRES does not reach ``krylov_rtol`` in ``krylov_maxiter`` iterations
+(``softridge.fem.solution`` uses it on the large levels of the nested solve, ``KRYLOV_MIN_DOFS``).
+
 Convergence is measured on two normalised residuals: the displacement residual divided by the capillary
 force scale F_ref = (contact-line length) gamma_s (N), and the incompressibility residual of each
 pressure node divided by its lumped volume (a volumetric strain).  A state is accepted only when both
