@@ -205,9 +205,10 @@ class FemResult:
         Seconds: ``mesh``, ``assembly``, ``solve`` (factorisation + triangular solves), ``estimate`` (the
         parent solve when the nested continuation did not provide it), ``total``, ``max_time`` (the budget);
         counts ``n_assembly``, ``n_factor``, ``newton_iterations`` (with a fresh tangent),
-        ``chord_iterations`` (reused factorisation), all summed over the levels; ``levels``: per level
-        attempted, ``level``, ``ndofs``, ``from`` / ``to`` (load fractions), ``factorisations``,
-        ``newton_iterations``, ``time`` (s).
+        ``chord_iterations`` (reused factorisation), ``krylov_iterations`` (a fresh tangent solved by GMRES
+        with an older factorisation, ``KRYLOV_MIN_DOFS``) and ``krylov_steps`` (their GMRES iterations), all
+        summed over the levels; ``levels``: per level attempted, ``level``, ``ndofs``, ``from`` / ``to`` (load
+        fractions), ``factorisations``, ``newton_iterations``, ``krylov_iterations``, ``time`` (s).
     tip_surface : dict
         The two solid surfaces at the tip (minus: r' < rho, wet; plus: dry): ``J_minus``, ``J_plus`` (area
         stretches from the unstretched state, lam^2 in the flat prestretched state), ``stress_minus``,
@@ -426,8 +427,8 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
     needs one Newton solve at the full load (1-4 factorisations on the paper's scene).  A coarse level that
     stalls (the level-0 tip elements invert near the full load at lam = 2) hands its last converged state and
     load fraction on after ``COARSE_CUTS`` consecutive step cuts (an untied tip first switches to the tied
-    one and back, :func:`_continuation_with_tip_treatment`), and the next level continues from there; a level that makes no step past the coarser level's
-    stall switches the tip treatment itself (``FemOptions.tip_tie``).  Should the finest level stall from the
+    one and back, :func:`_continuation_with_tip_treatment`), and the next level continues from there; a level
+    that makes no step past the coarser level's stall switches the tip treatment itself (``FemOptions.tip_tie``).  Should the finest level stall from the
     coarser level's state, it runs its own continuation from zero (the plain, unnested solve).  Returns
     (x, assembler, totals, steps, levels) with ``levels`` = {level: (mesh, u, p)} of the
     levels solved to the full load.
@@ -437,8 +438,8 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
     tie0 = bool(o.tip_tie) if (o.tip_tie is not None or o.tip != "sliding") else scene.stretch > 1.1
     tie = tie0
     state = None  # (mesh, x-vector of that mesh's assembler, load fraction)
-    totals = {"factor": 0, "newton": 0, "chord": 0, "krylov": 0, "krylov_steps": 0, "solve": 0.0, "assembly": 0.0, "n_assembly": 0,
-              "history": [], "levels": []}
+    totals = {"factor": 0, "newton": 0, "chord": 0, "krylov": 0, "krylov_steps": 0, "solve": 0.0, "assembly": 0.0,
+              "n_assembly": 0, "history": [], "levels": []}
     steps_all, levels = [], {}
 
     def account(stats, asm_timings, level, t_from, t_to, t_wall):
