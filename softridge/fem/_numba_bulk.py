@@ -1,7 +1,9 @@
-"""Numba kernel of the bulk element loop, both kinematics (same maths as ``forms.bulk_density`` and the
-B-matrix products of the numpy path in ``assembly``, which is the reference it is tested against).
+"""Numba kernels of the assembly: the bulk element loop, both kinematics (same maths as ``forms.bulk_density``
+and the B-matrix products of the numpy path in ``assembly``, which is the reference it is tested against);
+the CSR pattern with the scatter map of the element entries, and the scatter; the scaling D K D of the
+linear solver (``solver._Linear``).
 
-Imported lazily by ``softridge.fem.assembly`` (Numba is never imported by light commands).
+Imported lazily by ``softridge.fem.assembly`` and ``solver`` (Numba is never imported by light commands).
 """
 
 from __future__ import annotations
@@ -139,3 +141,102 @@ def scatter_add(data, slots, vals):
         k = slots[i]
         if k >= 0:
             data[k] += vals[i]
+
+
+@njit(cache=True)
+def csr_pattern(eptr, erow, ecol, n):
+    """CSR pattern of an assembled matrix and the slot of every element entry in its data array.
+
+    Element k has the dofs ``erow[eptr[k]:eptr[k + 1]]`` (rows) and ``ecol[...]`` (columns, same length m_k)
+    and contributes the m_k x m_k entries (a, b) -> (erow[a], ecol[b]), row-major, element after element; a
+    negative row or column drops the entry.  Returns ``indptr`` (n + 1,), ``indices`` (columns sorted within
+    each row) and ``slots`` (one per entry in that order: its index in the CSR data array, -1 if dropped),
+    the same as sorting the keys row * n + col of the kept entries (``np.unique``) but in O(entries).
+    """
+    n_el = len(eptr) - 1
+    m = 0
+    for k in range(n_el):
+        w = eptr[k + 1] - eptr[k]
+        m += w * w
+    count = np.zeros(n + 1, np.int64)
+    for k in range(n_el):
+        for a in range(eptr[k], eptr[k + 1]):
+            r = erow[a]
+            if r < 0:
+                continue
+            for b in range(eptr[k], eptr[k + 1]):
+                if ecol[b] >= 0:
+                    count[r + 1] += 1
+    for r in range(n):
+        count[r + 1] += count[r]
+    # the kept entries bucketed by row (entry index and column), in entry order within a row
+    fill = count[:n].copy()
+    ent = np.empty(count[n], np.int64)
+    col = np.empty(count[n], np.int64)
+    i = 0
+    for k in range(n_el):
+        for a in range(eptr[k], eptr[k + 1]):
+            r = erow[a]
+            for b in range(eptr[k], eptr[k + 1]):
+                c = ecol[b]
+                if r >= 0 and c >= 0:
+                    ent[fill[r]] = i
+                    col[fill[r]] = c
+                    fill[r] += 1
+                i += 1
+    slots = np.full(m, -1, np.int64)
+    indptr = np.zeros(n + 1, np.int64)
+    indices = np.empty(count[n], np.int64)
+    mark = np.full(n, -1, np.int64)
+    pos = np.empty(n, np.int64)
+    nnz = 0
+    for r in range(n):
+        start = nnz
+        for j in range(count[r], count[r + 1]):
+            c = col[j]
+            if mark[c] != r:
+                mark[c] = r
+                indices[nnz] = c
+                nnz += 1
+        indices[start:nnz] = np.sort(indices[start:nnz])
+        for j in range(start, nnz):
+            pos[indices[j]] = j
+        for j in range(count[r], count[r + 1]):
+            slots[ent[j]] = pos[col[j]]
+        indptr[r + 1] = nnz
+    return indptr, indices[:nnz].copy(), slots
+
+
+@njit(cache=True)
+def scaled_csc(data, indices, indptr, n_u, to_csc):
+    """Symmetric diagonal scaling D K D of a CSR u-p tangent and its values in CSC order.
+
+    D = |diag K|^-1/2 on the first ``n_u`` (displacement) rows, (sum_j K_pj^2 / |K_jj|)^-1/2 over the
+    displacement columns j of each pressure row p (1 where that sum is 0).  ``to_csc[k]``: the CSR position of
+    the k-th CSC value of the pattern.  Returns (D, CSC data of D K D); a displacement diagonal <= 0 gives
+    D = inf there (the caller refuses it).
+    """
+    n = len(indptr) - 1
+    du = np.zeros(n_u)
+    for r in range(n_u):
+        for k in range(indptr[r], indptr[r + 1]):
+            if indices[k] == r:
+                du[r] = abs(data[k])
+    D = np.empty(n)
+    for r in range(n_u):
+        D[r] = 1.0 / np.sqrt(du[r]) if du[r] > 0 else np.inf
+    for r in range(n_u, n):
+        s = 0.0
+        for k in range(indptr[r], indptr[r + 1]):
+            c = indices[k]
+            if c < n_u:
+                s += data[k] ** 2 / du[c]
+        D[r] = 1.0 / np.sqrt(s if s > 0 else 1.0)
+    scaled = np.empty(len(data))
+    for r in range(n):
+        for k in range(indptr[r], indptr[r + 1]):
+            scaled[k] = data[k] * (D[r] * D[indices[k]])
+    out = np.empty(len(data))
+    for k in range(len(data)):
+        out[k] = scaled[to_csc[k]]
+    return D, out
