@@ -117,7 +117,7 @@ def _result_rows(result, deltas, balances):
 
 GEOMETRIES = ("axi", "plane")
 TIP_MODELS = ("sliding", "material")  # softridge.fem.TIP_MODELS (not imported here: cold start; a test compares)
-DEFAULT_REFINEMENT = 2  # softridge.fem.DEFAULT_REFINEMENT (not imported here: cold start; a test compares them)
+DEFAULT_REFINEMENT = 3  # softridge.fem.DEFAULT_REFINEMENT (not imported here: cold start; a test compares them)
 
 
 @scene_options()

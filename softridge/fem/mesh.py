@@ -43,7 +43,7 @@ relative at lam = 1 (refinement 2; cap 3: 3e-6 too) but by 7e-4 at lam = 0.75 (t
 which continuation steps the untied tip needs (refinement 1, lam = 0.75: 455 instead of 162
 factorisations); the cap stays at 1.5."""
 
-MESHES = ("default", "wide")
+MESHES = ("narrow", "wide")
 """Mesh families of :func:`level_options` (``FemOptions.mesh``)."""
 WIDE_COLUMNS = 1.5
 """Column cap of the "wide" family, in prestretched thicknesses h."""
@@ -54,19 +54,19 @@ WIDE_FROM = 3
 def level_options(mesh: str, level: int) -> dict:
     """Keyword arguments of :func:`build_mesh` for level ``level`` of the mesh family ``mesh``.
 
-    "default": none (columns capped at :data:`COLUMN_CAP` row heights, h / (n/4) each).  "wide": the
-    default meshes up to level 2 (the nested solve's continuation and its first full-load levels are the
-    default ones, and the error estimate of level 3 has the default refinement-2 mesh as its parent); from
+    "narrow": none (columns capped at :data:`COLUMN_CAP` row heights, h / (n/4) each).  "wide": the
+    narrow meshes up to level 2 (the nested solve's continuation and its first full-load levels are the
+    narrow ones, and the error estimate of level 3 has the narrow refinement-2 mesh as its parent); from
     level 3 on the columns of the structured blocks are capped at WIDE_COLUMNS h instead of 1.5 row heights
     (0.19 h at level 3).  Away from the contact line the field varies on the scale h along r', and the
     n/4 rows resolve its depth: on the paper's scene the wide level 3 is within 0.002 % in height and
-    1e-4 deg in angle of the default level 3 at lam 0.75-2, with 35-58 % fewer unknowns
+    1e-4 deg in angle of the narrow level 3 at lam 0.75-2, with 35-58 % fewer unknowns
     (benchmarks/README.md, "Mesh sized for the target").  Only the columns change: a different ring ratio
     on the finest level alone (1 + 6/n) made its full-load Newton from level 2 stall at lam = 0.75.
     """
     if mesh not in MESHES:
         raise ValueError(f"mesh must be one of {MESHES}, got {mesh!r}")
-    if mesh == "default" or level < WIDE_FROM:
+    if mesh == "narrow" or level < WIDE_FROM:
         return {}
     return {"column_cap": WIDE_COLUMNS * divisions_for(level) / 4}
 

@@ -48,7 +48,7 @@ from ..surface_law import law_of
 
 __all__ = ["solve", "FemResult", "FemOptions", "DEFAULT_REFINEMENT"]
 
-DEFAULT_REFINEMENT = 2
+DEFAULT_REFINEMENT = 3
 _H_MIN_FALLBACK = (1e-4, 3e-4, 1e-3)  # default smallest edges tried, in units of l_s = gamma_s / (2 mu)
 FULL_LOAD_CHORD = True
 """Newton at the full load from a coarser level's state (the finer levels of the nested continuation) runs
@@ -119,10 +119,10 @@ class FemOptions:
         continuation runs on the cheap level-0 mesh, the finer levels need one Newton solve each at the full
         load; the level below is then the error estimate's parent, :func:`_nested`).  False: the load
         continuation on the requested level only.  Both give the same solution where it is unique.
-    mesh : {"default", "wide"}
+    mesh : {"wide", "narrow"}
         Mesh family of the levels (``softridge.fem.mesh.level_options``): "wide" caps the columns of the
-        structured blocks at 1.5 h instead of 1.5 row heights from level 3 on (levels 0-2 are the default
-        meshes).  Refinement 3 with "wide" meets theta(1 um) within 0.05 deg, the tip angle within 0.1 deg
+        structured blocks at 1.5 h instead of 1.5 row heights from level 3 on (levels 0-2 are the narrow
+        meshes, which "narrow" uses on every level).  Refinement 3 with "wide" meets theta(1 um) within 0.05 deg, the tip angle within 0.1 deg
         and the height within 0.05 % of refinement 4 on the paper's scene at lam 0.75-2 with 26-28k
         unknowns (benchmarks/README.md).
     max_time : float or None
@@ -147,7 +147,7 @@ class FemOptions:
     error_estimate: bool = True
     linear_solver: str = "superlu"
     nested: bool = True
-    mesh: str = "default"
+    mesh: str = "wide"
 
 
 @dataclass(eq=False)
@@ -370,7 +370,9 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
     attempt gives up after ``COARSE_CUTS`` consecutive cuts; a level that starts untied switches to the tied
     tip and, should that stall further on, back to the untied one (gamma_l/2gamma_s = 0.9 and 0.95 at lam = 1:
     the untied tip then reaches the full load on level 0, measured in benchmarks/README.md, "FEM speed
-    (session 6)"); any other stall is handed over to the next level.  Returns (x, assembler, stats, steps).
+    (session 6)"); any other stall hands the furthest converged state of the level's attempts over to the
+    next level (a small drop, rho = h/1.5 at gamma_l/2gamma_s = 0.5, whose switch back stalls earlier than the
+    tied tip did: tests/test_fem_small_drop.py).  Returns (x, assembler, stats, steps).
     """
     def run(asm, **kw):
         full_load = kw.get("t0", 0.0) >= 1.0
@@ -396,6 +398,7 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
         return x, asm, stats, steps
     steps_done, stalls = [], []
     final = False
+    furthest = None  # the attempt that reached the highest load: what a coarse level hands over
     while True:
         try:
             # a switchable attempt gives up after 3 consecutive cuts; the final one only below min_step
@@ -403,8 +406,14 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
             return x, asm, stats, steps_done + steps
         except FemConvergenceError as exc:
             exc.tip_tie, exc.stats, exc.asm_timings = tie, stats, asm.timings
-            if exc.reason == "time" or (coarse and ((tie and not stalls) or len(stalls) >= 2)):
-                raise  # a coarse level switches from untied to tied and back, at most; else it hands over (_nested)
+            if furthest is None or exc.load_fraction > furthest.load_fraction:
+                furthest = exc
+            if exc.reason == "time":
+                raise
+            if coarse and ((tie and not stalls) or len(stalls) >= 2):
+                # a coarse level switches from untied to tied and back, at most; then it hands its furthest
+                # state over (_nested): a switch back that stalls earlier must not move the hand-over back
+                raise furthest
             if final:
                 exc.reason = (f"tip mode: untied and tied tip both stall at gamma_l fraction "
                               f"{exc.load_fraction:.4g} (last failure: {exc.reason})")

@@ -42,14 +42,14 @@ def main(argv=None):
     args = ap.parse_args(argv)
     doc = json.loads(OUT.read_text()) if OUT.exists() else {"scenes": {}}
     doc["provenance"] = (f"tests/data/make_fem_reference.py --level {args.level}: softridge.fem.solve(scene, "
-                         f"refinement={args.level}) (parent level {args.level - 1} from the same run)")
+                         f"refinement={args.level}, mesh=\"narrow\") (parent level {args.level - 1} from the same run)")
     for name, s in SCENES.items():
         if args.only and name not in args.only:
             continue
         if name in doc["scenes"] and doc["scenes"][name].get("level") == args.level:
             continue
         t0 = time.perf_counter()
-        r = solve(s, refinement=args.level, max_time=7200.0)
+        r = solve(s, refinement=args.level, mesh="narrow", max_time=7200.0)
         wall = time.perf_counter() - t0
         pm, pu = r._parent[:2]
         tm, tp = tip_face_angles(pm, pu)
