@@ -4,7 +4,7 @@ The full problem (incompressible neo-Hookean layer, prestretch, gamma_s per curr
 force and Laplace pressure), beside Neumann's angle and the incremental height.  The angle depends on the
 scale delta at which it is read (the surface curvature is log-singular at the tip).
 
-Run:  python examples/fem_solve.py            (a coarse mesh: pass refinement=2 or more for the default)
+Run:  python examples/fem_solve.py            (refinement 1, a coarse mesh; fem.solve defaults to refinement 3)
 """
 
 import math
