@@ -1,7 +1,7 @@
 """``softridge tables build``: the shipped table is what the build's solves give (reproducible from the CSV).
 
-Reference: ``benchmarks/fast_nonlinear_build/solves.csv`` and ``solves_2.csv`` (every FEM solve of the build's
-two stages that made ``softridge/data/fast_nonlinear.npz``) and the shipped npz itself.
+Reference: ``benchmarks/fast_nonlinear_build/solves.csv``, ``solves_2.csv`` and ``solves_3.csv`` (every FEM solve
+of the build's three stages that made ``softridge/data/fast_nonlinear.npz``) and the shipped npz itself.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from cli_helpers import run
 
 ROOT = Path(__file__).resolve().parents[1]
 BUILD = ROOT / "benchmarks" / "fast_nonlinear_build"
-STAGES = ("solves.csv", "solves_2.csv")
+STAGES = ("solves.csv", "solves_2.csv", "solves_3.csv")
 SHIPPED = ROOT / "softridge" / "data" / "fast_nonlinear.npz"
 
 
@@ -29,7 +29,8 @@ def test_assemble_only_reproduces_the_shipped_table(tmp_path):
     assert result.exit_code == 0, result.output
     with np.load(tmp_path / "fast_nonlinear.npz") as new, np.load(SHIPPED) as old:
         for key in ("q_nodes", "lam_nodes", "h_nodes", "u_nodes", "phi", "phi_err", "hn", "hn_err", "solved",
-                    "filled", "ho_points", "ho_phi", "ho_hn", "ho2_points", "ho2_phi", "ho2_hn"):
+                    "filled", "ho_points", "ho_phi", "ho_hn", "ho2_points", "ho2_phi", "ho2_hn", "ho3_points",
+                    "ho3_phi", "ho3_hn"):
             assert key in old.files and np.array_equal(new[key], old[key], equal_nan=True), key
 
 
@@ -59,3 +60,37 @@ def test_a_cut_short_second_stage_leaves_its_unfinished_planes_out(tmp_path):
     with np.load(tmp_path / "fast_nonlinear.npz") as t:
         assert list(t["lam_nodes"]) == sorted(B.LAM_ORDER) and list(t["h_nodes"]) == list(C.H_NODES)
         assert 0 < len(t["ho2_points"]) <= B.N_HELDOUT_2
+
+
+def _cut(src: Path, dst: Path, keep) -> None:
+    """Copy the sweep file ``src`` to ``dst`` with only the rows whose index satisfies ``keep``."""
+    lines = src.read_text().splitlines(keepends=True)
+    head = [ln for ln in lines if ln.startswith("#")]
+    body = [ln for ln in lines if not ln.startswith("#")]
+    dst.write_text("".join(head + body[:1] + [ln for ln in body[1:] if keep(int(ln.split(",", 1)[0]))]))
+
+
+def test_a_third_stage_plane_enters_only_when_its_solves_up_to_q_split_are_done(tmp_path):
+    """Stage 3 cut just before and just after the last q <= Q_SPLIT solve of its first plane (u = 0.75): the
+    plane is absent, then present (its q > Q_SPLIT nodes, not yet solved, filled), and no other plane enters."""
+    from softridge._fast_nonlinear import build as B
+    from softridge._fast_nonlinear import coords as C
+
+    if not (BUILD / "solves_3.csv").exists():
+        pytest.skip("no third stage in this build")
+    for name in STAGES[:2]:
+        shutil.copy(BUILD / name, tmp_path / name)
+    pts = B.stage3_points()
+    axis, value = C.STAGE3_PLANES[0]
+    plane = set(B._plane(axis, value, B._stage2_grid(), [q for q in C.Q_NODES if q <= B.Q_SPLIT]))
+    last = max(i for i, (r, p) in enumerate(pts) if r == "train" and p in plane)
+    for n, expect in ((last, []), (last + 1, [[axis, value]])):
+        _cut(BUILD / "solves_3.csv", tmp_path / "solves_3.csv", lambda i: i < n)
+        summary = B.assemble(tmp_path)
+        assert summary["added_stage3"] == expect, n
+        with np.load(tmp_path / "fast_nonlinear.npz") as t:
+            assert sorted(t["u_nodes"]) == sorted(list(C.U_NODES) + [v for _, v in expect])
+            assert len(t["lam_nodes"]) == len(C.LAM_NODES) + len(C.ADDED_LAM_NODES)
+            if expect:  # the plane's q > Q_SPLIT nodes are not solved yet: filled, so refused
+                iu = list(t["u_nodes"]).index(value)
+                assert t["filled"][t["q_nodes"] > B.Q_SPLIT][:, :, :, iu].all()

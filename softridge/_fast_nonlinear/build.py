@@ -31,7 +31,10 @@ N_HELDOUT_2 = 20
 SEED_2 = 1111
 """The second held-out draw (stage 2): scenes never used to build the table nor to choose its nodes or
 interpolation (the first draw was used to choose them)."""
-STAGE_FILES = ("solves.csv", "solves_2.csv")
+N_HELDOUT_3 = 24
+SEED_3 = 3333
+"""The third held-out draw (stage 3, after the drop-size planes): fresh scenes, never used to choose anything."""
+STAGE_FILES = ("solves.csv", "solves_2.csv", "solves_3.csv")
 OLD_TIP_ESTIMATE = {"solves.csv": (403, 2.5)}
 """(n, factor): the first n rows of that file were solved with a FEM whose tip-angle estimate scaled the
 two-level difference by C_theta = 10 (``softridge.fem.estimate``; now 25): their ``theta_err`` is multiplied
@@ -144,6 +147,54 @@ def stage2_points() -> list[tuple]:
     return out
 
 
+def _stage2_grid() -> dict:
+    """The node vectors of every axis once stages 1 and 2 are complete."""
+    return {"q": list(C.Q_NODES), "lam": sorted(C.LAM_NODES + C.ADDED_LAM_NODES),
+            "H": sorted(C.H_NODES + C.ADDED_H_NODES), "u": list(C.U_NODES)}
+
+
+def _plane(axis: str, value: float, grid: dict, qs) -> list[tuple]:
+    """The nodes (q, lam, H/l_s, u) of the plane ``axis = value`` over ``grid`` at the q nodes ``qs``."""
+    axes = {"q": list(qs), **{a: grid[a] for a in ("lam", "H", "u")}, axis: [value]}
+    return [(q, lam, h, u) for q in axes["q"] for lam in axes["lam"] for h in axes["H"] for u in axes["u"]]
+
+
+def stage3_points() -> list[tuple]:
+    """The points of the build's third stage, in order: (role, (q, lam, H/l_s, u)), role "train" or "heldout3".
+
+    The planes of :data:`coords.STAGE3_PLANES` in their order, each over the nodes of stages 1-2 and the
+    earlier planes, at the q nodes up to Q_SPLIT, with the third held-out draw (:data:`N_HELDOUT_3` scenes,
+    seed :data:`SEED_3`) after the drop-size (u) planes; then the same planes at the q nodes above Q_SPLIT
+    (the hardest solves).  A plane enters the table once its solves up to Q_SPLIT have finished
+    (:func:`_accepted_planes`)."""
+    out = []
+    for qs in (tuple(q for q in C.Q_NODES if q <= Q_SPLIT), tuple(q for q in C.Q_NODES if q > Q_SPLIT)):
+        grid = _stage2_grid()
+        for k, (axis, value) in enumerate(C.STAGE3_PLANES):
+            out += [("train", p) for p in _plane(axis, value, grid, qs)]
+            grid[axis] = sorted(grid[axis] + [value])
+            nxt = C.STAGE3_PLANES[k + 1][0] if k + 1 < len(C.STAGE3_PLANES) else None
+            if qs[0] <= Q_SPLIT and axis == "u" and nxt != "u":
+                out += [("heldout3", p) for p in heldout_points(N_HELDOUT_3, SEED_3)]
+    return out
+
+
+def _accepted_planes(rows3: dict, grid: dict, planes=None) -> dict:
+    """``grid`` (the node vectors after stages 1-2 as served) with the stage-3 planes added whose every solve up
+    to Q_SPLIT on that grid has finished (failed ones included), in the order of :data:`coords.STAGE3_PLANES`
+    (``planes``: only those of this subset)."""
+    pts = stage3_points()
+    index = {p: i for i, (r, p) in enumerate(pts) if r == "train"}
+    grid = {a: list(v) for a, v in grid.items()}
+    for axis, value in C.STAGE3_PLANES:
+        if planes is not None and (axis, value) not in planes:
+            continue
+        need = [index.get(p) for p in _plane(axis, value, grid, [q for q in grid["q"] if q <= Q_SPLIT])]
+        if all(i is not None and i in rows3 for i in need):
+            grid[axis] = sorted(grid[axis] + [value])
+    return grid
+
+
 def _fields(points):
     scenes = [C.scene_of(*p) for _, p in points]
     return {"gamma_l": [s.gamma_l for s in scenes], "stretch": [s.stretch for s in scenes],
@@ -166,13 +217,14 @@ def build(out_dir, *, workers: int | None = None, resume: bool = False, options:
     base = C.scene_of(0.5, 1.0, 5.0, 1.0)
     t0 = time.perf_counter()
     opts = {**DEFAULT_OPTIONS, **(options or {})}
-    for name, pts in zip(STAGE_FILES, (points, stage2_points())):
+    stages = (points, stage2_points(), stage3_points())
+    for name, pts in zip(STAGE_FILES, stages):
         with sweep(base, _fields(pts), [TASK], zip=True, out=out_dir / name, resume=resume,
                    workers=workers, executor="pool", progress=progress, options={"fem": opts}) as run:
             for _ in run:
                 pass
     wall = time.perf_counter() - t0
-    summary = {"points": len(points) + len(stage2_points()), "wall_seconds": wall, "workers": workers}
+    summary = {"points": sum(map(len, stages)), "wall_seconds": wall, "workers": workers}
     if assemble_table:
         summary.update(assemble(out_dir, build_wall_seconds=wall, workers=workers))
     return summary
@@ -217,21 +269,23 @@ def _added_planes(rows2: dict, lam_ok: list) -> tuple[list, list]:
 
 def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int | None = None,
              target=None, axes: dict | None = None, height_axes: dict | None = None,
-             partial: bool = False) -> dict:
-    """``out_dir/solves.csv`` (and ``out_dir/solves_2.csv``, stage 2, if present) -> ``target`` (default
+             partial: bool = False, planes=None) -> dict:
+    """``out_dir/solves.csv`` (and ``solves_2.csv``, ``solves_3.csv``: stages 2 and 3, if present) -> ``target`` (default
     ``out_dir/fast_nonlinear.npz``).
 
     Arrays: ``phi`` [q, lam, H, u, 1 + n_delta] ((pi - theta)/(2 asin q): the tip then each delta), ``hn``
     [q, lam, H, u] (height mu / gamma_l), ``phi_err``, ``hn_err`` (the FEM's estimates, same scaling),
     ``solved`` / ``filled`` (nodes with a converged FEM solve / filled by extrapolation, see
-    ``validate.fill_holes``), the held-out scenes of both draws (``ho_*``: the first, ``ho2_*``: the second),
+    ``validate.fill_holes``), the held-out scenes of the three draws (``ho_*``, ``ho2_*``, ``ho3_*``),
     the node vectors and ``provenance`` (JSON: package version, git revision, FEM options, date, wall time,
     failures with their reasons, the served domain and the stated error measured on the held-out scenes).
 
     Only the stretch blocks whose every solve has finished are kept (a build cut short serves the stretch
     range they span; the q nodes above ``Q_SPLIT`` only if all their blocks for those stretches finished),
-    and only the stage-2 planes whose every solve has finished (:func:`_added_planes`).
+    and only the stage-2 and stage-3 planes whose every solve has finished (:func:`_added_planes`,
+    :func:`_accepted_planes`).  The stated error is measured on every held-out draw.
     ``partial``: keep unfinished stage-1 blocks too, their missing nodes filled (a provisional table, said so).
+    ``planes``: keep only these (axis, value) planes of stage 3 (to measure what each adds).
     """
     from .. import __version__
     from . import validate as V
@@ -239,9 +293,10 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
 
     out_dir = Path(out_dir)
     meta, rows = _read(out_dir)
-    rows2 = _read(out_dir, STAGE_FILES[1])[1] if (out_dir / STAGE_FILES[1]).exists() else {}
+    rows2, rows3 = (_read(out_dir, n)[1] if (out_dir / n).exists() else {} for n in STAGE_FILES[1:])
     points = build_points()
     points2 = stage2_points()
+    points3 = stage3_points()
     finished = {}
     for index, (role, p) in enumerate(points):
         if role == "train":
@@ -262,16 +317,18 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
         high_ok = high_ok or any(q > Q_SPLIT for q in have_q)
     q_nodes = [q for q in C.Q_NODES if q <= Q_SPLIT or high_ok]
     add_lam, add_h = _added_planes(rows2, lam_ok)
-    lam_nodes = sorted(lam_ok + add_lam)
-    h_nodes = sorted(list(C.H_NODES) + add_h)
-    nq, nl, nh, nu, nd = len(q_nodes), len(lam_nodes), len(h_nodes), len(C.U_NODES), len(C.DELTA_EXPONENTS)
+    grid = _accepted_planes(rows3, {"q": q_nodes, "lam": sorted(lam_ok + add_lam),
+                                    "H": sorted(list(C.H_NODES) + add_h), "u": list(C.U_NODES)}, planes)
+    lam_nodes, h_nodes, u_nodes = grid["lam"], grid["H"], grid["u"]
+    added3 = [[a, v] for a, v in C.STAGE3_PLANES if v in grid[a]]
+    nq, nl, nh, nu, nd = len(q_nodes), len(lam_nodes), len(h_nodes), len(u_nodes), len(C.DELTA_EXPONENTS)
     phi = np.full((nq, nl, nh, nu, 1 + nd), np.nan)
     phi_err = np.full_like(phi, np.nan)
     hn = np.full((nq, nl, nh, nu), np.nan)
     hn_err = np.full_like(hn, np.nan)
-    failures, ho, ho2 = [], [], []
+    failures, ho, ho2, ho3 = [], [], [], []
     q_max = max(q_nodes)
-    for stage, (pts, rws) in enumerate(((points, rows), (points2, rows2)), start=1):
+    for stage, (pts, rws) in enumerate(((points, rows), (points2, rows2), (points3, rows3)), start=1):
         for index, (role, p) in enumerate(pts):
             row = rws.get(index)
             if row is None:
@@ -284,31 +341,32 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
             if vals is None:
                 continue
             if role == "train":
-                if p[1] not in lam_nodes or p[0] not in q_nodes or p[2] not in h_nodes:
+                if p[1] not in lam_nodes or p[0] not in q_nodes or p[2] not in h_nodes or p[3] not in u_nodes:
                     continue
-                i = (q_nodes.index(p[0]), lam_nodes.index(p[1]), h_nodes.index(p[2]), C.U_NODES.index(p[3]))
+                i = (q_nodes.index(p[0]), lam_nodes.index(p[1]), h_nodes.index(p[2]), u_nodes.index(p[3]))
                 phi[i], phi_err[i], hn[i], hn_err[i] = vals
             elif min(lam_nodes) <= p[1] <= max(lam_nodes) and p[0] <= q_max:
-                (ho if role == "heldout" else ho2).append((p, vals))
+                {"heldout": ho, "heldout2": ho2, "heldout3": ho3}[role].append((p, vals))
     solved = np.isfinite(phi).all(axis=-1) & np.isfinite(hn)
     if not solved.any():
         raise ValueError(f"{out_dir / 'solves.csv'}: no converged training solve yet")
     vals = np.concatenate([phi, hn[..., None]], axis=-1)
-    nodes = [q_nodes, lam_nodes, h_nodes, list(C.U_NODES)]
+    nodes = [q_nodes, lam_nodes, h_nodes, u_nodes]
     vals, filled = V.fill_holes(vals, solved, nodes)
     phi, hn = vals[..., :-1], vals[..., -1]
-    fem_seconds = sum(r.get("fem_seconds") or 0.0 for rw in (rows, rows2) for r in rw.values())
+    fem_seconds = sum(r.get("fem_seconds") or 0.0 for rw in (rows, rows2, rows3) for r in rw.values())
     prov = {"softridge_version": __version__, "git_rev": _git_rev(), "fem_options": meta["definition"]["options"],
             "sweep_version": meta.get("version"), "date_utc": datetime.datetime.now(datetime.timezone.utc)
             .strftime("%Y-%m-%d %H:%M UTC"), "build_wall_seconds": build_wall_seconds, "workers": workers,
             "training_nodes": int(solved.size), "training_solved": int(solved.sum()),
             "filled_nodes": [dict(zip(("q", "lam", "H/l_s", "u"), (nodes[a][i[a]] for a in range(4))))
                              for i in zip(*np.nonzero(filled))],
-            "added_nodes": {"stretch": add_lam, "H/l_s": add_h},
-            "heldout_solved": len(ho), "heldout2_solved": len(ho2), "failures": failures,
-            "rows_done": len(rows) + len(rows2), "rows_total": len(points) + len(points2),
+            "added_nodes": {"stretch": add_lam, "H/l_s": add_h, "stage3": added3},
+            "heldout_solved": len(ho), "heldout2_solved": len(ho2), "heldout3_solved": len(ho3), "failures": failures,
+            "rows_done": len(rows) + len(rows2) + len(rows3), "rows_total": len(points) + len(points2) + len(points3),
             "fem_seconds_total": float(fem_seconds),
             "seed": SEED, "n_heldout": N_HELDOUT, "seed_2": SEED_2, "n_heldout_2": N_HELDOUT_2,
+            "seed_3": SEED_3, "n_heldout_3": N_HELDOUT_3,
             "lam_order": list(LAM_ORDER), "domain": V.served_domain(lam_nodes, q_max)}
     if partial:
         prov["provisional"] = "built from an unfinished build: missing nodes filled by extrapolation"
@@ -321,11 +379,12 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
 
     arrays = dict(
         q_nodes=np.array(q_nodes), lam_nodes=np.array(lam_nodes), h_nodes=np.array(h_nodes),
-        u_nodes=np.array(C.U_NODES), delta_exponents=np.array(C.DELTA_EXPONENTS),
+        u_nodes=np.array(u_nodes), delta_exponents=np.array(C.DELTA_EXPONENTS),
         phi=phi, phi_err=phi_err, hn=hn, hn_err=hn_err, solved=solved, filled=filled,
-        **_set(ho, "ho"), **_set(ho2, "ho2"))
+        **_set(ho, "ho"), **_set(ho2, "ho2"), **_set(ho3, "ho3"))
     table = Table({**arrays, "provenance": np.array(json.dumps(prov))}, axes=axes, height_axes=height_axes)
-    both = {k: np.concatenate([arrays[f"ho_{k}"], arrays[f"ho2_{k}"]]) for k in ("points", "phi", "phi_err", "hn", "hn_err")}
+    both = {k: np.concatenate([arrays[f"{d}_{k}"] for d in ("ho", "ho2", "ho3")])
+            for k in ("points", "phi", "phi_err", "hn", "hn_err")}
     errs = V.heldout_errors(table, both["points"], both["phi"], both["hn"], both["phi_err"], both["hn_err"])
     prov["axes"] = {k: list(v) for k, v in table.axes_spec.items()}
     prov["height_axes"] = {k: list(v) for k, v in table.height_axes_spec.items()}
@@ -333,12 +392,12 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
         prov["stated_error"] = V.stated_error(errs)
         prov["stated_error"]["delta_interpolation"] = V.delta_interpolation_error(
             C.DELTA_EXPONENTS, both["points"], both["phi"][:, 1:])
-        n1 = len(ho)
         sub = lambda e, sl: {k: (v[sl] if isinstance(v, np.ndarray) else v) for k, v in e.items()}  # noqa: E731
-        if n1:
-            prov["heldout_worst"] = _worst(sub(errs, slice(0, n1)))
-        if len(ho2):
-            prov["heldout2_worst"] = _worst(sub(errs, slice(n1, None)))
+        start = 0
+        for key, draw in (("heldout_worst", ho), ("heldout2_worst", ho2), ("heldout3_worst", ho3)):
+            if draw:
+                prov[key] = _worst(sub(errs, slice(start, start + len(draw))))
+            start += len(draw)
     else:  # a first block without held-out scenes: a placeholder bound, said to be one
         prov["stated_error"] = V.placeholder_error(len(C.DELTA_EXPONENTS))
         prov["provisional"] = "no held-out solve inside the finished blocks yet: the stated error is a placeholder"
@@ -346,9 +405,9 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
     target = Path(target) if target is not None else out_dir / "fast_nonlinear.npz"
     np.savez_compressed(target, **arrays)
     return {"table": str(target), "stretch": f"{min(lam_nodes)}-{max(lam_nodes)}", "q_max": q_max,
-            "added_stretch": add_lam, "added_H": add_h,
+            "added_stretch": add_lam, "added_H": add_h, "added_stage3": added3,
             "training_solved": prov["training_solved"], "filled": int(filled.sum()), "heldout": len(ho),
-            "heldout2": len(ho2), "failures": len(failures)}
+            "heldout2": len(ho2), "heldout3": len(ho3), "failures": len(failures)}
 
 
 def _worst(errs) -> dict:

@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 
 __all__ = ["Q_NODES", "LAM_NODES", "H_NODES", "U_NODES", "DELTA_EXPONENTS", "Q_MAX", "LAM_RANGE", "H_RANGE",
-           "Q_SPLIT", "ADDED_LAM_NODES", "ADDED_H_NODES", "RHO_OVER_LS_MIN", "RHO_OVER_H_MIN", "RHO_OVER_PRESTRETCHED_H_MIN", "groups", "y_max", "scene_of",
+           "Q_SPLIT", "ADDED_LAM_NODES", "ADDED_H_NODES", "STAGE3_PLANES", "RHO_OVER_LS_MIN", "RHO_OVER_H_MIN", "RHO_OVER_PRESTRETCHED_H_MIN", "groups", "y_max", "scene_of",
            "PLANE_RHO_OVER_H"]
 
 Q_MAX = 0.9
@@ -40,6 +40,12 @@ ADDED_LAM_NODES = (1.75,)
 """Stretch nodes of the build's second stage (each a full plane of q, H/l_s, u nodes)."""
 ADDED_H_NODES = (1.6,)
 """H/l_s nodes of the build's second stage (each a full plane of q, lam, u nodes)."""
+STAGE3_PLANES = (("u", 0.75), ("u", 0.25), ("H", 5.0), ("H", 12.0), ("lam", 0.875))
+"""Nodes of the build's third stage, in build order, each a full plane over the nodes of the other axes
+(those of the earlier stages and the earlier planes of this list).  The u nodes halve the drop-size spacing
+(one inner node left the worst leave-one-out error, 1.4 deg at q = 0.8); H/l_s = 5 puts the kinks of
+:func:`y_max` on nodes (in H at H/l_s = 5 for lam >= 1, and in lam at lam = 1 for H/l_s >= 5); 12 halves the
+log spacing 7-20; lam = 0.875 halves the spacing next to the compressed end, where the height changes fastest."""
 DELTA_EXPONENTS = tuple(-4.0 + 0.25 * k for k in range(17))  # delta / l_s = 10**e, from h_min to l_s
 
 PLANE_RHO_OVER_H = 1e4

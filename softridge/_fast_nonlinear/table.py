@@ -80,16 +80,24 @@ class Axis:
 
     ``split``: a value at or below it is interpolated on the nodes up to ``split`` only (the nodes above
     take weight 0): the q nodes above Q_SPLIT, near Neumann's limit, where the FEM fails on small drops and
-    its own error is largest, do not enter the values below it."""
+    its own error is largest, do not enter the values below it.  ``breaks``: nodes where the tabulated
+    function may have a kink: the axis is cut there into pieces, each interpolated on its own nodes (a value
+    on a break takes the lower piece)."""
 
-    def __init__(self, nodes, coord: str, kind: str, split: float | None = None):
+    def __init__(self, nodes, coord: str, kind: str, breaks=(), split: float | None = None):
         self.coord, self.kind = coord, kind
         nodes = np.asarray(nodes, dtype=float)
+        self.breaks = tuple(float(b) for b in breaks if nodes.min() < b < nodes.max() and np.any(nodes == b))
+        self.pieces = []
+        edges = (nodes.min(),) + self.breaks + (nodes.max(),)
+        for lo, hi in zip(edges[:-1], edges[1:]) if self.breaks else ():
+            index = np.nonzero((nodes >= lo) & (nodes <= hi))[0]
+            self.pieces.append((hi, index, Axis(nodes[index], coord, kind)))
         self.split = None
         if split is not None and np.sum(nodes <= split) >= 2 and np.any(nodes > split):
             self.split = float(split)
             self.low_index = np.nonzero(nodes <= split)[0]
-            self.low = Axis(nodes[self.low_index], coord, kind)
+            self.low = Axis(nodes[self.low_index], coord, kind, self.breaks)
         self.f = _COORD[coord]
         t = np.asarray(self.f(np.asarray(nodes, dtype=float)), dtype=float)
         self.order = np.argsort(t)
@@ -105,6 +113,11 @@ class Axis:
             out = np.zeros(self.n)
             out[self.low_index] = self.low.weights(value)
             return out
+        for hi, index, piece in self.pieces:
+            if value <= hi or hi == self.pieces[-1][0]:
+                out = np.zeros(self.n)
+                out[index] = piece.weights(value)
+                return out
         t = self.t
         if self.n == 1:
             return np.ones(1)
@@ -142,9 +155,9 @@ class Axis:
         return int(self.order[i]), int(self.order[i + 1])
 
 
-def axis_weights(nodes, value, coord="id", kind="cubic") -> np.ndarray:
+def axis_weights(nodes, value, coord="id", kind="cubic", breaks=()) -> np.ndarray:
     """Interpolation weights of ``value`` on ``nodes`` (see :class:`Axis`)."""
-    return Axis(nodes, coord, kind).weights(value)
+    return Axis(nodes, coord, kind, breaks).weights(value)
 
 
 class Table:
@@ -172,7 +185,7 @@ class Table:
         """[phi_tip, phi(delta_0..delta_16), hn] at table coordinates (q, lam, H/l_s, u)."""
         point = (q, lam, h, u)
         wa = [a.weights(v) for a, v in zip((self.q, self.lam, self.h, self.u), point)]
-        wh = [w if (b.coord, b.kind) == (a.coord, a.kind) else b.weights(v)
+        wh = [w if (b.coord, b.kind, b.breaks) == (a.coord, a.kind, a.breaks) else b.weights(v)
               for w, a, b, v in zip(wa, (self.q, self.lam, self.h, self.u), self.height_axes, point)]
         angles = self.values[..., :-1]
         height = self.values[..., -1]
