@@ -111,10 +111,15 @@ def _full(t):
                   f"{np.degrees(e['angle_fem'][i].max()):6.3f} {100 * e['height_rel_fem'][i]:5.2f} | "
                   f"{np.degrees(dn * fe[0]):6.3f} {np.degrees(dn * fe[1:-1].max()):6.3f} {100 * fe[-1] / hn:5.2f}")
     st = t.stated
-    print("# stated error per q band (every draw): n, tip [deg], every delta [deg], height [%]")
+    exact = {k: np.concatenate([e[k] for e in errs.values()]) for k in ("points", "ok", "angle_fem", "height_rel_fem")}
+    floor = V.stated_error({**exact, "angle": 0.0 * exact["angle_fem"], "height_rel": 0.0 * exact["height_rel_fem"]})
+    print("# stated error per q band (every draw): n, tip [deg], every delta [deg], height [%] | the same with the "
+          "interpolation exact (1.5 x the held-out FEM's own estimate alone): tip, every delta, height")
     for k, (lo, hi) in enumerate(zip(st["q_edges"][:-1], st["q_edges"][1:])):
         print(f"  ({lo}, {hi}]: {st['heldout_n'][k]:3d} {np.degrees(st['angle'][k][0]):6.3f} "
-              f"{np.degrees(st['angle'][k][1]):6.3f} {100 * st['height_rel'][k]:6.3f}")
+              f"{np.degrees(st['angle'][k][1]):6.3f} {100 * st['height_rel'][k]:6.3f} | "
+              f"{np.degrees(floor['angle'][k][0]):6.3f} {np.degrees(floor['angle'][k][1]):6.3f} "
+              f"{100 * floor['height_rel'][k]:6.3f}")
     if "ho3" in errs and "ho2" in errs:
         cat = {k: np.concatenate([errs["ho"][k], errs["ho2"][k]]) for k in ("angle", "height_rel", "points", "ok",
                                                                             "angle_fem", "height_rel_fem")}

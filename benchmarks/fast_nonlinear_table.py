@@ -3,7 +3,7 @@
 For a build directory (``softridge tables build --out DIR``; its ``solves.csv``), assembles the table with
 each choice of axis coordinates and interpolation (``softridge._fast_nonlinear.table.AXES``) and prints, over
 the held-out FEM solves of the first draw (never used to fit; used to choose), then of the second draw (never
-used at all) for the default choice, the largest |table - FEM| of the tip angle, of angle_at(delta)
+used at all) and the third for the default choice, the largest |table - FEM| of the tip angle, of angle_at(delta)
 over delta/l_s in [1e-4, 1] and of the height, per q band.  Also: the error of the cubic spline in
 log10(delta) between the 17 tabulated distances (each inner distance left out in turn, on the held-out
 FEM rows themselves), and the worst held-out scenes of the chosen table.
@@ -86,9 +86,10 @@ def main():
         data = _load(target)
     for name, axes in CHOICES.items():
         _report(name, data, axes)
-    if len(data.get("ho2_points", ())):
-        print("# the second held-out draw (never used to choose the nodes nor the interpolation), default table:")
-        _report("second draw, default", data, CHOICES[next(iter(CHOICES))], "ho2")
+    for prefix, name in (("ho2", "second"), ("ho3", "third")):
+        if len(data.get(f"{prefix}_points", ())):
+            print(f"# the {name} held-out draw (never used to choose the nodes nor the interpolation), default table:")
+            _report(f"{name} draw, default", data, CHOICES[next(iter(CHOICES))], prefix)
 
     # the spline in log10(delta): leave each inner tabulated distance out, on the held-out FEM rows
     ex = np.asarray(C.DELTA_EXPONENTS)

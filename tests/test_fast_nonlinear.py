@@ -258,3 +258,16 @@ def test_hermite_axis_reproduces_quadratics():
     for x in (0.05, 0.2, 0.42, 0.7, 0.86, 0.9):
         w = axis_weights(t, x, "q", "hermite")
         assert np.dot(w, 1 + 2 * t - 3 * t ** 2) == pytest.approx(1 + 2 * x - 3 * x ** 2, abs=1e-13)
+
+
+def test_axis_break_allows_a_kink_at_a_node():
+    """An axis cut at a break node is exact on a function linear on each side of it with a kink there (what
+    the drop-size scale y_max does at lam = 1); the natural spline across the node is not."""
+    from softridge._fast_nonlinear.table import axis_weights
+
+    t = np.array([0.75, 0.875, 1.0, 1.25, 1.5, 1.75, 2.0])
+    f = lambda x: np.abs(np.log(x))  # noqa: E731  (linear in log lam on each side of lam = 1)
+    for x in (0.8, 0.95, 1.0, 1.1, 1.6, 2.0):
+        w = axis_weights(t, x, "loglam", "cubic", breaks=(1.0,))
+        assert np.dot(w, f(t)) == pytest.approx(f(x), abs=1e-13)
+    assert abs(np.dot(axis_weights(t, 1.1, "loglam", "cubic"), f(t)) - f(1.1)) > 1e-3
