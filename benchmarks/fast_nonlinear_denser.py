@@ -28,11 +28,11 @@ from softridge._fast_nonlinear.table import Table, load
 
 DRAWS = ("ho", "ho2", "ho3")
 BREAKS = {  # (angle axes, height axes) overrides: kinks of coords.y_max allowed at nodes
-    "default (no breaks)": ({}, {}),
-    "lam break at 1": ({"lam": ("loglam", "cubic", [1.0])}, {"lam": ("loglam", "cubic", [1.0])}),
-    "H break at 5": ({"H": ("inv", "cubic", [5.0])}, {"H": ("log", "cubic", [5.0])}),
-    "lam break at 1, H break at 5": ({"lam": ("loglam", "cubic", [1.0]), "H": ("inv", "cubic", [5.0])},
-                                     {"lam": ("loglam", "cubic", [1.0]), "H": ("log", "cubic", [5.0])}),
+    "no breaks": ({"H": ("inv", "cubic")}, {"H": ("log", "cubic")}),
+    "H break at 5 (default)": ({}, {}),
+    "lam break at 1, no H break": ({"lam": ("loglam", "cubic", [1.0]), "H": ("inv", "cubic")},
+                                   {"lam": ("loglam", "cubic", [1.0]), "H": ("log", "cubic")}),
+    "lam break at 1, H break at 5": ({"lam": ("loglam", "cubic", [1.0])}, {"lam": ("loglam", "cubic", [1.0])}),
 }
 
 

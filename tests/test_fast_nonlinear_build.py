@@ -72,9 +72,12 @@ def _cut(src: Path, dst: Path, keep) -> None:
 
 def test_a_third_stage_plane_enters_only_when_its_solves_up_to_q_split_are_done(tmp_path):
     """Stage 3 cut just before and just after the last q <= Q_SPLIT solve of its first plane (u = 0.75): the
-    plane is absent, then present (its q > Q_SPLIT nodes, not yet solved, filled), and no other plane enters."""
+    plane is absent, then present, no other plane enters, and its nodes above Q_SPLIT (not solved yet) are
+    interpolated in the table without the plane (its value there, so q above Q_SPLIT is served as before) or,
+    next to a node the FEM could not solve, filled (refused)."""
     from softridge._fast_nonlinear import build as B
     from softridge._fast_nonlinear import coords as C
+    from softridge._fast_nonlinear.table import load
 
     if not (BUILD / "solves_3.csv").exists():
         pytest.skip("no third stage in this build")
@@ -84,13 +87,25 @@ def test_a_third_stage_plane_enters_only_when_its_solves_up_to_q_split_are_done(
     axis, value = C.STAGE3_PLANES[0]
     plane = set(B._plane(axis, value, B._stage2_grid(), [q for q in C.Q_NODES if q <= B.Q_SPLIT]))
     last = max(i for i, (r, p) in enumerate(pts) if r == "train" and p in plane)
+    tables = []
     for n, expect in ((last, []), (last + 1, [[axis, value]])):
         _cut(BUILD / "solves_3.csv", tmp_path / "solves_3.csv", lambda i: i < n)
-        summary = B.assemble(tmp_path)
-        assert summary["added_stage3"] == expect, n
-        with np.load(tmp_path / "fast_nonlinear.npz") as t:
-            assert sorted(t["u_nodes"]) == sorted(list(C.U_NODES) + [v for _, v in expect])
-            assert len(t["lam_nodes"]) == len(C.LAM_NODES) + len(C.ADDED_LAM_NODES)
-            if expect:  # the plane's q > Q_SPLIT nodes are not solved yet: filled, so refused
-                iu = list(t["u_nodes"]).index(value)
-                assert t["filled"][t["q_nodes"] > B.Q_SPLIT][:, :, :, iu].all()
+        summary = B.assemble(tmp_path, target=tmp_path / f"t{n}.npz")
+        assert summary["added_stage3"] == expect and summary["added_stage3_above_q_split"] == [], n
+        load.cache_clear()
+        tables.append(load(str(tmp_path / f"t{n}.npz")))
+        assert sorted(tables[-1].data["u_nodes"]) == sorted(list(C.U_NODES) + [v for _, v in expect])
+        assert len(tables[-1].data["lam_nodes"]) == len(C.LAM_NODES) + len(C.ADDED_LAM_NODES)
+    before, after = tables
+    d = after.data
+    iu = list(d["u_nodes"]).index(value)
+    above = np.nonzero(d["q_nodes"] > B.Q_SPLIT)[0]
+    interp = {(n["q"], n["lam"], n["H/l_s"], n["u"]) for n in after.provenance["interpolated_nodes"]}
+    assert interp and all(p[3] == value and p[0] > B.Q_SPLIT for p in interp)
+    for iq in above:
+        for il, lam in enumerate(d["lam_nodes"]):
+            for ih, h in enumerate(d["h_nodes"]):
+                p = (float(d["q_nodes"][iq]), float(lam), float(h), value)
+                assert not d["solved"][iq, il, ih, iu] and (p in interp) != bool(d["filled"][iq, il, ih, iu]), p
+                if p in interp:
+                    assert np.allclose(after.values_at(*p), before.values_at(*p), rtol=1e-12, atol=0), p

@@ -179,17 +179,17 @@ def stage3_points() -> list[tuple]:
     return out
 
 
-def _accepted_planes(rows3: dict, grid: dict, planes=None) -> dict:
+def _accepted_planes(rows3: dict, grid: dict, planes=None, high: bool = False) -> dict:
     """``grid`` (the node vectors after stages 1-2 as served) with the stage-3 planes added whose every solve up
-    to Q_SPLIT on that grid has finished (failed ones included), in the order of :data:`coords.STAGE3_PLANES`
-    (``planes``: only those of this subset)."""
+    to Q_SPLIT (``high``: above it) on that grid has finished (failed ones included), in the order of
+    :data:`coords.STAGE3_PLANES` (``planes``: only those of this subset)."""
     pts = stage3_points()
     index = {p: i for i, (r, p) in enumerate(pts) if r == "train"}
     grid = {a: list(v) for a, v in grid.items()}
     for axis, value in C.STAGE3_PLANES:
         if planes is not None and (axis, value) not in planes:
             continue
-        need = [index.get(p) for p in _plane(axis, value, grid, [q for q in grid["q"] if q <= Q_SPLIT])]
+        need = [index.get(p) for p in _plane(axis, value, grid, [q for q in grid["q"] if (q > Q_SPLIT) == high])]
         if all(i is not None and i in rows3 for i in need):
             grid[axis] = sorted(grid[axis] + [value])
     return grid
@@ -317,10 +317,13 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
         high_ok = high_ok or any(q > Q_SPLIT for q in have_q)
     q_nodes = [q for q in C.Q_NODES if q <= Q_SPLIT or high_ok]
     add_lam, add_h = _added_planes(rows2, lam_ok)
-    grid = _accepted_planes(rows3, {"q": q_nodes, "lam": sorted(lam_ok + add_lam),
-                                    "H": sorted(list(C.H_NODES) + add_h), "u": list(C.U_NODES)}, planes)
+    grid2 = {"q": q_nodes, "lam": sorted(lam_ok + add_lam), "H": sorted(list(C.H_NODES) + add_h), "u": list(C.U_NODES)}
+    grid = _accepted_planes(rows3, grid2, planes)
     lam_nodes, h_nodes, u_nodes = grid["lam"], grid["H"], grid["u"]
     added3 = [[a, v] for a, v in C.STAGE3_PLANES if v in grid[a]]
+    # above Q_SPLIT the table uses only the planes whose q > Q_SPLIT solves have finished too
+    high = _accepted_planes(rows3, grid2, [tuple(p) for p in added3], high=True) if max(q_nodes) > Q_SPLIT else grid
+    keep = {a: np.array([v in high[a] for v in grid[a]]) for a in ("lam", "H", "u")}
     nq, nl, nh, nu, nd = len(q_nodes), len(lam_nodes), len(h_nodes), len(u_nodes), len(C.DELTA_EXPONENTS)
     phi = np.full((nq, nl, nh, nu, 1 + nd), np.nan)
     phi_err = np.full_like(phi, np.nan)
@@ -351,9 +354,11 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
     if not solved.any():
         raise ValueError(f"{out_dir / 'solves.csv'}: no converged training solve yet")
     vals = np.concatenate([phi, hn[..., None]], axis=-1)
+    err = np.concatenate([phi_err, hn_err[..., None]], axis=-1)
     nodes = [q_nodes, lam_nodes, h_nodes, u_nodes]
-    vals, filled = V.fill_holes(vals, solved, nodes)
-    phi, hn = vals[..., :-1], vals[..., -1]
+    vals, err, interpolated = _interpolate_unfinished(vals, err, solved, nodes, keep, axes, height_axes)
+    vals, filled = V.fill_holes(vals, solved | interpolated, nodes)
+    phi, hn, phi_err, hn_err = vals[..., :-1], vals[..., -1], err[..., :-1], err[..., -1]
     fem_seconds = sum(r.get("fem_seconds") or 0.0 for rw in (rows, rows2, rows3) for r in rw.values())
     prov = {"softridge_version": __version__, "git_rev": _git_rev(), "fem_options": meta["definition"]["options"],
             "sweep_version": meta.get("version"), "date_utc": datetime.datetime.now(datetime.timezone.utc)
@@ -361,7 +366,10 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
             "training_nodes": int(solved.size), "training_solved": int(solved.sum()),
             "filled_nodes": [dict(zip(("q", "lam", "H/l_s", "u"), (nodes[a][i[a]] for a in range(4))))
                              for i in zip(*np.nonzero(filled))],
-            "added_nodes": {"stretch": add_lam, "H/l_s": add_h, "stage3": added3},
+            "interpolated_nodes": [dict(zip(("q", "lam", "H/l_s", "u"), (nodes[a][i[a]] for a in range(4))))
+                                   for i in zip(*np.nonzero(interpolated))],
+            "added_nodes": {"stretch": add_lam, "H/l_s": add_h, "stage3": added3,
+                            "stage3_above_q_split": [[a, v] for a, v in added3 if v in high[a]]},
             "heldout_solved": len(ho), "heldout2_solved": len(ho2), "heldout3_solved": len(ho3), "failures": failures,
             "rows_done": len(rows) + len(rows2) + len(rows3), "rows_total": len(points) + len(points2) + len(points3),
             "fem_seconds_total": float(fem_seconds),
@@ -406,8 +414,41 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
     np.savez_compressed(target, **arrays)
     return {"table": str(target), "stretch": f"{min(lam_nodes)}-{max(lam_nodes)}", "q_max": q_max,
             "added_stretch": add_lam, "added_H": add_h, "added_stage3": added3,
+            "added_stage3_above_q_split": [[a, v] for a, v in added3 if v in high[a]],
             "training_solved": prov["training_solved"], "filled": int(filled.sum()), "heldout": len(ho),
             "heldout2": len(ho2), "heldout3": len(ho3), "failures": len(failures)}
+
+
+def _interpolate_unfinished(vals, err, solved, nodes, keep, axes=None, height_axes=None):
+    """The nodes above Q_SPLIT of the stage-3 planes whose solves above Q_SPLIT have not finished (``keep``: per
+    axis, the nodes of the finished planes), interpolated in the table of the finished planes alone (values,
+    and the largest FEM estimate of its cell), so that the table stays continuous at Q_SPLIT and serves q above
+    it as before those planes; a node whose cell there touches an unsolved node stays a hole.  Returns
+    (vals, err, interpolated mask)."""
+    from . import validate as V
+    from .table import Table
+
+    above = np.asarray(nodes[0]) > Q_SPLIT
+    kept = [np.arange(len(nodes[0]))] + [np.nonzero(keep[a])[0] for a in ("lam", "H", "u")]
+    sub = np.ix_(*kept)
+    in_sub = np.zeros(solved.shape, bool)
+    in_sub[sub] = True
+    target = above[:, None, None, None] & ~solved & ~in_sub
+    interpolated = np.zeros_like(solved)
+    if not target.any():
+        return vals, err, interpolated
+    sub_nodes = [np.asarray(n)[k] for n, k in zip(nodes, kept)]
+    sub_vals, sub_filled = V.fill_holes(vals[sub], solved[sub], sub_nodes)
+    t = Table({"q_nodes": sub_nodes[0], "lam_nodes": sub_nodes[1], "h_nodes": sub_nodes[2], "u_nodes": sub_nodes[3],
+               "delta_exponents": np.array(C.DELTA_EXPONENTS), "phi": sub_vals[..., :-1], "hn": sub_vals[..., -1],
+               "phi_err": err[sub][..., :-1], "hn_err": err[sub][..., -1], "filled": sub_filled,
+               "provenance": np.array("{}")}, axes=axes, height_axes=height_axes)
+    vals, err = vals.copy(), err.copy()
+    for i in zip(*np.nonzero(target)):
+        p = [float(nodes[a][i[a]]) for a in range(4)]
+        if not t.cell_filled(*p):
+            vals[i], err[i], interpolated[i] = t.values_at(*p), t.fem_error_at(*p), True
+    return vals, err, interpolated
 
 
 def _worst(errs) -> dict:

@@ -23,11 +23,13 @@ __all__ = ["Table", "load", "axis_weights", "AXES", "DATA_FILE"]
 
 DATA_FILE = Path(__file__).resolve().parent.parent / "data" / "fast_nonlinear.npz"
 
-# axis -> (coordinate, interpolation): the coordinate maps the group to the axis variable.  The angles are
+# axis -> (coordinate, interpolation[, breaks]): the coordinate maps the group to the axis variable.  The angles are
 # interpolated in l_s/H (they level off for thick layers), the height in log(H/l_s) (it grows like log H),
 # both in log(lam); benchmarks/fast_nonlinear_table.py compares the choices on the held-out solves.
-AXES = {"q": ("q", "cubic"), "lam": ("loglam", "cubic"), "H": ("inv", "cubic"), "u": ("id", "cubic")}
-HEIGHT_AXES = {"H": ("log", "cubic")}
+# The H axis is cut at H/l_s = 5 (when it is a node): there the drop-size scale coords.y_max, hence the scene
+# at fixed u, kinks for lam >= 1 (rho = 10 l_s / u below, rho = 2 H / u above).
+AXES = {"q": ("q", "cubic"), "lam": ("loglam", "cubic"), "H": ("inv", "cubic", (5.0,)), "u": ("id", "cubic")}
+HEIGHT_AXES = {"H": ("log", "cubic", (5.0,))}
 DELTA_KIND = "cubic-nak"
 """Interpolation in log10(delta) between the tabulated distances: a not-a-knot cubic spline (the natural end
 condition M = 0 is wrong at delta = l_s, where theta(delta) curves most: benchmarks/fast_nonlinear_table.py)."""
