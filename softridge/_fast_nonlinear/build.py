@@ -324,6 +324,7 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
     # above Q_SPLIT the table uses only the planes whose q > Q_SPLIT solves have finished too
     high = _accepted_planes(rows3, grid2, [tuple(p) for p in added3], high=True) if max(q_nodes) > Q_SPLIT else grid
     keep = {a: np.array([v in high[a] for v in grid[a]]) for a in ("lam", "H", "u")}
+    added3_high = [[a, v] for a, v in added3 if v in high[a]]
     nq, nl, nh, nu, nd = len(q_nodes), len(lam_nodes), len(h_nodes), len(u_nodes), len(C.DELTA_EXPONENTS)
     phi = np.full((nq, nl, nh, nu, 1 + nd), np.nan)
     phi_err = np.full_like(phi, np.nan)
@@ -369,7 +370,7 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
             "interpolated_nodes": [dict(zip(("q", "lam", "H/l_s", "u"), (nodes[a][i[a]] for a in range(4))))
                                    for i in zip(*np.nonzero(interpolated))],
             "added_nodes": {"stretch": add_lam, "H/l_s": add_h, "stage3": added3,
-                            "stage3_above_q_split": [[a, v] for a, v in added3 if v in high[a]]},
+                            "stage3_above_q_split": added3_high},
             "heldout_solved": len(ho), "heldout2_solved": len(ho2), "heldout3_solved": len(ho3), "failures": failures,
             "rows_done": len(rows) + len(rows2) + len(rows3), "rows_total": len(points) + len(points2) + len(points3),
             "fem_seconds_total": float(fem_seconds),
@@ -414,7 +415,7 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
     np.savez_compressed(target, **arrays)
     return {"table": str(target), "stretch": f"{min(lam_nodes)}-{max(lam_nodes)}", "q_max": q_max,
             "added_stretch": add_lam, "added_H": add_h, "added_stage3": added3,
-            "added_stage3_above_q_split": [[a, v] for a, v in added3 if v in high[a]],
+            "added_stage3_above_q_split": added3_high,
             "training_solved": prov["training_solved"], "filled": int(filled.sum()), "heldout": len(ho),
             "heldout2": len(ho2), "heldout3": len(ho3), "failures": len(failures)}
 
