@@ -94,7 +94,8 @@ def _full(t):
     d = t.data
     errs = {p: _errors(t, p) for p in DRAWS if len(d.get(f"{p}_points", ()))}
     print("# worst held-out scenes of the full table, per draw: q, lam, H/l_s, u, rho/l_s | worst angle (tip) [deg] "
-          "| height [%] | the held-out FEM's estimate: angle [deg], height [%] | FEM estimate at the cell's nodes: tip, "
+          "| height [%] | the held-out FEM's estimate: angle [deg], height [%] | FEM estimate at the cell's nodes: "
+          "tip, "
           "worst delta [deg], height [%]")
     for p, e in errs.items():
         ok = np.nonzero(e["ok"])[0]

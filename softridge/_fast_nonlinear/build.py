@@ -270,8 +270,8 @@ def _added_planes(rows2: dict, lam_ok: list) -> tuple[list, list]:
 def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int | None = None,
              target=None, axes: dict | None = None, height_axes: dict | None = None,
              partial: bool = False, planes=None) -> dict:
-    """``out_dir/solves.csv`` (and ``solves_2.csv``, ``solves_3.csv``: stages 2 and 3, if present) -> ``target`` (default
-    ``out_dir/fast_nonlinear.npz``).
+    """``out_dir/solves.csv`` (and ``solves_2.csv``, ``solves_3.csv``: stages 2 and 3, if present) -> ``target``
+    (default ``out_dir/fast_nonlinear.npz``).
 
     Arrays: ``phi`` [q, lam, H, u, 1 + n_delta] ((pi - theta)/(2 asin q): the tip then each delta), ``hn``
     [q, lam, H, u] (height mu / gamma_l), ``phi_err``, ``hn_err`` (the FEM's estimates, same scaling),

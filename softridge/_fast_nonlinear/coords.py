@@ -42,10 +42,10 @@ ADDED_H_NODES = (1.6,)
 """H/l_s nodes of the build's second stage (each a full plane of q, lam, u nodes)."""
 STAGE3_PLANES = (("u", 0.75), ("u", 0.25), ("H", 5.0), ("H", 12.0), ("lam", 0.875))
 """Nodes of the build's third stage, in build order, each a full plane over the nodes of the other axes
-(those of the earlier stages and the earlier planes of this list).  The u nodes halve the drop-size spacing
-(one inner node left the worst leave-one-out error, 1.4 deg at q = 0.8); H/l_s = 5 puts the kinks of
-:func:`y_max` on nodes (in H at H/l_s = 5 for lam >= 1, and in lam at lam = 1 for H/l_s >= 5); 12 halves the
-log spacing 7-20; lam = 0.875 halves the spacing next to the compressed end, where the height changes fastest."""
+(those of the earlier stages and the earlier planes of this list).  The u nodes halve the drop-size spacing;
+H/l_s = 5 puts the kinks of :func:`y_max` on nodes (in H at H/l_s = 5 for lam >= 1, and in lam at lam = 1 for
+H/l_s >= 5); 12 halves the log spacing 7-20; lam = 0.875 halves the spacing next to the compressed end, where
+the height changes fastest (benchmarks/fast_nonlinear_denser.py measures what each plane adds)."""
 DELTA_EXPONENTS = tuple(-4.0 + 0.25 * k for k in range(17))  # delta / l_s = 10**e, from h_min to l_s
 
 PLANE_RHO_OVER_H = 1e4

@@ -5,8 +5,8 @@ holds, on a tensor grid of (q, lam, H/l_s, u) (:mod:`.coords`), the FEM's phi = 
 the tip and at 17 distances delta/l_s = 10**(-4 ... 0) and hn = height mu / gamma_l, with the FEM's own
 estimated errors.  A value between the nodes is a tensor product of one-dimensional interpolants, each
 linear in the data (weights per axis, :func:`axis_weights`): a natural cubic spline, a local cubic Hermite
-(3-point slopes) or piecewise linear, in the axis coordinate of :data:`AXES`.  Values at q <= Q_SPLIT use
-the q nodes up to Q_SPLIT only.
+(3-point slopes) or piecewise linear, in the axis coordinate of :data:`AXES`, cut at the nodes where the
+tabulated function kinks (``breaks``).  Values at q <= Q_SPLIT use the q nodes up to Q_SPLIT only.
 """
 
 from __future__ import annotations
