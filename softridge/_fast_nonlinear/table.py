@@ -5,8 +5,8 @@ holds, on a tensor grid of (q, lam, H/l_s, u) (:mod:`.coords`), the FEM's phi = 
 the tip and at 17 distances delta/l_s = 10**(-4 ... 0) and hn = height mu / gamma_l, with the FEM's own
 estimated errors.  A value between the nodes is a tensor product of one-dimensional interpolants, each
 linear in the data (weights per axis, :func:`axis_weights`): a natural cubic spline, a local cubic Hermite
-(3-point slopes) or piecewise linear, in the axis coordinate of :data:`AXES`.  Values at q <= Q_SPLIT use
-the q nodes up to Q_SPLIT only.
+(3-point slopes) or piecewise linear, in the axis coordinate of :data:`AXES`, cut at the nodes where the
+tabulated function kinks (``breaks``).  Values at q <= Q_SPLIT use the q nodes up to Q_SPLIT only.
 """
 
 from __future__ import annotations
@@ -23,11 +23,13 @@ __all__ = ["Table", "load", "axis_weights", "AXES", "DATA_FILE"]
 
 DATA_FILE = Path(__file__).resolve().parent.parent / "data" / "fast_nonlinear.npz"
 
-# axis -> (coordinate, interpolation): the coordinate maps the group to the axis variable.  The angles are
+# axis -> (coordinate, interpolation[, breaks]): the coordinate maps the group to the axis variable.  The angles are
 # interpolated in l_s/H (they level off for thick layers), the height in log(H/l_s) (it grows like log H),
 # both in log(lam); benchmarks/fast_nonlinear_table.py compares the choices on the held-out solves.
-AXES = {"q": ("q", "cubic"), "lam": ("loglam", "cubic"), "H": ("inv", "cubic"), "u": ("id", "cubic")}
-HEIGHT_AXES = {"H": ("log", "cubic")}
+# The H axis is cut at H/l_s = 5 (when it is a node): there the drop-size scale coords.y_max, hence the scene
+# at fixed u, kinks for lam >= 1 (rho = 10 l_s / u below, rho = 2 H / u above).
+AXES = {"q": ("q", "cubic"), "lam": ("loglam", "cubic"), "H": ("inv", "cubic", (5.0,)), "u": ("id", "cubic")}
+HEIGHT_AXES = {"H": ("log", "cubic", (5.0,))}
 DELTA_KIND = "cubic-nak"
 """Interpolation in log10(delta) between the tabulated distances: a not-a-knot cubic spline (the natural end
 condition M = 0 is wrong at delta = l_s, where theta(delta) curves most: benchmarks/fast_nonlinear_table.py)."""
@@ -80,16 +82,24 @@ class Axis:
 
     ``split``: a value at or below it is interpolated on the nodes up to ``split`` only (the nodes above
     take weight 0): the q nodes above Q_SPLIT, near Neumann's limit, where the FEM fails on small drops and
-    its own error is largest, do not enter the values below it."""
+    its own error is largest, do not enter the values below it.  ``breaks``: nodes where the tabulated
+    function may have a kink: the axis is cut there into pieces, each interpolated on its own nodes (a value
+    on a break takes the lower piece)."""
 
-    def __init__(self, nodes, coord: str, kind: str, split: float | None = None):
+    def __init__(self, nodes, coord: str, kind: str, breaks=(), split: float | None = None):
         self.coord, self.kind = coord, kind
         nodes = np.asarray(nodes, dtype=float)
+        self.breaks = tuple(float(b) for b in breaks if nodes.min() < b < nodes.max() and np.any(nodes == b))
+        self.pieces = []
+        edges = (nodes.min(),) + self.breaks + (nodes.max(),)
+        for lo, hi in zip(edges[:-1], edges[1:]) if self.breaks else ():
+            index = np.nonzero((nodes >= lo) & (nodes <= hi))[0]
+            self.pieces.append((hi, index, Axis(nodes[index], coord, kind)))
         self.split = None
         if split is not None and np.sum(nodes <= split) >= 2 and np.any(nodes > split):
             self.split = float(split)
             self.low_index = np.nonzero(nodes <= split)[0]
-            self.low = Axis(nodes[self.low_index], coord, kind)
+            self.low = Axis(nodes[self.low_index], coord, kind, self.breaks)
         self.f = _COORD[coord]
         t = np.asarray(self.f(np.asarray(nodes, dtype=float)), dtype=float)
         self.order = np.argsort(t)
@@ -105,6 +115,11 @@ class Axis:
             out = np.zeros(self.n)
             out[self.low_index] = self.low.weights(value)
             return out
+        for hi, index, piece in self.pieces:
+            if value <= hi or hi == self.pieces[-1][0]:
+                out = np.zeros(self.n)
+                out[index] = piece.weights(value)
+                return out
         t = self.t
         if self.n == 1:
             return np.ones(1)
@@ -142,9 +157,9 @@ class Axis:
         return int(self.order[i]), int(self.order[i + 1])
 
 
-def axis_weights(nodes, value, coord="id", kind="cubic") -> np.ndarray:
+def axis_weights(nodes, value, coord="id", kind="cubic", breaks=()) -> np.ndarray:
     """Interpolation weights of ``value`` on ``nodes`` (see :class:`Axis`)."""
-    return Axis(nodes, coord, kind).weights(value)
+    return Axis(nodes, coord, kind, breaks).weights(value)
 
 
 class Table:
@@ -172,7 +187,7 @@ class Table:
         """[phi_tip, phi(delta_0..delta_16), hn] at table coordinates (q, lam, H/l_s, u)."""
         point = (q, lam, h, u)
         wa = [a.weights(v) for a, v in zip((self.q, self.lam, self.h, self.u), point)]
-        wh = [w if (b.coord, b.kind) == (a.coord, a.kind) else b.weights(v)
+        wh = [w if (b.coord, b.kind, b.breaks) == (a.coord, a.kind, a.breaks) else b.weights(v)
               for w, a, b, v in zip(wa, (self.q, self.lam, self.h, self.u), self.height_axes, point)]
         angles = self.values[..., :-1]
         height = self.values[..., -1]
