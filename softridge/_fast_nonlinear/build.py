@@ -57,7 +57,9 @@ def solve_row(scene, refinement: int = 2, max_time: float = 600.0) -> dict:
     from .. import fem
 
     plane = scene.drop_radius >= C.PLANE_RHO_OVER_H * scene.thickness
-    res = fem.solve(scene, refinement=refinement, max_time=max_time, **({"geometry": "plane"} if plane else {}))
+    # the narrow mesh family: the meshes every tabulated solve was made on (the default "wide" differs from level 3 on)
+    res = fem.solve(scene, refinement=refinement, mesh="narrow", max_time=max_time,
+                    **({"geometry": "plane"} if plane else {}))
     ls = scene.elastocapillary_length
     out = {"theta": res.theta, "theta_err": res.error["theta"], "height": res.height,
            "height_err": res.error["height"], "h_min_over_ls": res.h_min / ls, "plane": float(plane),
