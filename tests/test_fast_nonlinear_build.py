@@ -1,11 +1,13 @@
 """``softridge tables build``: the shipped table is what the build's solves give (reproducible from the CSV).
 
 Reference: ``benchmarks/fast_nonlinear_build/solves.csv``, ``solves_2.csv`` and ``solves_3.csv`` (every FEM solve
-of the build's three stages that made ``softridge/data/fast_nonlinear.npz``) and the shipped npz itself.
+of the build's three stages that made ``softridge/data/fast_nonlinear.npz``), the refinement-3 solves of its
+held-out scenes (``benchmarks/fast_nonlinear_build_r3/*.csv``) and the shipped npz itself.
 """
 
 from __future__ import annotations
 
+import json
 import shutil
 from pathlib import Path
 
@@ -16,22 +18,29 @@ from cli_helpers import run
 
 ROOT = Path(__file__).resolve().parents[1]
 BUILD = ROOT / "benchmarks" / "fast_nonlinear_build"
+BUILD_R3 = ROOT / "benchmarks" / "fast_nonlinear_build_r3"
 STAGES = ("solves.csv", "solves_2.csv", "solves_3.csv")
 SHIPPED = ROOT / "softridge" / "data" / "fast_nonlinear.npz"
 
 
 def test_assemble_only_reproduces_the_shipped_table(tmp_path):
-    """`tables build --assemble-only` on the build's solves gives the shipped arrays exactly."""
+    """`tables build --assemble-only` on the build's solves (and the held-out scenes' refinement-3 solves next to
+    them, ``DIR_r3``) gives the shipped arrays exactly, and the same stated error."""
+    out = tmp_path / "build"
+    out.mkdir()
     for name in STAGES:
         if (BUILD / name).exists():
-            shutil.copy(BUILD / name, tmp_path / name)
-    result = run("tables", "build", "--out", str(tmp_path), "--assemble-only")
+            shutil.copy(BUILD / name, out / name)
+    shutil.copytree(BUILD_R3, tmp_path / "build_r3")
+    result = run("tables", "build", "--out", str(out), "--assemble-only")
     assert result.exit_code == 0, result.output
-    with np.load(tmp_path / "fast_nonlinear.npz") as new, np.load(SHIPPED) as old:
+    with np.load(out / "fast_nonlinear.npz") as new, np.load(SHIPPED) as old:
         for key in ("q_nodes", "lam_nodes", "h_nodes", "u_nodes", "phi", "phi_err", "hn", "hn_err", "solved",
-                    "filled", "ho_points", "ho_phi", "ho_hn", "ho2_points", "ho2_phi", "ho2_hn", "ho3_points",
-                    "ho3_phi", "ho3_hn"):
+                    "filled", *(f"{d}_{k}" for d in ("ho", "ho2", "ho3")
+                                for k in ("points", "phi", "hn", "phi_r3", "hn_r3"))):
             assert key in old.files and np.array_equal(new[key], old[key], equal_nan=True), key
+        stated = [json.loads(str(z["provenance"]))["stated_error"] for z in (new, old)]
+        assert stated[0] == stated[1]
 
 
 def test_unknown_action_and_bad_workers_are_one_line_errors(tmp_path):

@@ -271,7 +271,7 @@ def _added_planes(rows2: dict, lam_ok: list) -> tuple[list, list]:
 
 def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int | None = None,
              target=None, axes: dict | None = None, height_axes: dict | None = None,
-             partial: bool = False, planes=None) -> dict:
+             partial: bool = False, planes=None, next_level=None) -> dict:
     """``out_dir/solves.csv`` (and ``solves_2.csv``, ``solves_3.csv``: stages 2 and 3, if present) -> ``target``
     (default ``out_dir/fast_nonlinear.npz``).
 
@@ -288,6 +288,10 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
     :func:`_accepted_planes`).  The stated error is measured on every held-out draw.
     ``partial``: keep unfinished stage-1 blocks too, their missing nodes filled (a provisional table, said so).
     ``planes``: keep only these (axis, value) planes of stage 3 (to measure what each adds).
+    ``next_level``: a directory of refinement-3 solves of the held-out scenes (any ``*.csv`` of the build's
+    columns; default ``<out_dir>_r3`` next to ``out_dir``, if it exists), kept as ``ho*_phi_r3``,
+    ``ho*_hn_r3`` (NaN where missing): the held-out FEM error of the stated bound is then
+    ``validate.two_level_fem_error`` (the estimate where no refinement-3 solve is there).
     """
     from .. import __version__
     from . import validate as V
@@ -333,6 +337,7 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
     hn = np.full((nq, nl, nh, nu), np.nan)
     hn_err = np.full_like(hn, np.nan)
     failures, ho, ho2, ho3 = [], [], [], []
+    nxt = _next_level(Path(next_level) if next_level is not None else out_dir.with_name(out_dir.name + "_r3"))
     q_max = max(q_nodes)
     for stage, (pts, rws) in enumerate(((points, rows), (points2, rows2), (points3, rows3)), start=1):
         for index, (role, p) in enumerate(pts):
@@ -352,7 +357,10 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
                 i = (q_nodes.index(p[0]), lam_nodes.index(p[1]), h_nodes.index(p[2]), u_nodes.index(p[3]))
                 phi[i], phi_err[i], hn[i], hn_err[i] = vals
             elif min(lam_nodes) <= p[1] <= max(lam_nodes) and p[0] <= q_max:
-                {"heldout": ho, "heldout2": ho2, "heldout3": ho3}[role].append((p, vals))
+                r3 = nxt.get(_scene_key(C.scene_of(*p)))
+                v3 = _values(r3, p) if r3 is not None and not r3.get("fem_error") else None
+                v3 = (v3[0], v3[2]) if v3 is not None else (np.full(1 + nd, np.nan), np.nan)
+                {"heldout": ho, "heldout2": ho2, "heldout3": ho3}[role].append((p, vals, v3))
     solved = np.isfinite(phi).all(axis=-1) & np.isfinite(hn)
     if not solved.any():
         raise ValueError(f"{out_dir / 'solves.csv'}: no converged training solve yet")
@@ -383,10 +391,13 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
         prov["provisional"] = "built from an unfinished build: missing nodes filled by extrapolation"
 
     def _set(ho_list, prefix):
-        return {f"{prefix}_points": np.array([p for p, _ in ho_list], dtype=float).reshape(-1, 4),
-                f"{prefix}_phi": np.array([v[0] for _, v in ho_list]).reshape(-1, 1 + nd),
-                f"{prefix}_phi_err": np.array([v[1] for _, v in ho_list]).reshape(-1, 1 + nd),
-                f"{prefix}_hn": np.array([v[2] for _, v in ho_list]), f"{prefix}_hn_err": np.array([v[3] for _, v in ho_list])}
+        return {f"{prefix}_points": np.array([p for p, *_ in ho_list], dtype=float).reshape(-1, 4),
+                f"{prefix}_phi": np.array([v[0] for _, v, _ in ho_list]).reshape(-1, 1 + nd),
+                f"{prefix}_phi_err": np.array([v[1] for _, v, _ in ho_list]).reshape(-1, 1 + nd),
+                f"{prefix}_hn": np.array([v[2] for _, v, _ in ho_list]),
+                f"{prefix}_hn_err": np.array([v[3] for _, v, _ in ho_list]),
+                f"{prefix}_phi_r3": np.array([w[0] for *_, w in ho_list]).reshape(-1, 1 + nd),
+                f"{prefix}_hn_r3": np.array([w[1] for *_, w in ho_list], dtype=float)}
 
     arrays = dict(
         q_nodes=np.array(q_nodes), lam_nodes=np.array(lam_nodes), h_nodes=np.array(h_nodes),
@@ -395,8 +406,12 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
         **_set(ho, "ho"), **_set(ho2, "ho2"), **_set(ho3, "ho3"))
     table = Table({**arrays, "provenance": np.array(json.dumps(prov))}, axes=axes, height_axes=height_axes)
     both = {k: np.concatenate([arrays[f"{d}_{k}"] for d in ("ho", "ho2", "ho3")])
-            for k in ("points", "phi", "phi_err", "hn", "hn_err")}
-    errs = V.heldout_errors(table, both["points"], both["phi"], both["hn"], both["phi_err"], both["hn_err"])
+            for k in ("points", "phi", "phi_err", "hn", "hn_err", "phi_r3", "hn_r3")}
+    fem_err = V.two_level_fem_error(both["phi"], both["phi_err"], both["hn"], both["hn_err"], both["phi_r3"],
+                                    both["hn_r3"])
+    errs = V.heldout_errors(table, both["points"], both["phi"], both["hn"], *fem_err)
+    prov["heldout_next_level"] = {"solved": int(np.isfinite(both["phi_r3"]).all(axis=1).sum()),
+                                  "k_angle": V.K_ANGLE, "k_height": V.K_HEIGHT}
     prov["axes"] = {k: list(v) for k, v in table.axes_spec.items()}
     prov["height_axes"] = {k: list(v) for k, v in table.height_axes_spec.items()}
     if len(both["points"]):
@@ -420,6 +435,28 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
             "added_stage3_above_q_split": added3_high,
             "training_solved": prov["training_solved"], "filled": int(filled.sum()), "heldout": len(ho),
             "heldout2": len(ho2), "heldout3": len(ho3), "failures": len(failures)}
+
+
+_KEY = ("gamma_l", "stretch", "thickness", "drop_radius")
+
+
+def _scene_key(scene) -> tuple:
+    return tuple(f"{float(getattr(scene, k)):.9e}" for k in _KEY)
+
+
+def _next_level(path: Path) -> dict:
+    """{scene key: row} of every ``*.csv`` of solves in ``path`` (empty if there is no such directory)."""
+    out = {}
+    for f in sorted(path.glob("*.csv")) if path.is_dir() else ():
+        out.update(_next_level_rows(f))
+    return out
+
+
+def _next_level_rows(path: Path) -> dict:
+    """{scene key: row} of one CSV of solves."""
+    from .._sweep.store import read_sweep
+
+    return {tuple(f"{float(r[k]):.9e}" for k in _KEY): r for r in read_sweep(path)[1]}
 
 
 def _interpolate_unfinished(vals, err, solved, nodes, keep, axes=None, height_axes=None):

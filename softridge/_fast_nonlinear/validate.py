@@ -9,13 +9,31 @@ import numpy as np
 
 from . import coords as C
 
-__all__ = ["heldout_errors", "stated_error", "placeholder_error", "fill_holes", "served_domain", "SAFETY", "Q_EDGES"]
+__all__ = ["heldout_errors", "stated_error", "two_level_fem_error", "placeholder_error", "fill_holes", "served_domain",
+           "SAFETY", "Q_EDGES", "K_ANGLE", "K_HEIGHT"]
 
 SAFETY = 1.5
 """Stated interpolation error = SAFETY x the largest held-out error of the q band."""
 
 Q_EDGES = (0.0, 0.5, 0.7, 0.8, 0.9)
 """The q bands of the stated error (the error grows steeply with q)."""
+
+
+K_ANGLE = 3.0
+"""|FEM(refinement 2) - converged| <= K_ANGLE |FEM(3) - FEM(2)| for the tip angle and every angle_at(delta)."""
+
+K_HEIGHT = 2.0
+"""|FEM(refinement 2) - converged| <= K_HEIGHT |FEM(3) - FEM(2)| for the height."""
+
+
+def two_level_fem_error(phi, phi_err, hn, hn_err, phi_next, hn_next, k_angle=K_ANGLE, k_height=K_HEIGHT):
+    """The held-out FEM's own error, per quantity: min(its estimate, K x the measured change to the next mesh
+    level), the estimate alone where the next level is missing (NaN), the measured change alone where the
+    estimate is.  All in the table's scaling (``phi``, ``hn``); returns ``(phi_err, hn_err)``."""
+    phi, phi_next, hn, hn_next = (np.asarray(a, dtype=float) for a in (phi, phi_next, hn, hn_next))
+    pe = np.fmin(np.abs(np.asarray(phi_err, dtype=float)), k_angle * np.abs(phi_next - phi))
+    he = np.fmin(np.abs(np.asarray(hn_err, dtype=float)), k_height * np.abs(hn_next - hn))
+    return pe, he
 
 
 def heldout_errors(table, points, phi, hn, phi_err=None, hn_err=None) -> dict:
