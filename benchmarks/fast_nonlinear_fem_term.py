@@ -52,15 +52,16 @@ def main():
     for pre in DRAWS:
         dn = np.array([C.neumann_deflection(p[0]) for p in d[f"{pre}_points"]])
         for i, p in enumerate(d[f"{pre}_points"]):
-            est, d32 = abs(d[f"{pre}_phi_err"][i, 0]) * dn[i], abs(d[f"{pre}_phi_r3"][i, 0] - d[f"{pre}_phi"][i, 0]) * dn[i]
+            est = abs(d[f"{pre}_phi_err"][i, 0]) * dn[i]
+            d32 = abs(d[f"{pre}_phi_r3"][i, 0] - d[f"{pre}_phi"][i, 0]) * dn[i]
             tab = abs(t.values_at(*p)[0] - d[f"{pre}_phi"][i, 0]) * dn[i] if not t.cell_filled(*p) else np.nan
             hn = d[f"{pre}_hn"][i]
             rows.append((est, pre, p, d32, min(est, V.K_ANGLE * d32) if np.isfinite(d32) else est, tab,
                          abs(d[f"{pre}_hn_err"][i] / hn), abs(d[f"{pre}_hn_r3"][i] - hn) / abs(hn)))
     rows.sort(key=lambda r: -np.nan_to_num(r[0]))
     for est, pre, p, d32, used, tab, he, h32 in rows[:10]:
-        print(f"  {pre:4s} {p[0]:.3f} {p[1]:.3f} {p[2]:6.2f} {p[3]:.2f} | {np.degrees(est):7.3f} {np.degrees(d32):7.3f} "
-              f"{np.degrees(used):7.3f}; {np.degrees(tab):6.3f} | {100 * he:5.3f} {100 * h32:5.3f}")
+        print(f"  {pre:4s} {p[0]:.3f} {p[1]:.3f} {p[2]:6.2f} {p[3]:.2f} | {np.degrees(est):7.3f} "
+              f"{np.degrees(d32):7.3f} {np.degrees(used):7.3f}; {np.degrees(tab):6.3f} | {100 * he:5.3f} {100 * h32:5.3f}")
     print(f"# refinement-3 solves of the held-out scenes: {t.provenance['heldout_next_level']}")
     print("# stated error per q band: n | estimate alone: tip, every delta [deg], height [%] | two-level term: same")
     s0, s = t0.stated, t.stated

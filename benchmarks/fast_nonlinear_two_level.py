@@ -41,8 +41,10 @@ def main():
         for k in KEYS:
             d32, d24, d34 = abs(o["r3"][k] - o["r2"][k]), abs(o["r2"][k] - o["r4"][k]), abs(o["r3"][k] - o["r4"][k])
             rho = d34 / d32 if d32 else float("nan")
-            print(f"{name:14s} {k:9s} {d32:10.3e} {d24:10.3e} {d24 / d32 if d32 else float('nan'):8.2f} {rho:6.2f} "
-                  f"{1 / (1 - rho) if rho < 1 else float('inf'):9.2f}   {abs(o['r3'][k] - o['r3_reference_run'][k]):.1e}")
+            k_needed = d24 / d32 if d32 else float("nan")
+            geometric = 1 / (1 - rho) if rho < 1 else float("inf")
+            print(f"{name:14s} {k:9s} {d32:10.3e} {d24:10.3e} {k_needed:8.2f} {rho:6.2f} {geometric:9.2f}   "
+                  f"{abs(o['r3'][k] - o['r3_reference_run'][k]):.1e}")
 
 
 if __name__ == "__main__":

@@ -20,10 +20,14 @@ Q_EDGES = (0.0, 0.5, 0.7, 0.8, 0.9)
 
 
 K_ANGLE = 3.0
-"""|FEM(refinement 2) - converged| <= K_ANGLE |FEM(3) - FEM(2)| for the tip angle and every angle_at(delta)."""
+"""Scale of |FEM(3) - FEM(2)| bounding the refinement-2 error of the tip angle and of every angle_at(delta).
+On the six scenes of tests/data/fem_reference.json |FEM(2) - FEM(4)| / |FEM(3) - FEM(2)| is 2.0-2.5 for the tip
+(whose per-level change does not shrink: a ratio to refinement 4, like the FEM's own C_theta) and 0.8-1.2 for
+theta(1 um); the angles near the tip behave like the tip (benchmarks/fast_nonlinear_two_level.py)."""
 
 K_HEIGHT = 2.0
-"""|FEM(refinement 2) - converged| <= K_HEIGHT |FEM(3) - FEM(2)| for the height."""
+"""Scale of |FEM(3) - FEM(2)| bounding the refinement-2 error of the height (measured ratio to refinement 4:
+1.0-1.1; the change falls by 0.02-0.10 per level)."""
 
 
 def two_level_fem_error(phi, phi_err, hn, hn_err, phi_next, hn_next, k_angle=K_ANGLE, k_height=K_HEIGHT):
