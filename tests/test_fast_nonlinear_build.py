@@ -118,3 +118,16 @@ def test_a_third_stage_plane_enters_only_when_its_solves_up_to_q_split_are_done(
                 assert not d["solved"][iq, il, ih, iu] and (p in interp) != bool(d["filled"][iq, il, ih, iu]), p
                 if p in interp:
                     assert np.allclose(after.values_at(*p), before.values_at(*p), rtol=1e-12, atol=0), p
+
+
+def test_two_level_fem_error_takes_the_smaller_and_falls_back_on_nan():
+    """E = min(estimate, K |next - value|) per quantity; the estimate where the next level is missing (NaN), the
+    measured change where the estimate is (hand-computed values, K = 3 angles, 2 height)."""
+    from softridge._fast_nonlinear import validate as V
+
+    phi = np.array([[1.0, 2.0, 3.0]])
+    est = np.array([[0.5, np.nan, 0.01]])
+    nxt = np.array([[1.1, 2.2, np.nan]])
+    pe, he = V.two_level_fem_error(phi, est, np.array([1.0, 1.0]), np.array([0.1, 0.01]), nxt,
+                                   np.array([1.01, np.nan]), k_angle=3.0, k_height=2.0)
+    assert np.allclose(pe, [[0.3, 0.6, 0.01]]) and np.allclose(he, [0.02, 0.01])
