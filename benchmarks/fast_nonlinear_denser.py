@@ -5,10 +5,10 @@ assembles the table with the planes of ``coords.STAGE3_PLANES`` added cumulative
 stages 1-2), and prints for each, per held-out draw (``ho``: the first, used to choose; ``ho2``, ``ho3``: never used
 to choose anything), the scenes served, the worst and median |table - FEM| of the angles (tip and angle_at over
 delta/l_s in [1e-4, 1], deg) and of the height (%), and per q band the worst.  Then, for the full table: its worst
-held-out scenes, the stated error per q band (``validate.stated_error``: 1.5 x the largest (error + held-out FEM
-FEM error, ``validate.two_level_fem_error``); every draw), the bound of the first two draws alone against the third draw, and the FEM's own
-refinement-2 estimate at the nodes around the held-out scenes (the part of the stated error no node can remove);
-last, the full table interpolated with breaks (kinks allowed) at the nodes where ``coords.y_max`` kinks.
+held-out scenes, the stated error per q band (``validate.stated_error``: 1.5 x the largest (error + held-out
+FEM error, ``validate.two_level_fem_error``); every draw), the bound of the first two draws alone against the
+third draw, and the FEM's own refinement-2 estimate at the nodes around the held-out scenes (the part of the
+stated error no node can remove); last, the full table interpolated with breaks (kinks allowed) at the nodes where ``coords.y_max`` kinks.
 
     PYTHONPATH=$PWD .venv/bin/python benchmarks/fast_nonlinear_denser.py DIR
 """
@@ -38,7 +38,8 @@ BREAKS = {  # (angle axes, height axes) overrides: kinks of coords.y_max allowed
 
 def _errors(t, prefix):
     d = t.data
-    fem_err = V.two_level_fem_error(*(d[f"{prefix}_{k}"] for k in ("phi", "phi_err", "hn", "hn_err", "phi_r3", "hn_r3")))
+    fem_err = V.two_level_fem_error(*(d[f"{prefix}_{k}"] for k in ("phi", "phi_err", "hn", "hn_err", "phi_r3",
+                                                                    "hn_r3")))
     return V.heldout_errors(t, d[f"{prefix}_points"], d[f"{prefix}_phi"], d[f"{prefix}_hn"], *fem_err)
 
 

@@ -15,8 +15,8 @@ estimated discretisation error (parent mesh, ``FemResult.error``) at the table n
 the held-out refinement-2 solve's own error, per quantity: the smaller of its estimate and K times its measured
 change to refinement 3 (``_fast_nonlinear.validate.two_level_fem_error``; K = 3 for the angles, 2 for the
 height: on the paper's scenes |FEM(2) - FEM(4)| is at most 2.5, 1.2 and 1.1 times |FEM(3) - FEM(2)| for the
-tip, theta(1 um) and the height).  Outside the domain :class:`OutOfDomain` (a ValueError naming the parameter, its
-value and the range) is raised: fall back to ``softridge.fem.solve``.  It is also raised inside the ranges
+tip, theta(1 um) and the height).  Outside the domain :class:`OutOfDomain` (a ValueError naming the parameter,
+its value and the range) is raised: fall back to ``softridge.fem.solve``.  It is also raised inside the ranges
 of :data:`DOMAIN` next to a table node where the FEM itself did not converge (small drops, rho/l_s ~ 10, at
 large q and stretch: ``table_info()["filled_nodes"]`` lists them).
 

@@ -441,6 +441,7 @@ _KEY = ("gamma_l", "stretch", "thickness", "drop_radius")
 
 
 def _scene_key(scene) -> tuple:
+    """How a held-out scene is found among the refinement-3 rows: its four varied fields to 10 digits."""
     return tuple(f"{float(getattr(scene, k)):.9e}" for k in _KEY)
 
 
