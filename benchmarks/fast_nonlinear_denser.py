@@ -8,7 +8,8 @@ delta/l_s in [1e-4, 1], deg) and of the height (%), and per q band the worst.  T
 held-out scenes, the stated error per q band (``validate.stated_error``: 1.5 x the largest (error + held-out
 FEM error, ``validate.two_level_fem_error``); every draw), the bound of the first two draws alone against the
 third draw, and the FEM's own refinement-2 estimate at the nodes around the held-out scenes (the part of the
-stated error no node can remove); last, the full table interpolated with breaks (kinks allowed) at the nodes where ``coords.y_max`` kinks.
+stated error no node can remove); last, the full table interpolated with breaks (kinks allowed) at the nodes
+where ``coords.y_max`` kinks.
 
     PYTHONPATH=$PWD .venv/bin/python benchmarks/fast_nonlinear_denser.py DIR
 """
