@@ -9,10 +9,14 @@ table of axisymmetric FEM solves shipped with the package (``softridge/data/fast
 The tabulated groups (alpha = pi/2, gamma_sl = gamma_s, no Shuttleworth effect): q = gamma_l / (2 gamma_s),
 the stretch lam, H / l_s and rho / H (see ``softridge._fast_nonlinear.coords``).  The stated error of each
 quantity is a bound measured on held-out FEM solves (scenes drawn at random inside the domain, never used
-to build the table): a safety factor times the largest |table - FEM| over the held-out scenes of the same q
-band (continuous in q: linear between the band edges, the larger of two bands at an edge), plus the FEM's own estimated discretisation error (parent mesh, ``FemResult.error``) at the table
-nodes around the scene.  Outside the domain :class:`OutOfDomain` (a ValueError naming the parameter, its
-value and the range) is raised: fall back to ``softridge.fem.solve``.  It is also raised inside the ranges
+to build the table): a safety factor times the largest |table - FEM| + E over the held-out scenes of the same q
+band (continuous in q: linear between the band edges, the larger of two bands at an edge), plus the FEM's own
+estimated discretisation error (parent mesh, ``FemResult.error``) at the table nodes around the scene.  E is
+the held-out refinement-2 solve's own error, per quantity: the smaller of its estimate and K times its measured
+change to refinement 3 (``_fast_nonlinear.validate.two_level_fem_error``; K = 3 for the angles, 2 for the
+height: on the paper's scenes |FEM(2) - FEM(4)| is at most 2.5, 1.2 and 1.1 times |FEM(3) - FEM(2)| for the
+tip, theta(1 um) and the height).  Outside the domain :class:`OutOfDomain` (a ValueError naming the parameter,
+its value and the range) is raised: fall back to ``softridge.fem.solve``.  It is also raised inside the ranges
 of :data:`DOMAIN` next to a table node where the FEM itself did not converge (small drops, rho/l_s ~ 10, at
 large q and stretch: ``table_info()["filled_nodes"]`` lists them).
 

@@ -1,11 +1,13 @@
 """``softridge tables build``: the shipped table is what the build's solves give (reproducible from the CSV).
 
 Reference: ``benchmarks/fast_nonlinear_build/solves.csv``, ``solves_2.csv`` and ``solves_3.csv`` (every FEM solve
-of the build's three stages that made ``softridge/data/fast_nonlinear.npz``) and the shipped npz itself.
+of the build's three stages that made ``softridge/data/fast_nonlinear.npz``), the refinement-3 solves of its
+held-out scenes (``benchmarks/fast_nonlinear_build_r3/*.csv``) and the shipped npz itself.
 """
 
 from __future__ import annotations
 
+import json
 import shutil
 from pathlib import Path
 
@@ -16,22 +18,29 @@ from cli_helpers import run
 
 ROOT = Path(__file__).resolve().parents[1]
 BUILD = ROOT / "benchmarks" / "fast_nonlinear_build"
+BUILD_R3 = ROOT / "benchmarks" / "fast_nonlinear_build_r3"
 STAGES = ("solves.csv", "solves_2.csv", "solves_3.csv")
 SHIPPED = ROOT / "softridge" / "data" / "fast_nonlinear.npz"
 
 
 def test_assemble_only_reproduces_the_shipped_table(tmp_path):
-    """`tables build --assemble-only` on the build's solves gives the shipped arrays exactly."""
+    """`tables build --assemble-only` on the build's solves (and the held-out scenes' refinement-3 solves next to
+    them, ``DIR_r3``) gives the shipped arrays exactly, and the same stated error."""
+    out = tmp_path / "build"
+    out.mkdir()
     for name in STAGES:
         if (BUILD / name).exists():
-            shutil.copy(BUILD / name, tmp_path / name)
-    result = run("tables", "build", "--out", str(tmp_path), "--assemble-only")
+            shutil.copy(BUILD / name, out / name)
+    shutil.copytree(BUILD_R3, tmp_path / "build_r3")
+    result = run("tables", "build", "--out", str(out), "--assemble-only")
     assert result.exit_code == 0, result.output
-    with np.load(tmp_path / "fast_nonlinear.npz") as new, np.load(SHIPPED) as old:
+    with np.load(out / "fast_nonlinear.npz") as new, np.load(SHIPPED) as old:
         for key in ("q_nodes", "lam_nodes", "h_nodes", "u_nodes", "phi", "phi_err", "hn", "hn_err", "solved",
-                    "filled", "ho_points", "ho_phi", "ho_hn", "ho2_points", "ho2_phi", "ho2_hn", "ho3_points",
-                    "ho3_phi", "ho3_hn"):
+                    "filled", *(f"{d}_{k}" for d in ("ho", "ho2", "ho3")
+                                for k in ("points", "phi", "hn", "phi_r3", "hn_r3"))):
             assert key in old.files and np.array_equal(new[key], old[key], equal_nan=True), key
+        stated = [json.loads(str(z["provenance"]))["stated_error"] for z in (new, old)]
+        assert stated[0] == stated[1]
 
 
 def test_unknown_action_and_bad_workers_are_one_line_errors(tmp_path):
@@ -109,3 +118,16 @@ def test_a_third_stage_plane_enters_only_when_its_solves_up_to_q_split_are_done(
                 assert not d["solved"][iq, il, ih, iu] and (p in interp) != bool(d["filled"][iq, il, ih, iu]), p
                 if p in interp:
                     assert np.allclose(after.values_at(*p), before.values_at(*p), rtol=1e-12, atol=0), p
+
+
+def test_two_level_fem_error_takes_the_smaller_and_falls_back_on_nan():
+    """E = min(estimate, K |next - value|) per quantity; the estimate where the next level is missing (NaN), the
+    measured change where the estimate is (hand-computed values, K = 3 angles, 2 height)."""
+    from softridge._fast_nonlinear import validate as V
+
+    phi = np.array([[1.0, 2.0, 3.0]])
+    est = np.array([[0.5, np.nan, 0.01]])
+    nxt = np.array([[1.1, 2.2, np.nan]])
+    pe, he = V.two_level_fem_error(phi, est, np.array([1.0, 1.0]), np.array([0.1, 0.01]), nxt,
+                                   np.array([1.01, np.nan]), k_angle=3.0, k_height=2.0)
+    assert np.allclose(pe, [[0.3, 0.6, 0.01]]) and np.allclose(he, [0.02, 0.01])

@@ -9,13 +9,35 @@ import numpy as np
 
 from . import coords as C
 
-__all__ = ["heldout_errors", "stated_error", "placeholder_error", "fill_holes", "served_domain", "SAFETY", "Q_EDGES"]
+__all__ = ["heldout_errors", "stated_error", "two_level_fem_error", "placeholder_error", "fill_holes", "served_domain",
+           "SAFETY", "Q_EDGES", "K_ANGLE", "K_HEIGHT"]
 
 SAFETY = 1.5
 """Stated interpolation error = SAFETY x the largest held-out error of the q band."""
 
 Q_EDGES = (0.0, 0.5, 0.7, 0.8, 0.9)
 """The q bands of the stated error (the error grows steeply with q)."""
+
+
+K_ANGLE = 3.0
+"""Scale of |FEM(3) - FEM(2)| bounding the refinement-2 error of the tip angle and of every angle_at(delta).
+On the six scenes of tests/data/fem_reference.json |FEM(2) - FEM(4)| / |FEM(3) - FEM(2)| is 2.0-2.5 for the tip
+(whose per-level change does not shrink: a ratio to refinement 4, like the FEM's own C_theta) and 0.8-1.2 for
+theta(1 um); the angles near the tip behave like the tip (benchmarks/fast_nonlinear_two_level.py)."""
+
+K_HEIGHT = 2.0
+"""Scale of |FEM(3) - FEM(2)| bounding the refinement-2 error of the height (measured ratio to refinement 4:
+1.0-1.1; the change falls by 0.02-0.10 per level)."""
+
+
+def two_level_fem_error(phi, phi_err, hn, hn_err, phi_next, hn_next, k_angle=K_ANGLE, k_height=K_HEIGHT):
+    """The held-out FEM's own error, per quantity: min(its estimate, K x the measured change to the next mesh
+    level), the estimate alone where the next level is missing (NaN), the measured change alone where the
+    estimate is.  All in the table's scaling (``phi``, ``hn``); returns ``(phi_err, hn_err)``."""
+    phi, phi_next, hn, hn_next = (np.asarray(a, dtype=float) for a in (phi, phi_next, hn, hn_next))
+    pe = np.fmin(np.abs(np.asarray(phi_err, dtype=float)), k_angle * np.abs(phi_next - phi))
+    he = np.fmin(np.abs(np.asarray(hn_err, dtype=float)), k_height * np.abs(hn_next - hn))
+    return pe, he
 
 
 def heldout_errors(table, points, phi, hn, phi_err=None, hn_err=None) -> dict:
