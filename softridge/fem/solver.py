@@ -105,13 +105,15 @@ class NewtonOptions:
     krylov_maxiter: int = 12  # GMRES iterations before the tangent is factorised after all
 
 
-CAUTIOUS = {"secant": False, "cautious": True, "chord_contraction": 0.0, "max_backtracks": 12,
-            "tangent_predictor": False}
+CAUTIOUS = {"secant": False, "cautious": True, "chord_contraction": 0.0, "max_backtracks": 12}
 """NewtonOptions overrides for the untied sliding tip (``softridge.fem.solution``): no secant predictor,
-cautious step growth, no chord steps, 12 backtracks.  Measured on the paper's scene at refinement 2: with
-them the untied tip reaches the full load at lam = 0.75 and 1 without a stall (138 and 152 factorisations),
-without them it stalls near gamma_l/2gamma_s = 0.52; for the tied tip they cost 1.7-3x more factorisations
-(lam = 1.5, 2), so the tied tip runs without them."""
+cautious step growth, no chord steps, 12 backtracks; the tangent predictor stays on.  Measured on the paper's
+scene: with them the untied tip reaches the full load at lam = 0.75 and 1 without a stall, without them it
+stalls near gamma_l/2gamma_s = 0.52; for the tied tip they cost 1.7-3x more factorisations (lam = 1.5, 2), so
+the tied tip runs without them.  The tangent predictor (from the previous state when its residual is lower)
+cuts level 0 of the nested solve from 138 / 176 / 391 to 53 / 65 / 92 factorisations at lam = 0.75 / 1 /
+gamma_l/2gamma_s = 0.9 (no tip switch left there), the same values to the Newton tolerance; chord steps on
+top of it bring the stalls back (benchmarks/README.md, "Level-0 continuation (session 6)")."""
 
 
 @dataclass
