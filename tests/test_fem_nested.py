@@ -55,12 +55,33 @@ def test_a_coarse_level_that_stalls_hands_over():
     assert all(math.isfinite(v) for v in r.error.values())
 
 
-def test_a_coarse_level_switches_to_the_tied_tip_and_back():
-    """gamma_l/2gamma_s = 0.9 at lam = 1: on level 0 the untied tip stalls (near 0.45), the tied one further on
-    (near 0.8); level 0 then continues untied from a state before the second stall to the full load, and
-    level 1 needs only its Newton solve at the full load."""
-    r = solve(PAPER_SCENE.replace(gamma_l=2 * 0.9 * PAPER_SCENE.gamma_s), refinement=1)
+def test_a_coarse_level_switches_to_the_tied_tip_and_back(monkeypatch):
+    """gamma_l/2gamma_s = 0.9 at lam = 1 with the untied tip's continuation WITHOUT its tangent predictor: on
+    level 0 the untied tip stalls (near 0.45), the tied one further on (near 0.8); level 0 then continues untied
+    from a state before the second stall to the full load, and level 1 needs only its Newton solve at the full
+    load.  The same values as the default solve, which needs no switch there (next test)."""
+    from softridge.fem import solver
+
+    scene = PAPER_SCENE.replace(gamma_l=2 * 0.9 * PAPER_SCENE.gamma_s)
+    default = solve(scene, refinement=1, error_estimate=False)
+    monkeypatch.setitem(solver.CAUTIOUS, "tangent_predictor", False)
+    r = solve(scene, refinement=1, error_estimate=False)
     assert [n.split(" at ")[0] for n in r.notes] == ["untied tip stalled", "tied tip stalled"]
     levels = r.timings["levels"]
     assert [(lv["level"], lv["to"]) for lv in levels] == [(0, 1.0), (1, 1.0)]
     assert levels[-1]["from"] == 1.0 and not r.tip_tie
+    assert r.theta == pytest.approx(default.theta, rel=1e-8)
+    assert r.height == pytest.approx(default.height, rel=1e-8)
+
+
+def test_the_untied_continuation_with_the_tangent_predictor_needs_no_tip_switch():
+    """gamma_l/2gamma_s = 0.9 and 0.95 at lam = 1: the untied tip's continuation with the tangent predictor
+    (solver.CAUTIOUS) reaches the full load on level 0 without a stall or tip switch, in fewer than 150
+    factorisations (92 and 131 when measured; 391 and more without the predictor, benchmarks/README.md,
+    "Level-0 continuation (session 6)")."""
+    for q in (0.9, 0.95):
+        r = solve(PAPER_SCENE.replace(gamma_l=2 * q * PAPER_SCENE.gamma_s), refinement=1, error_estimate=False)
+        level0 = r.timings["levels"][0]
+        assert r.notes == [] and not r.tip_tie
+        assert (level0["level"], level0["from"], level0["to"]) == (0, 0.0, 1.0)
+        assert level0["factorisations"] < 150
