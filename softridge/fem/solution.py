@@ -368,9 +368,9 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
     switch does not move past is diagnosed as a tip mode; the :class:`FemConvergenceError` then carries
     ``tip_tie`` (the treatment of its ``state``).  ``coarse``: a coarse level of :func:`_nested`: every
     attempt gives up after ``COARSE_CUTS`` consecutive cuts; a level that starts untied switches to the tied
-    tip and, should that stall further on, back to the untied one (gamma_l/2gamma_s = 0.9 and 0.95 at lam = 1:
-    the untied tip then reaches the full load on level 0, measured in benchmarks/README.md, "FEM speed
-    (session 6)"); any other stall is handed over to the next level.  Returns (x, assembler, stats, steps).
+    tip and, should that stall further on, back to the untied one (tests/test_fem_nested.py: gamma_l/2gamma_s =
+    0.9 at lam = 1 without the tangent predictor, where the untied tip then reaches the full load on level 0);
+    any other stall is handed over to the next level.  Returns (x, assembler, stats, steps).
     """
     def run(asm, **kw):
         full_load = kw.get("t0", 0.0) >= 1.0
