@@ -436,7 +436,9 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
     needs one Newton solve at the full load (1-4 factorisations on the paper's scene).  A coarse level that
     stalls (the level-0 tip elements invert near the full load at lam = 2) hands its last converged state and
     load fraction on after ``COARSE_CUTS`` consecutive step cuts (an untied tip first switches to the tied
-    one and back, :func:`_continuation_with_tip_treatment`), and the next level continues from there; a level
+    one and back, :func:`_continuation_with_tip_treatment`), and the next level continues from there, its first
+    load step the stalled level's last converged one (at lam = 2, 7 instead of 15 factorisations on level 1 with
+    the initial step; benchmarks/README.md, "Level-0 continuation (session 6)"); a level
     that makes no step past the coarser level's stall switches the tip treatment itself (``FemOptions.tip_tie``).  Should the finest level stall from the
     coarser level's state, it runs its own continuation from zero (the plain, unnested solve).  Returns
     (x, assembler, totals, steps, levels) with ``levels`` = {level: (mesh, u, p)} of the
@@ -447,6 +449,7 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
     tie0 = bool(o.tip_tie) if (o.tip_tie is not None or o.tip != "sliding") else scene.stretch > 1.1
     tie = tie0
     state = None  # (mesh, x-vector of that mesh's assembler, load fraction)
+    step0 = nopts.initial_step  # first load step of the next level (the last converged step of a stalled one)
     totals = {"factor": 0, "newton": 0, "chord": 0, "krylov": 0, "krylov_steps": 0, "solve": 0.0, "assembly": 0.0,
               "n_assembly": 0, "history": [], "levels": []}
     steps_all, levels = [], {}
@@ -469,16 +472,18 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
     for level in range(first, o.refinement + 1):
         t_level = time.perf_counter()
         mesh = mesh_of(level)
-        x0, t0 = None, 0.0
+        x0, t0, lopts = None, 0.0, nopts
         if state is not None:
             pmesh, px, t0 = state
             n_u = 2 * pmesh.n_nodes
             x0 = transfer(pmesh, px[:n_u].reshape(-1, 2), px[n_u:], mesh)
             x0[fixed_dofs(mesh)] = 0.0
+            if t0 < 1.0:
+                lopts = dataclasses.replace(nopts, initial_step=step0)
         last, coarse, fail = level == o.refinement, level < o.refinement, None
         while True:
             try:
-                x, asm, stats, steps = _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress,
+                x, asm, stats, steps = _continuation_with_tip_treatment(scene, mesh, o, lopts, f_ref, progress,
                                                                         notes, tie=tie, x0=x0, t0=t0, coarse=coarse)
                 break
             except FemConvergenceError as exc:
@@ -487,7 +492,7 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
                     # the coarse levels' path led the finest level into a stall: its own continuation from zero
                     notes.append(f"level {level} stalled at gamma_l fraction {exc.load_fraction:.4g} from the "
                                  f"coarser level's state ({exc.reason}); continued from zero on level {level}")
-                    x0, t0, state, tie = None, 0.0, None, tie0
+                    x0, t0, state, tie, lopts = None, 0.0, None, tie0, nopts
                     continue
                 if exc.reason == "time" or last:
                     exc.history = totals["history"]
@@ -505,6 +510,9 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
                           for a in fail.stats.history if a.get("kind") == "converged"]
             if fail.state is not None and fail.load_fraction > t0:
                 state, tie = (mesh, fail.state, fail.load_fraction), fail.tip_tie
+                done = [t for t, _ in fail.stats.checkpoints]
+                if len(done) >= 2 and done[-1] > done[-2]:
+                    step0 = min(nopts.initial_step, max(nopts.min_step, done[-1] - done[-2]))
             notes.append(f"level {level} stalled at gamma_l fraction {fail.load_fraction:.4g} ({fail.reason}); "
                          f"level {level + 1} continued from gamma_l fraction {state[2] if state else 0.0:.4g}")
             continue
