@@ -110,10 +110,11 @@ CAUTIOUS = {"secant": False, "cautious": True, "chord_contraction": 0.0, "max_ba
 cautious step growth, no chord steps, 12 backtracks; the tangent predictor stays on.  Measured on the paper's
 scene: with them the untied tip reaches the full load at lam = 0.75 and 1 without a stall, without them it
 stalls near gamma_l/2gamma_s = 0.52; for the tied tip they cost 1.7-3x more factorisations (lam = 1.5, 2), so
-the tied tip runs without them.  The tangent predictor (from the previous state when its residual is lower)
-cuts level 0 of the nested solve from 138 / 176 / 391 to 53 / 65 / 92 factorisations at lam = 0.75 / 1 /
-gamma_l/2gamma_s = 0.9 (no tip switch left there), the same values to the Newton tolerance; chord steps on
-top of it bring the stalls back (benchmarks/README.md, "Level-0 continuation (session 6)")."""
+the tied tip runs without them.  With the tangent predictor (taken where its residual is lower than the
+previous state's) level 0 of the nested solve needs 53 / 65 / 92 factorisations at lam = 0.75 / 1 /
+gamma_l/2gamma_s = 0.9 and no tip switch, against 138 / 176 / 391 without it, the same values to the Newton
+tolerance; chord steps on top of it bring the stalls back (benchmarks/README.md, "Level-0 continuation
+(session 6)")."""
 
 
 @dataclass
