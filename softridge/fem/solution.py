@@ -63,6 +63,12 @@ factorisation on each of levels 2 and 3 instead of 1-2 (0.35 s each on level 3),
 tolerance.  Below, a factorisation costs about as much as the GMRES iterations that would replace it, and on the
 continuation of level 0 the inexact steps change the path (stalls and tip switches move), so both keep the
 factorisations (benchmarks/README.md, "FEM speed (session 6)")."""
+TIED_FIRST_STEP = 0.125
+"""The tied tip's continuation from the base state starts with this fraction of ``FemOptions.initial_step``
+(then grows with the Newton work, ``solver.continuation``): measured on level 0 of the paper's scene, 53 / 99
+factorisations at lam = 1.5 / 2 against 72 / 166 with the full initial step of 0.125 (whose first step fails
+at lam = 2); the untied tip keeps the full step (1/8 of it costs 1.3-7x more at lam 0.75-1; benchmarks/README.md,
+"Level-0 continuation (session 6)")."""
 COARSE_CUTS = 3
 """A coarse level of the nested continuation hands over after this many consecutive step cuts (measured on
 the paper's scene: 1 and 2 hand over too early at lam = 0.75 and 1, where the finest level then runs most of
@@ -375,6 +381,8 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
     def run(asm, **kw):
         full_load = kw.get("t0", 0.0) >= 1.0
         opts = nopts if asm.tip_tie or (full_load and FULL_LOAD_CHORD) else dataclasses.replace(nopts, **CAUTIOUS)
+        if asm.tip_tie and kw.get("x0") is None:  # from the base state: a shorter first step (TIED_FIRST_STEP)
+            opts = dataclasses.replace(opts, initial_step=max(opts.min_step, TIED_FIRST_STEP * opts.initial_step))
         if full_load and asm.nfree >= KRYLOV_MIN_DOFS:
             opts = dataclasses.replace(opts, krylov=True)
         return continuation(asm, scene.gamma_l, opts, f_ref=f_ref, progress=progress, stats=stats, **kw)
