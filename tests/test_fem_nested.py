@@ -47,10 +47,12 @@ def test_levels_are_reported_and_the_finest_needs_few_factorisations(pair):
 def test_a_coarse_level_that_stalls_hands_over():
     """lam = 2, gamma_l/2gamma_s = 0.8: the level-0 tip elements invert near the full load (measured at
     0.978); level 1 continues from there, its first load step level 0's last one (7 factorisations when
-    measured, 15 with the default initial step), and the estimate's parent is solved separately."""
+    measured, 15 with the default initial step), and the estimate's parent is solved separately.  Level 0
+    starts tied with a short first step (solution.TIED_FIRST_STEP): 99 factorisations when measured, 166
+    with the full initial step."""
     r = solve(PAPER_SCENE.replace(stretch=2.0, gamma_l=2 * 0.8 * PAPER_SCENE.gamma_s), refinement=1)
     levels = r.timings["levels"]
-    assert levels[0]["level"] == 0 and 0.5 < levels[0]["to"] < 1.0
+    assert levels[0]["level"] == 0 and 0.5 < levels[0]["to"] < 1.0 and levels[0]["factorisations"] <= 130
     assert levels[-1]["level"] == 1 and levels[-1]["from"] == levels[0]["to"]
     assert levels[-1]["factorisations"] <= 10
     assert any(n.startswith("level 0 stalled") for n in r.notes)
