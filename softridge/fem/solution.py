@@ -63,6 +63,12 @@ factorisation on each of levels 2 and 3 instead of 1-2 (0.35 s each on level 3),
 tolerance.  Below, a factorisation costs about as much as the GMRES iterations that would replace it, and on the
 continuation of level 0 the inexact steps change the path (stalls and tip switches move), so both keep the
 factorisations (benchmarks/README.md, "FEM speed (session 6)")."""
+TIED_FIRST_STEP = 0.125
+"""The tied tip's continuation from the base state starts with this fraction of ``FemOptions.initial_step``
+(then grows with the Newton work, ``solver.continuation``): measured on level 0 of the paper's scene, 53 / 99
+factorisations at lam = 1.5 / 2 against 72 / 166 with the full initial step of 0.125 (whose first step fails
+at lam = 2); the untied tip keeps the full step (1/8 of it costs 1.3-7x more at lam 0.75-1; benchmarks/README.md,
+"Level-0 continuation (session 6)")."""
 COARSE_CUTS = 3
 """A coarse level of the nested continuation hands over after this many consecutive step cuts (measured on
 the paper's scene: 1 and 2 hand over too early at lam = 0.75 and 1, where the finest level then runs most of
@@ -368,15 +374,17 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
     switch does not move past is diagnosed as a tip mode; the :class:`FemConvergenceError` then carries
     ``tip_tie`` (the treatment of its ``state``).  ``coarse``: a coarse level of :func:`_nested`: every
     attempt gives up after ``COARSE_CUTS`` consecutive cuts; a level that starts untied switches to the tied
-    tip and, should that stall further on, back to the untied one (gamma_l/2gamma_s = 0.9 and 0.95 at lam = 1:
-    the untied tip then reaches the full load on level 0, measured in benchmarks/README.md, "FEM speed
-    (session 6)"); any other stall hands the furthest converged state of the level's attempts over to the
-    next level (a small drop, rho = h/1.5 at gamma_l/2gamma_s = 0.5, whose switch back stalls earlier than the
-    tied tip did: tests/test_fem_small_drop.py).  Returns (x, assembler, stats, steps).
+    tip and, should that stall further on, back to the untied one (tests/test_fem_nested.py: gamma_l/2gamma_s =
+    0.9 at lam = 1 without the tangent predictor, where the untied tip then reaches the full load on level 0);
+    any other stall hands the furthest converged state of the level's attempts over to the next level (a
+    small drop, rho = h/1.5 at gamma_l/2gamma_s = 0.5, whose switch back stalled earlier than the tied tip:
+    tests/test_fem_small_drop.py).  Returns (x, assembler, stats, steps).
     """
     def run(asm, **kw):
         full_load = kw.get("t0", 0.0) >= 1.0
         opts = nopts if asm.tip_tie or (full_load and FULL_LOAD_CHORD) else dataclasses.replace(nopts, **CAUTIOUS)
+        if asm.tip_tie and kw.get("x0") is None:  # from the base state: a shorter first step (TIED_FIRST_STEP)
+            opts = dataclasses.replace(opts, initial_step=max(opts.min_step, TIED_FIRST_STEP * opts.initial_step))
         if full_load and asm.nfree >= KRYLOV_MIN_DOFS:
             opts = dataclasses.replace(opts, krylov=True)
         return continuation(asm, scene.gamma_l, opts, f_ref=f_ref, progress=progress, stats=stats, **kw)
@@ -445,7 +453,9 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
     needs one Newton solve at the full load (1-4 factorisations on the paper's scene).  A coarse level that
     stalls (the level-0 tip elements invert near the full load at lam = 2) hands its last converged state and
     load fraction on after ``COARSE_CUTS`` consecutive step cuts (an untied tip first switches to the tied
-    one and back, :func:`_continuation_with_tip_treatment`), and the next level continues from there; a level
+    one and back, :func:`_continuation_with_tip_treatment`), and the next level continues from there, its first
+    load step the stalled level's last converged one (at lam = 2: 7 factorisations on level 1, against 15 with
+    ``FemOptions.initial_step``; benchmarks/README.md, "Level-0 continuation (session 6)"); a level
     that makes no step past the coarser level's stall switches the tip treatment itself (``FemOptions.tip_tie``).  Should the finest level stall from the
     coarser level's state, it runs its own continuation from zero (the plain, unnested solve).  Returns
     (x, assembler, totals, steps, levels) with ``levels`` = {level: (mesh, u, p)} of the
@@ -456,6 +466,7 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
     tie0 = bool(o.tip_tie) if (o.tip_tie is not None or o.tip != "sliding") else scene.stretch > 1.1
     tie = tie0
     state = None  # (mesh, x-vector of that mesh's assembler, load fraction)
+    step0 = nopts.initial_step  # first load step of the next level (the last converged step of a stalled one)
     totals = {"factor": 0, "newton": 0, "chord": 0, "krylov": 0, "krylov_steps": 0, "solve": 0.0, "assembly": 0.0,
               "n_assembly": 0, "history": [], "levels": []}
     steps_all, levels = [], {}
@@ -478,16 +489,18 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
     for level in range(first, o.refinement + 1):
         t_level = time.perf_counter()
         mesh = mesh_of(level)
-        x0, t0 = None, 0.0
+        x0, t0, lopts = None, 0.0, nopts
         if state is not None:
             pmesh, px, t0 = state
             n_u = 2 * pmesh.n_nodes
             x0 = transfer(pmesh, px[:n_u].reshape(-1, 2), px[n_u:], mesh)
             x0[fixed_dofs(mesh)] = 0.0
+            if t0 < 1.0:
+                lopts = dataclasses.replace(nopts, initial_step=step0)
         last, coarse, fail = level == o.refinement, level < o.refinement, None
         while True:
             try:
-                x, asm, stats, steps = _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress,
+                x, asm, stats, steps = _continuation_with_tip_treatment(scene, mesh, o, lopts, f_ref, progress,
                                                                         notes, tie=tie, x0=x0, t0=t0, coarse=coarse)
                 break
             except FemConvergenceError as exc:
@@ -496,7 +509,7 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
                     # the coarse levels' path led the finest level into a stall: its own continuation from zero
                     notes.append(f"level {level} stalled at gamma_l fraction {exc.load_fraction:.4g} from the "
                                  f"coarser level's state ({exc.reason}); continued from zero on level {level}")
-                    x0, t0, state, tie = None, 0.0, None, tie0
+                    x0, t0, state, tie, lopts = None, 0.0, None, tie0, nopts
                     continue
                 if exc.reason == "time" or last:
                     exc.history = totals["history"]
@@ -514,6 +527,9 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
                           for a in fail.stats.history if a.get("kind") == "converged"]
             if fail.state is not None and fail.load_fraction > t0:
                 state, tie = (mesh, fail.state, fail.load_fraction), fail.tip_tie
+                done = [t for t, _ in fail.stats.checkpoints]
+                if len(done) >= 2 and done[-1] > done[-2]:
+                    step0 = min(nopts.initial_step, max(nopts.min_step, done[-1] - done[-2]))
             notes.append(f"level {level} stalled at gamma_l fraction {fail.load_fraction:.4g} ({fail.reason}); "
                          f"level {level + 1} continued from gamma_l fraction {state[2] if state else 0.0:.4g}")
             continue
