@@ -73,6 +73,9 @@ COARSE_CUTS = 3
 """A coarse level of the nested continuation hands over after this many consecutive step cuts (measured on
 the paper's scene: 1 and 2 hand over too early at lam = 0.75 and 1, where the finest level then runs most of
 the continuation, 3-8x slower; benchmarks/README.md)."""
+DETOUR = 1.25
+"""On a coarse level, an untied tip that stalls at load fraction t continues tied only to DETOUR * t, then
+untied again (gamma_l/2gamma_s = 0.9, lam = 0.75: the tied tip would stall near 0.69 later on)."""
 
 
 @dataclass(frozen=True)
@@ -406,12 +409,25 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
         return x, asm, stats, steps
     steps_done, stalls = [], []
     final = False
+    t_end = 1.0  # < 1: the tied tip's detour past an untied stall on a coarse level (DETOUR)
     furthest = None  # the attempt that reached the highest load: what a coarse level hands over
     while True:
         try:
             # a switchable attempt gives up after 3 consecutive cuts; the final one only below min_step
-            x, stats, steps = run(asm, x0=x0, t0=t0, max_cuts=COARSE_CUTS if coarse or not final else None)
-            return x, asm, stats, steps_done + steps
+            x, stats, steps = run(asm, x0=x0, t0=t0, max_cuts=COARSE_CUTS if coarse or not final else None,
+                                  t_end=t_end)
+            if t_end >= 1.0:
+                return x, asm, stats, steps_done + steps
+            # the tied detour past the untied stall is done: back to the untied tip from there
+            notes.append(f"tied tip continued to gamma_l fraction {t_end:.4g}; continued untied from there")
+            steps_done += steps
+            stalls.append(t_end)
+            x0, t0, t_end = x, t_end, 1.0
+            tie = not tie
+            timings = asm.timings
+            asm = assembler(tie)
+            asm.timings = timings
+            continue
         except FemConvergenceError as exc:
             exc.tip_tie, exc.stats, exc.asm_timings = tie, stats, asm.timings
             if furthest is None or exc.load_fraction > furthest.load_fraction:
@@ -439,6 +455,8 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
             if back:
                 t0, x0 = back[-1]
             steps_done = [s_ for s_ in steps_done if s_["load_fraction"] <= t0]
+            if coarse and not tie and len(stalls) == 1:
+                t_end = min(1.0, DETOUR * exc.load_fraction)
             tie = not tie
             timings = asm.timings
             asm = assembler(tie)

@@ -416,9 +416,10 @@ def _predictors(asm, x, x_prev, t, t_prev, t_new, gamma_l, stats, secant=True):
 
 
 def continuation(asm, gamma_l, opts: NewtonOptions, *, f_ref, progress=None, x0=None, t0=0.0,
-                 stats: _Stats | None = None, max_cuts=None):
+                 stats: _Stats | None = None, max_cuts=None, t_end=1.0):
     """Load continuation in gamma_l from ``x0`` at load fraction ``t0`` (default: the base state u = 0,
-    P = mu/lam^4 at t = 0) to the full load ``gamma_l`` (module docstring).
+    P = mu/lam^4 at t = 0) to the load fraction ``t_end`` (default: the full load ``gamma_l``; module
+    docstring).
 
     ``max_cuts``: give up after that many consecutive failed attempts (default: only below ``min_step``).
 
@@ -443,11 +444,11 @@ def continuation(asm, gamma_l, opts: NewtonOptions, *, f_ref, progress=None, x0=
         return x, stats, steps
     last_kind = ""
     cuts = 0
-    while t < 1.0:
-        dt = min(dt, 1.0 - t)
+    while t < t_end:
+        dt = min(dt, t_end - t)
         t_new = t + dt
-        if 1.0 - t_new < 1e-12:
-            t_new = 1.0
+        if t_end - t_new < 1e-12:
+            t_new = t_end
         load = t_new * gamma_l
         best = None
         for name, xp in _predictors(asm, x, x_prev, t, t_prev, t_new, gamma_l, stats, secant=opts.secant):
