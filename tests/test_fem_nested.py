@@ -61,16 +61,19 @@ def test_a_coarse_level_that_stalls_hands_over():
 
 def test_a_coarse_level_switches_to_the_tied_tip_and_back(monkeypatch):
     """gamma_l/2gamma_s = 0.9 at lam = 1 with the untied tip's continuation WITHOUT its tangent predictor: on
-    level 0 the untied tip stalls (near 0.45), the tied one further on (near 0.8); level 0 then continues untied
-    from a state before the second stall to the full load, and level 1 needs only its Newton solve at the full
-    load.  The same values as the default solve, which needs no switch there (next test)."""
+    level 0 the untied tip stalls (near 0.45), the tied one continues to 1.25 times that load (solution.DETOUR;
+    it would stall near 0.8), level 0 then continues untied from there to the full load, and level 1 needs only
+    its Newton solve at the full load.  The same values as the default solve, which needs no switch there (next
+    test)."""
     from softridge.fem import solver
 
     scene = PAPER_SCENE.replace(gamma_l=2 * 0.9 * PAPER_SCENE.gamma_s)
     default = solve(scene, refinement=1, error_estimate=False)
     monkeypatch.setitem(solver.CAUTIOUS, "tangent_predictor", False)
     r = solve(scene, refinement=1, error_estimate=False)
-    assert [n.split(" at ")[0] for n in r.notes] == ["untied tip stalled", "tied tip stalled"]
+    assert [n.split(" at ")[0].split(" to ")[0] for n in r.notes] == ["untied tip stalled", "tied tip continued"]
+    stall = float(r.notes[0].split("fraction ")[1].split()[0])
+    assert float(r.notes[1].split("fraction ")[1].split(";")[0]) == pytest.approx(1.25 * stall, rel=1e-3)
     levels = r.timings["levels"]
     assert [(lv["level"], lv["to"]) for lv in levels] == [(0, 1.0), (1, 1.0)]
     assert levels[-1]["from"] == 1.0 and not r.tip_tie

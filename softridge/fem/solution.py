@@ -409,7 +409,7 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
         return x, asm, stats, steps
     steps_done, stalls = [], []
     final = False
-    t_end = 1.0  # < 1: the tied tip's detour past an untied stall on a coarse level (DETOUR)
+    t_end, detour = 1.0, None  # the tied tip's detour past an untied stall on a coarse level (DETOUR)
     furthest = None  # the attempt that reached the highest load: what a coarse level hands over
     while True:
         try:
@@ -422,6 +422,7 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
             notes.append(f"tied tip continued to gamma_l fraction {t_end:.4g}; continued untied from there")
             steps_done += steps
             stalls.append(t_end)
+            detour = (t_end, x)
             x0, t0, t_end = x, t_end, 1.0
             tie = not tie
             timings = asm.timings
@@ -434,6 +435,16 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
                 furthest = exc
             if exc.reason == "time":
                 raise
+            if detour is not None and not tie and exc.load_fraction <= detour[0] + 1e-9:
+                # no untied step past the detour: the tied tip continues from its end after all
+                notes.append(f"untied tip stalled at gamma_l fraction {exc.load_fraction:.4g} ({exc.reason}); "
+                             f"continued tied from there")
+                (t0, x0), detour, tie = detour, None, True
+                stalls.pop()
+                timings = asm.timings
+                asm = assembler(tie)
+                asm.timings = timings
+                continue
             if coarse and ((tie and not stalls) or len(stalls) >= 2):
                 # a coarse level switches from untied to tied and back, at most; then it hands its furthest
                 # state over (_nested): a switch back that stalls earlier must not move the hand-over back
