@@ -75,7 +75,8 @@ the paper's scene: 1 and 2 hand over too early at lam = 0.75 and 1, where the fi
 the continuation, 3-8x slower; benchmarks/README.md)."""
 DETOUR = 1.25
 """On a coarse level, an untied tip that stalls at load fraction t continues tied only to DETOUR * t, then
-untied again (gamma_l/2gamma_s = 0.9, lam = 0.75: the tied tip would stall near 0.69 later on)."""
+untied again (gamma_l/2gamma_s = 0.9, lam = 0.75: level 0 166 factorisations, 162 / 208 with 1.1 / 1.5, 289
+with the tied tip run on to its own stall near 0.69; benchmarks/README.md, "q = 0.9 (session 6)")."""
 
 
 @dataclass(frozen=True)
@@ -377,8 +378,9 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
     switch does not move past is diagnosed as a tip mode; the :class:`FemConvergenceError` then carries
     ``tip_tie`` (the treatment of its ``state``).  ``coarse``: a coarse level of :func:`_nested`: every
     attempt gives up after ``COARSE_CUTS`` consecutive cuts; a level that starts untied switches to the tied
-    tip and, should that stall further on, back to the untied one (tests/test_fem_nested.py: gamma_l/2gamma_s =
-    0.9 at lam = 1 without the tangent predictor, where the untied tip then reaches the full load on level 0);
+    tip up to ``DETOUR`` times the stall load and then back to the untied one (tests/test_fem_nested.py:
+    gamma_l/2gamma_s = 0.9 at lam = 1 without the tangent predictor, where the untied tip then reaches the full
+    load on level 0), or, should the untied tip make no step from there, on with the tied one;
     any other stall hands the furthest converged state of the level's attempts over to the next level (a
     small drop, rho = h/1.5 at gamma_l/2gamma_s = 0.5, whose switch back stalled earlier than the tied tip:
     tests/test_fem_small_drop.py).  Returns (x, assembler, stats, steps).
@@ -392,10 +394,13 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
             opts = dataclasses.replace(opts, krylov=True)
         return continuation(asm, scene.gamma_l, opts, f_ref=f_ref, progress=progress, stats=stats, **kw)
 
-    def assembler(tie):
-        return Assembler(mesh, scene.shear_modulus, scene.stretch, scene.gamma_s, scene.contact_angle,
-                         geometry=o.geometry, drop_radius=scene.drop_radius, tip=o.tip, tip_tie=tie,
-                         laplace_pressure=o.laplace_pressure, gamma_sl=scene.gamma_sl, surface_law=law_of(scene))
+    def assembler(tie, timings=None):
+        a = Assembler(mesh, scene.shear_modulus, scene.stretch, scene.gamma_s, scene.contact_angle,
+                      geometry=o.geometry, drop_radius=scene.drop_radius, tip=o.tip, tip_tie=tie,
+                      laplace_pressure=o.laplace_pressure, gamma_sl=scene.gamma_sl, surface_law=law_of(scene))
+        if timings is not None:  # a switched tip treatment: the same level's timings go on
+            a.timings = timings
+        return a
 
     switch = o.tip_tie is None and o.tip == "sliding"
     asm = assembler(tie)
@@ -425,9 +430,7 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
             detour = (t_end, x)
             x0, t0, t_end = x, t_end, 1.0
             tie = not tie
-            timings = asm.timings
-            asm = assembler(tie)
-            asm.timings = timings
+            asm = assembler(tie, asm.timings)
             continue
         except FemConvergenceError as exc:
             exc.tip_tie, exc.stats, exc.asm_timings = tie, stats, asm.timings
@@ -441,9 +444,7 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
                              f"continued tied from there")
                 (t0, x0), detour, tie = detour, None, True
                 stalls.pop()
-                timings = asm.timings
-                asm = assembler(tie)
-                asm.timings = timings
+                asm = assembler(tie, asm.timings)
                 continue
             if coarse and ((tie and not stalls) or len(stalls) >= 2):
                 # a coarse level switches from untied to tied and back, at most; then it hands its furthest
@@ -469,9 +470,7 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
             if coarse and not tie and len(stalls) == 1:
                 t_end = min(1.0, DETOUR * exc.load_fraction)
             tie = not tie
-            timings = asm.timings
-            asm = assembler(tie)
-            asm.timings = timings
+            asm = assembler(tie, asm.timings)
 
 
 def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
