@@ -309,7 +309,10 @@ POINTS = 40
 def _start(out: Path, pids: Path, delay: str) -> subprocess.Popen:
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), str(TESTS)]), "SWEEP_TEST_DELAY": delay,
            "SWEEP_TEST_PIDS": str(pids)}
-    return subprocess.Popen([sys.executable, "-c", SCRIPT, str(out)], env=env, stderr=subprocess.PIPE, text=True)
+    # the sweep's SIGINT handling is what is tested: a runner started in the background by a non-interactive
+    # shell passes SIGINT on ignored, and Python then installs no KeyboardInterrupt handler
+    return subprocess.Popen([sys.executable, "-c", SCRIPT, str(out)], env=env, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
 
 
 def _data_rows(path: Path) -> int:
