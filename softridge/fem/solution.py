@@ -73,6 +73,11 @@ COARSE_CUTS = 3
 """A coarse level of the nested continuation hands over after this many consecutive step cuts (measured on
 the paper's scene: 1 and 2 hand over too early at lam = 0.75 and 1, where the finest level then runs most of
 the continuation, 3-8x slower; benchmarks/README.md)."""
+HAND_OVER_NEAR = 0.98
+"""A coarse level with the tied tip hands over at its first element inversion once past this load fraction
+(gamma_l/2gamma_s = 0.9, lam = 2: level 1 from 0.985 on made 4 failed attempts and one short step, 16
+factorisations, where level 2 needs one step; at every inversion instead, the early ones at lam = 1.25 and
+1.75 hand over far too soon; benchmarks/README.md, "q = 0.9 at lam 2 (session 6)")."""
 DETOUR = 1.25
 """On a coarse level, an untied tip that stalls at load fraction t continues tied only to DETOUR * t, then
 untied again (gamma_l/2gamma_s = 0.9, lam = 0.75: level 0 166 factorisations, 162 / 208 with 1.1 / 1.5, 289
@@ -392,7 +397,8 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
             opts = dataclasses.replace(opts, initial_step=max(opts.min_step, TIED_FIRST_STEP * opts.initial_step))
         if full_load and asm.nfree >= KRYLOV_MIN_DOFS:
             opts = dataclasses.replace(opts, krylov=True)
-        return continuation(asm, scene.gamma_l, opts, f_ref=f_ref, progress=progress, stats=stats, **kw)
+        return continuation(asm, scene.gamma_l, opts, f_ref=f_ref, progress=progress, stats=stats,
+                            inversion_stop=HAND_OVER_NEAR if coarse and asm.tip_tie else None, **kw)
 
     def assembler(tie, timings=None):
         a = Assembler(mesh, scene.shear_modulus, scene.stretch, scene.gamma_s, scene.contact_angle,

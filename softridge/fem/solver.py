@@ -416,12 +416,14 @@ def _predictors(asm, x, x_prev, t, t_prev, t_new, gamma_l, stats, secant=True):
 
 
 def continuation(asm, gamma_l, opts: NewtonOptions, *, f_ref, progress=None, x0=None, t0=0.0,
-                 stats: _Stats | None = None, max_cuts=None, t_end=1.0):
+                 stats: _Stats | None = None, max_cuts=None, t_end=1.0, inversion_stop=None):
     """Load continuation in gamma_l from ``x0`` at load fraction ``t0`` (default: the base state u = 0,
     P = mu/lam^4 at t = 0) to the load fraction ``t_end`` (default: the full load ``gamma_l``; module
     docstring).
 
-    ``max_cuts``: give up after that many consecutive failed attempts (default: only below ``min_step``).
+    ``max_cuts``: give up after that many consecutive failed attempts (default: only below ``min_step``);
+    ``inversion_stop``: give up at the first element inversion once the converged load fraction is at least
+    that (the next, finer level of :func:`~softridge.fem.solution._nested` takes the rest).
 
     Returns (x, stats, steps) where ``steps`` is a list of dicts (load_fraction, iterations, residuals,
     predictor).  Raises :class:`FemConvergenceError` (with ``state`` = last converged state).
@@ -481,7 +483,8 @@ def continuation(asm, gamma_l, opts: NewtonOptions, *, f_ref, progress=None, x0=
                     history_start=history_start) from None
             dt *= 0.5
             cuts += 1
-            if dt < opts.min_step or (max_cuts is not None and cuts >= max_cuts):
+            if (dt < opts.min_step or (max_cuts is not None and cuts >= max_cuts)
+                    or (inversion_stop is not None and fail.kind == "inversion" and t >= inversion_stop)):
                 raise FemConvergenceError(
                     f"load continuation failed at gamma_l fraction {t_new:.6g} (step {dt:.3g} < min_step "
                     f"{opts.min_step}): {fail.detail}", stats.history, reason=last_kind, load_fraction=t,
