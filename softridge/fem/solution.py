@@ -137,9 +137,10 @@ class FemOptions:
     mesh : {"wide", "narrow"}
         Mesh family of the levels (``softridge.fem.mesh.level_options``): "wide" caps the columns of the
         structured blocks at 1.5 h instead of 1.5 row heights from level 3 on (levels 0-2 are the narrow
-        meshes, which "narrow" uses on every level).  Refinement 3 with "wide" meets theta(1 um) within 0.05 deg, the tip angle within 0.1 deg
-        and the height within 0.05 % of refinement 4 on the paper's scene at lam 0.75-2 with 26-28k
-        unknowns (benchmarks/README.md).
+        meshes, which "narrow" uses on every level).  Refinement 3 with "wide", the default, meets theta(1 um)
+        within 0.05 deg, the tip angle within 0.1 deg and the height within 0.05 % of refinement 4 on the
+        paper's scene at lam 0.75-2 with 26-28k unknowns (benchmarks/README.md); the fast nonlinear table
+        is built on the narrow refinement 2.
     max_time : float or None
         Time budget of the solve (s); beyond it :class:`FemConvergenceError` (reason "time") is raised.
         Default (None): 60 s at refinement 1, times 4 per refinement level (reported in
