@@ -373,6 +373,13 @@ def _max_time(o) -> float:
     return o.max_time if o.max_time is not None else 60.0 * 4.0 ** (o.refinement - 1)
 
 
+def _assembler(scene, mesh, o, tie) -> Assembler:
+    """The assembler of ``scene`` on ``mesh`` with the options ``o`` and the tip treatment ``tie``."""
+    return Assembler(mesh, scene.shear_modulus, scene.stretch, scene.gamma_s, scene.contact_angle,
+                     geometry=o.geometry, drop_radius=scene.drop_radius, tip=o.tip, tip_tie=tie,
+                     laplace_pressure=o.laplace_pressure, gamma_sl=scene.gamma_sl, surface_law=law_of(scene))
+
+
 def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, notes, *, tie, x0=None, t0=0.0,
                                      coarse=False):
     """Continuation to the full load on ``mesh`` from ``x0`` at load fraction ``t0`` (default: the base state
@@ -402,9 +409,7 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
                             inversion_stop=HAND_OVER_NEAR if coarse and asm.tip_tie else None, **kw)
 
     def assembler(tie, timings=None):
-        a = Assembler(mesh, scene.shear_modulus, scene.stretch, scene.gamma_s, scene.contact_angle,
-                      geometry=o.geometry, drop_radius=scene.drop_radius, tip=o.tip, tip_tie=tie,
-                      laplace_pressure=o.laplace_pressure, gamma_sl=scene.gamma_sl, surface_law=law_of(scene))
+        a = _assembler(scene, mesh, o, tie)
         if timings is not None:  # a switched tip treatment: the same level's timings go on
             a.timings = timings
         return a
@@ -718,9 +723,7 @@ def _parent_solve(scene, o, mesh, u, p, tie, tip_r, h, far_gap, nopts, f_ref, no
     for factor in _PARENT_H_MIN:
         pmesh = build_mesh(tip_r, h, tip_r + far_gap, refinement=o.refinement - 1, h_min=factor * mesh.h_min,
                            **level_options(o.mesh, o.refinement - 1))
-        pasm = Assembler(pmesh, scene.shear_modulus, scene.stretch, scene.gamma_s, scene.contact_angle,
-                         geometry=o.geometry, drop_radius=scene.drop_radius, tip=o.tip, tip_tie=tie,
-                         laplace_pressure=o.laplace_pressure, gamma_sl=scene.gamma_sl, surface_law=law_of(scene))
+        pasm = _assembler(scene, pmesh, o, tie)
         x0 = transfer(mesh, u, p, pmesh)
         x0[pasm.fixed] = 0.0
         for start in ("transferred state", "continuation from zero"):

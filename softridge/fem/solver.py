@@ -483,13 +483,17 @@ def continuation(asm, gamma_l, opts: NewtonOptions, *, f_ref, progress=None, x0=
                     history_start=history_start) from None
             dt *= 0.5
             cuts += 1
-            if (dt < opts.min_step or (max_cuts is not None and cuts >= max_cuts)
-                    or (inversion_stop is not None and fail.kind == "inversion" and t >= inversion_stop)):
-                raise FemConvergenceError(
-                    f"load continuation failed at gamma_l fraction {t_new:.6g} (step {dt:.3g} < min_step "
-                    f"{opts.min_step}): {fail.detail}", stats.history, reason=last_kind, load_fraction=t,
-                    state=x, history_start=history_start) from None
-            continue
+            if dt < opts.min_step:
+                limit = f"step {dt:.3g} < min_step {opts.min_step}"
+            elif max_cuts is not None and cuts >= max_cuts:
+                limit = f"{cuts} consecutive step cuts"
+            elif inversion_stop is not None and fail.kind == "inversion" and t >= inversion_stop:
+                limit = f"inversion past gamma_l fraction {inversion_stop:.3g}"
+            else:
+                continue
+            raise FemConvergenceError(
+                f"load continuation failed at gamma_l fraction {t_new:.6g} ({limit}): {fail.detail}",
+                stats.history, reason=last_kind, load_fraction=t, state=x, history_start=history_start) from None
         cuts = 0
         stats.history.append({"load_fraction": t_new, "residuals": hist, "reason": "converged",
                               "kind": "converged"})
