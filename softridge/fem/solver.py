@@ -129,7 +129,7 @@ class _Stats:
     lin: object = None  # last factorisation (_Linear)
     checkpoints: list = field(default_factory=list)  # (load fraction, state) of converged steps
     pardiso: dict = None  # {pattern key: _Pardiso} of the PARDISO backend
-    csc: tuple = None  # (CSR indptr, CSR position of each CSC value, CSC indices, indptr) of the pattern
+    csc: tuple = None  # the pattern's CSC map and its SuperLU order (_csc_map)
 
 
 
@@ -185,23 +185,32 @@ def pardiso_available() -> bool:
 
 
 class _Linear:
-    """Scaled LU factorisation of the free-dof tangent: solve(b) = K^-1 b."""
+    """Scaled LU factorisation of the free-dof tangent: solve(b) = K^-1 b.
+
+    SuperLU in symmetric mode orders the columns (and rows) of the first matrix of a pattern by COLAMD, which
+    depends on the pattern only; every later factorisation of that pattern takes the matrix in that order
+    with the NATURAL ordering (the same permutation without recomputing it: 15-45 % of a factorisation of the
+    tangents of the paper's scene, benchmarks/README.md, "FEM speed (session 7)")."""
 
     def __init__(self, K, n_u_free, stats, symmetric=True, backend="superlu"):
         from ._numba_bulk import scaled_csc
 
         t0 = time.perf_counter()
         K = K.tocsr()
-        if stats.csc is None or stats.csc[0] is not K.indptr:  # the assembler's pattern keeps its indptr array
-            # CSC structure of the fixed pattern, once per pattern: the CSR position of every CSC value
-            P = sp.csr_matrix((np.arange(K.nnz, dtype=float), K.indices, K.indptr), shape=K.shape).tocsc()
-            stats.csc = (K.indptr, P.data.astype(np.int64), P.indices, P.indptr)
-        D, data = scaled_csc(K.data, K.indices, K.indptr, n_u_free, stats.csc[1])
+        csc = stats.csc
+        if csc is None or csc[0] is not K.indptr:  # the assembler's pattern keeps its indptr array
+            csc = _csc_map(K, None)
+        elif csc[4] is None and csc[5] is not None:  # the pattern's second factorisation: the first one's order
+            csc = _csc_map(K, csc[5])
+        stats.csc = csc
+        perm = csc[4]
+        D, data = scaled_csc(K.data, K.indices, K.indptr, n_u_free, csc[1])
         if not np.all(np.isfinite(D[:n_u_free])):
             raise np.linalg.LinAlgError("zero diagonal in the displacement block")
-        # D K D on the fixed pattern (no sparse products), in CSC order
-        Kc = sp.csc_matrix((data, stats.csc[2], stats.csc[3]), shape=K.shape)
+        # D K D on the fixed pattern (no sparse products), in CSC order (permuted by ``perm`` once known)
+        Kc = sp.csc_matrix((data, csc[2], csc[3]), shape=K.shape)
         self._pardiso = None
+        self.perm = None
         if backend == "pardiso":
             Ks = Kc.tocsr()
             key = (Ks.shape, Ks.indptr.tobytes(), Ks.indices.tobytes())
@@ -212,7 +221,13 @@ class _Linear:
             pd.factor(Ks)
             self._pardiso = pd
         elif symmetric:
-            self.lu = spla.splu(Kc, permc_spec="COLAMD", diag_pivot_thresh=0.1, options={"SymmetricMode": True})
+            opts = {"diag_pivot_thresh": 0.1, "options": {"SymmetricMode": True}}
+            if perm is None:
+                self.lu = spla.splu(Kc, permc_spec="COLAMD", **opts)
+                stats.csc = csc[:5] + (np.argsort(self.lu.perm_c),)  # the order of the next factorisations
+            else:
+                self.lu = spla.splu(Kc, permc_spec="NATURAL", **opts)
+                self.perm = perm
         else:
             self.lu = spla.splu(Kc, permc_spec="COLAMD")
         self.D = D
@@ -222,8 +237,7 @@ class _Linear:
 
     def solve(self, b):
         t0 = time.perf_counter()
-        z = self._pardiso.solve(self.D * b) if self._pardiso is not None else self.lu.solve(self.D * b)
-        y = self.D * z
+        y = self.D * self.solve_scaled(self.D * b)
         self._stats.solve += time.perf_counter() - t0
         if not np.all(np.isfinite(y)):
             raise np.linalg.LinAlgError("non-finite solution of the linear system")
@@ -231,11 +245,28 @@ class _Linear:
 
     def solve_scaled(self, b):
         """(D K D)^-1 b with the factorised scaled matrix (no D on either side)."""
-        return self._pardiso.solve(b) if self._pardiso is not None else self.lu.solve(b)
+        if self._pardiso is not None:
+            return self._pardiso.solve(b)
+        if self.perm is None:
+            return self.lu.solve(b)
+        z = np.empty_like(b)
+        z[self.perm] = self.lu.solve(b[self.perm])
+        return z
 
     def merit(self, R, free):
         """||D R_free||: the line-search merit (an energy-like norm of the residual)."""
         return _norm2(self.D * R[free])
+
+
+def _csc_map(K, perm):
+    """(CSR indptr, CSR position of each CSC value, CSC indices, CSC indptr, perm, perm) of the pattern of the
+    CSR matrix ``K``, its rows and columns taken in the order ``perm`` (None: as they are); the last item is
+    the SuperLU order of the pattern once known."""
+    P = sp.csr_matrix((np.arange(K.nnz, dtype=float), K.indices, K.indptr), shape=K.shape)
+    if perm is not None:
+        P = P[perm][:, perm]
+    P = P.tocsc()
+    return K.indptr, P.data.astype(np.int64), P.indices, P.indptr, perm, perm
 
 
 def _krylov(K, lin, b, rtol, maxiter, stats):
