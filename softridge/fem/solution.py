@@ -78,6 +78,16 @@ HAND_OVER_NEAR = 0.98
 (gamma_l/2gamma_s = 0.9, lam = 2: level 1 from 0.985 on made 4 failed attempts and one short step, 16
 factorisations, where level 2 needs one step; at every inversion instead, the early ones at lam = 1.25 and
 1.75 hand over far too soon; benchmarks/README.md, "q = 0.9 at lam 2 (session 6)")."""
+EARLIER_STATE = True
+"""A coarse level whose start, the stalled tied level below's last converged state transferred to it, inverts
+its elements (no admissible starting point) starts instead from that level's converged state before it
+(gamma_l/2gamma_s = 0.9, lam = 1.625: level 0 stalls at 0.9527, level 1 goes from 0.9481 to the full load with
+13 factorisations of 4.4k unknowns, where level 2 (15k) otherwise continued from 0.9527 with 11; benchmarks/README.md,
+"FEM speed (session 7)")."""
+OTHER_TIE_FIRST = True
+"""A tied coarse level that makes no step past the stall below it (below ``HAND_OVER_NEAR``) retries with the
+untied tip first: the tied attempt it would repeat is the one that just failed (gamma_l/2gamma_s = 0.9,
+lam = 1.125: 6 factorisations of level 1 less, the same path from there; benchmarks/README.md)."""
 DETOUR = 1.25
 """On a coarse level, an untied tip that stalls at load fraction t continues tied only to DETOUR * t, then
 untied again (gamma_l/2gamma_s = 0.9, lam = 0.75: level 0 166 factorisations, 162 / 208 with 1.1 / 1.5, 289
@@ -381,7 +391,7 @@ def _assembler(scene, mesh, o, tie) -> Assembler:
 
 
 def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, notes, *, tie, x0=None, t0=0.0,
-                                     coarse=False):
+                                     coarse=False, tried=False):
     """Continuation to the full load on ``mesh`` from ``x0`` at load fraction ``t0`` (default: the base state
     at 0), the sliding tip starting with ``tie``.
 
@@ -396,7 +406,9 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
     load on level 0), or, should the untied tip make no step from there, on with the tied one;
     any other stall hands the furthest converged state of the level's attempts over to the next level (a
     small drop, rho = h/1.5 at gamma_l/2gamma_s = 0.5, whose switch back stalled earlier than the tied tip:
-    tests/test_fem_small_drop.py).  Returns (x, assembler, stats, steps).
+    tests/test_fem_small_drop.py).  ``tried``: the treatment ``tie`` has just made no step from ``x0`` (the
+    same attempt on a coarse level, ``OTHER_TIE_FIRST``): go on as after its stall, with the other treatment.
+    Returns (x, assembler, stats, steps).
     """
     def run(asm, **kw):
         full_load = kw.get("t0", 0.0) >= 1.0
@@ -426,6 +438,12 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
         return x, asm, stats, steps
     steps_done, stalls = [], []
     final = False
+    if tried:  # as after a stall of ``tie`` at t0 (below) without a converged step
+        stalls.append(t0)
+        notes.append(f"{'tied' if tie else 'untied'} tip stalled at gamma_l fraction {t0:.4g}; continued "
+                     f"{'untied' if tie else 'tied'} from there")
+        tie = not tie
+        asm = assembler(tie, asm.timings)
     t_end, detour = 1.0, None  # the tied tip's detour past an untied stall on a coarse level (DETOUR)
     furthest = None  # the attempt that reached the highest load: what a coarse level hands over
     while True:
@@ -526,22 +544,29 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
         totals["n_assembly"] += asm_timings["n_assembly"]
         totals["history"] += stats.history
 
+    earlier = None  # a stalled tied coarse level's converged (t, x) before the one it handed over
+
+    def transferred(pmesh, px):
+        n_u = 2 * pmesh.n_nodes
+        x0 = transfer(pmesh, px[:n_u].reshape(-1, 2), px[n_u:], mesh)
+        x0[fixed_dofs(mesh)] = 0.0
+        return x0
+
     for level in range(first, o.refinement + 1):
         t_level = time.perf_counter()
         mesh = mesh_of(level)
         x0, t0, lopts = None, 0.0, nopts
         if state is not None:
             pmesh, px, t0 = state
-            n_u = 2 * pmesh.n_nodes
-            x0 = transfer(pmesh, px[:n_u].reshape(-1, 2), px[n_u:], mesh)
-            x0[fixed_dofs(mesh)] = 0.0
+            x0 = transferred(pmesh, px)
             if t0 < 1.0:
                 lopts = dataclasses.replace(nopts, initial_step=step0)
-        last, coarse, fail = level == o.refinement, level < o.refinement, None
+        last, coarse, fail, tried = level == o.refinement, level < o.refinement, None, False
         while True:
             try:
                 x, asm, stats, steps = _continuation_with_tip_treatment(scene, mesh, o, lopts, f_ref, progress,
-                                                                        notes, tie=tie, x0=x0, t0=t0, coarse=coarse)
+                                                                        notes, tie=tie, x0=x0, t0=t0, coarse=coarse,
+                                                                        tried=tried)
                 break
             except FemConvergenceError as exc:
                 account(exc.stats, exc.asm_timings, level, t0, exc.load_fraction, time.perf_counter() - t_level)
@@ -554,18 +579,33 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
                 if exc.reason == "time" or last:
                     exc.history = totals["history"]
                     raise
+                inverted = not any(h["residuals"] for h in exc.history)  # no admissible starting point at all
+                if EARLIER_STATE and coarse and earlier is not None and exc.load_fraction <= t0 and inverted:
+                    # the coarser level's last state inverts elements of this mesh: start from its converged
+                    # state before that one
+                    notes.append(f"level {level}: the state at gamma_l fraction {t0:.4g} of level {level - 1} inverts "
+                                 f"its elements; continued from level {level - 1}'s at {earlier[0]:.4g}")
+                    (t0, px), earlier = earlier, None
+                    x0 = transferred(pmesh, px)
+                    continue
                 if coarse and state is not None and exc.load_fraction <= t0:
                     # no step past the coarser level's stall either: a tip mode, not the coarse mesh; this
-                    # level tries the other tip treatment (cheaper here than on the finer levels)
+                    # level tries the other tip treatment (cheaper here than on the finer levels), first the
+                    # one it did not just try
                     coarse = False
+                    tried = OTHER_TIE_FIRST and tie and t0 < HAND_OVER_NEAR
                     continue
                 fail = exc
                 break
+        earlier = None
         if fail is not None:  # hand the last converged state over to the next level
             steps_all += [{"load_fraction": a["load_fraction"], "iterations": len(a["residuals"]) - 1,
                            "residuals": a["residuals"], "predictor": "", "level": level}
                           for a in fail.stats.history if a.get("kind") == "converged"]
             if fail.state is not None and fail.load_fraction > t0:
+                if tie and fail.tip_tie:  # a tied coarse level hands its stall over at once, without a switch
+                    before = [c for c in fail.stats.checkpoints if t0 < c[0] < fail.load_fraction]
+                    earlier = before[-1] if before else None
                 state, tie = (mesh, fail.state, fail.load_fraction), fail.tip_tie
                 done = [t for t, _ in fail.stats.checkpoints]
                 if len(done) >= 2 and done[-1] > done[-2]:

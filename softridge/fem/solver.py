@@ -12,8 +12,12 @@ that does not contract as well is undone by assembling and factorising the tange
 With ``NewtonOptions.krylov`` a new tangent is not factorised at once: the step is first solved by GMRES on
 the scaled system, right-preconditioned with the latest factorisation (:func:`_krylov`; the tangent changes
 little between the iterates of one Newton solve, mostly near the tip, so a few iterations suffice), and the
-tangent is factorised only when GMRES does not reach ``krylov_rtol`` in ``krylov_maxiter`` iterations
-(``softridge.fem.solution`` uses it on the large levels of the nested solve, ``KRYLOV_MIN_DOFS``).
+tangent is factorised only when GMRES does not reach its tolerance in ``krylov_maxiter`` iterations
+(``softridge.fem.solution`` uses it on the large levels of the nested solve, ``KRYLOV_MIN_DOFS``).  The
+tolerance follows the Newton residual (an inexact Newton method): ``krylov_rtol`` near convergence, up to
+``krylov_forcing`` while the normalised residual is above 10 ``krylov_forcing`` (the damped first iterations
+on the finest level from the coarser level's state at gamma_l/2gamma_s = 0.9, lam = 1.25: 52 instead of 68
+GMRES iterations; benchmarks/README.md, "FEM speed (session 7)").
 
 Convergence is measured on two normalised residuals: the displacement residual divided by the capillary
 force scale F_ref = (contact-line length) gamma_s (N), and the incompressibility residual of each
@@ -101,7 +105,8 @@ class NewtonOptions:
     linear_solver: str = "superlu"  # or "pardiso" (pypardiso; see pardiso_available)
     stagnation: int = 0  # from this iteration on, give up when 4 iterations did not halve the best residual (0: off)
     krylov: bool = False  # a new tangent is first solved by GMRES preconditioned with the latest factorisation
-    krylov_rtol: float = 1e-4  # its relative residual in the scaled norm ||D (K dx + R)|| / ||D R||
+    krylov_rtol: float = 1e-4  # its relative residual in the scaled norm ||D (K dx + R)|| / ||D R||, at least
+    krylov_forcing: float = 1e-2  # ... and up to min(this, 0.1 x the normalised Newton residual) far from convergence
     krylov_maxiter: int = 12  # GMRES iterations before the tangent is factorised after all
 
 
@@ -366,7 +371,8 @@ def newton(asm, x0, load, opts: NewtonOptions, stats: _Stats, f_ref, *, merit="s
             if K is None:
                 _, K, _ = asm.evaluate(x, load)
             if opts.krylov and last_lin is not None:  # the new tangent, preconditioned by the last factorisation
-                dx = _krylov(K, last_lin, -R[asm.free], opts.krylov_rtol, opts.krylov_maxiter, stats)
+                tol = max(opts.krylov_rtol, min(opts.krylov_forcing, 0.1 * res))  # an inexact Newton step far off
+                dx = _krylov(K, last_lin, -R[asm.free], tol, opts.krylov_maxiter, stats)
                 krylov = dx is not None
             if dx is None:
                 try:
