@@ -1,8 +1,9 @@
-"""Newton steps solved by GMRES preconditioned with an older factorisation (``NewtonOptions.krylov``).
+"""Newton steps solved by GMRES preconditioned with an older factorisation (``NewtonOptions.krylov``), and the
+SuperLU column order of a pattern, computed once (COLAMD) and reused by its later factorisations.
 
-References: the residual of the linear system itself (computed here with the matrix), and the same nested
-solve with every Newton step factorised (the same discrete problem, so the two agree to the Newton
-tolerance).
+References: the residual of the linear system itself (computed here with the matrix), SuperLU's own
+permutation (``SuperLU.perm_c``) of the first factorisation, and the same nested solve with every Newton step
+factorised (the same discrete problem, so the two agree to the Newton tolerance).
 """
 
 from __future__ import annotations
@@ -57,3 +58,21 @@ def test_full_load_newton_with_gmres_gives_the_factorised_solution(monkeypatch):
     assert r.theta == pytest.approx(ref.theta, rel=1e-9)
     assert r.angle_at(1e-6) == pytest.approx(ref.angle_at(1e-6), rel=1e-9)
     assert r.height == pytest.approx(ref.height, rel=1e-9)
+
+
+def test_later_factorisations_of_a_pattern_reuse_the_first_order_and_solve_their_systems():
+    K, _ = _saddle(300, 60, 0)
+    rng = np.random.default_rng(2)
+    K2 = sp.csr_matrix((K.data * (1.0 + 0.3 * rng.random(K.nnz)), K.indices, K.indptr), shape=K.shape)
+    stats = _Stats()
+    first = _factor(_Asm(360, 300), K, stats)
+    assert first.perm is None  # COLAMD on the first matrix of the pattern
+    second = _factor(_Asm(360, 300), K2, stats)  # same pattern (the assembler keeps one indptr array)
+    np.testing.assert_array_equal(second.perm, np.argsort(first.lu.perm_c))
+    assert second.lu.perm_c.tolist() == list(range(360))  # NATURAL on the matrix taken in that order
+    b = rng.standard_normal(360)
+    for M, lin in ((K, first), (K2, second)):
+        assert np.linalg.norm(M @ lin.solve(b) - b) <= 1e-10 * np.linalg.norm(b)
+        y = lin.solve_scaled(b)  # (D M D)^-1 b
+        assert np.linalg.norm(lin.D * (M @ (lin.D * y)) - b) <= 1e-10 * np.linalg.norm(b)
+    assert _factor(_Asm(360, 300), K2.copy(), stats).perm is None  # another pattern array: COLAMD again
