@@ -514,7 +514,9 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
     one and back, :func:`_continuation_with_tip_treatment`), and the next level continues from there, its first
     load step the stalled level's last converged one (at lam = 2: 7 factorisations on level 1, against 15 with
     ``FemOptions.initial_step``; benchmarks/README.md, "Level-0 continuation (session 6)"); a level
-    that makes no step past the coarser level's stall switches the tip treatment itself (``FemOptions.tip_tie``).  Should the finest level stall from the
+    that makes no step past the coarser level's stall switches the tip treatment itself (``FemOptions.tip_tie``,
+    ``OTHER_TIE_FIRST``), or, should that state invert its elements, starts from the coarser level's converged
+    state before it (``EARLIER_STATE``).  Should the finest level stall from the
     coarser level's state, it runs its own continuation from zero (the plain, unnested solve).  Returns
     (x, assembler, totals, steps, levels) with ``levels`` = {level: (mesh, u, p)} of the
     levels solved to the full load.

@@ -2,12 +2,13 @@
 
 Newton at fixed load.  The tangent K is assembled only at accepted iterates.  The linear system is solved
 with the symmetric diagonal scaling D K D (D from |diag K| on the displacement block and from the
-Schur-complement diagonal sum_j K_pj^2 / K_jj on the pressure block) by SuperLU (COLAMD ordering,
-symmetric mode: the pattern is symmetric, the values nearly so).  The line search backtracks on the
-merit ||D R|| with residual-only evaluations; a trial state with det F <= 0 anywhere (checked inside the
-compiled element loop) is rejected.  When a full step contracts the merit by at least ``chord_contraction``
-the next step reuses the same factorisation (a chord step: no assembly of K, no factorisation); a chord step
-that does not contract as well is undone by assembling and factorising the tangent at the current iterate.
+Schur-complement diagonal sum_j K_pj^2 / K_jj on the pressure block) by SuperLU (COLAMD ordering, once
+per sparsity pattern, :class:`_Linear`; symmetric mode: the pattern is symmetric, the values nearly so).
+The line search backtracks on the merit ||D R|| with residual-only evaluations; a trial state with
+det F <= 0 anywhere (checked inside the compiled element loop) is rejected.  When a full step contracts the
+merit by at least ``chord_contraction`` the next step reuses the same factorisation (a chord step: no assembly
+of K, no factorisation); a chord step that does not contract as well is undone by assembling and factorising
+the tangent at the current iterate.
 
 With ``NewtonOptions.krylov`` a new tangent is not factorised at once: the step is first solved by GMRES on
 the scaled system, right-preconditioned with the latest factorisation (:func:`_krylov`; the tangent changes
