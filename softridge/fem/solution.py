@@ -82,8 +82,8 @@ EARLIER_STATE = True
 """A coarse level whose start, the stalled tied level below's last converged state transferred to it, inverts
 its elements (no admissible starting point) starts instead from that level's converged state before it
 (gamma_l/2gamma_s = 0.9, lam = 1.625: level 0 stalls at 0.9527, level 1 goes from 0.9481 to the full load with
-13 factorisations of 4.4k unknowns, where level 2 (15k) otherwise continued from 0.9527 with 11; benchmarks/README.md,
-"FEM speed (session 7)")."""
+13 factorisations of 4.4k unknowns, where level 2 (15k) otherwise continued from 0.9527 with 11;
+benchmarks/README.md, "FEM speed (session 7)")."""
 OTHER_TIE_FIRST = True
 """A tied coarse level that makes no step past the stall below it (below ``HAND_OVER_NEAR``) retries with the
 untied tip first: the tied attempt it would repeat is the one that just failed (gamma_l/2gamma_s = 0.9,

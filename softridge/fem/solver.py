@@ -195,7 +195,7 @@ class _Linear:
 
     SuperLU in symmetric mode orders the columns (and rows) of the first matrix of a pattern by COLAMD, which
     depends on the pattern only; every later factorisation of that pattern takes the matrix in that order
-    with the NATURAL ordering (the same permutation without recomputing it: 15-45 % of a factorisation of the
+    with the NATURAL ordering (the same permutation without recomputing it: 13-33 % of a factorisation of the
     tangents of the paper's scene, benchmarks/README.md, "FEM speed (session 7)")."""
 
     def __init__(self, K, n_u_free, stats, symmetric=True, backend="superlu"):
