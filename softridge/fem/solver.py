@@ -2,18 +2,23 @@
 
 Newton at fixed load.  The tangent K is assembled only at accepted iterates.  The linear system is solved
 with the symmetric diagonal scaling D K D (D from |diag K| on the displacement block and from the
-Schur-complement diagonal sum_j K_pj^2 / K_jj on the pressure block) by SuperLU (COLAMD ordering,
-symmetric mode: the pattern is symmetric, the values nearly so).  The line search backtracks on the
-merit ||D R|| with residual-only evaluations; a trial state with det F <= 0 anywhere (checked inside the
-compiled element loop) is rejected.  When a full step contracts the merit by at least ``chord_contraction``
-the next step reuses the same factorisation (a chord step: no assembly of K, no factorisation); a chord step
-that does not contract as well is undone by assembling and factorising the tangent at the current iterate.
+Schur-complement diagonal sum_j K_pj^2 / K_jj on the pressure block) by SuperLU (COLAMD ordering, once
+per sparsity pattern, :class:`_Linear`; symmetric mode: the pattern is symmetric, the values nearly so).
+The line search backtracks on the merit ||D R|| with residual-only evaluations; a trial state with
+det F <= 0 anywhere (checked inside the compiled element loop) is rejected.  When a full step contracts the
+merit by at least ``chord_contraction`` the next step reuses the same factorisation (a chord step: no assembly
+of K, no factorisation); a chord step that does not contract as well is undone by assembling and factorising
+the tangent at the current iterate.
 
 With ``NewtonOptions.krylov`` a new tangent is not factorised at once: the step is first solved by GMRES on
 the scaled system, right-preconditioned with the latest factorisation (:func:`_krylov`; the tangent changes
 little between the iterates of one Newton solve, mostly near the tip, so a few iterations suffice), and the
-tangent is factorised only when GMRES does not reach ``krylov_rtol`` in ``krylov_maxiter`` iterations
-(``softridge.fem.solution`` uses it on the large levels of the nested solve, ``KRYLOV_MIN_DOFS``).
+tangent is factorised only when GMRES does not reach its tolerance in ``krylov_maxiter`` iterations
+(``softridge.fem.solution`` uses it on the large levels of the nested solve, ``KRYLOV_MIN_DOFS``).  The
+tolerance follows the Newton residual (an inexact Newton method): ``krylov_rtol`` near convergence, up to
+``krylov_forcing`` while the normalised residual is above 10 ``krylov_forcing`` (the damped first iterations
+on the finest level from the coarser level's state at gamma_l/2gamma_s = 0.9, lam = 1.25: 52 instead of 68
+GMRES iterations; benchmarks/README.md, "FEM speed (session 7)").
 
 Convergence is measured on two normalised residuals: the displacement residual divided by the capillary
 force scale F_ref = (contact-line length) gamma_s (N), and the incompressibility residual of each
@@ -101,7 +106,8 @@ class NewtonOptions:
     linear_solver: str = "superlu"  # or "pardiso" (pypardiso; see pardiso_available)
     stagnation: int = 0  # from this iteration on, give up when 4 iterations did not halve the best residual (0: off)
     krylov: bool = False  # a new tangent is first solved by GMRES preconditioned with the latest factorisation
-    krylov_rtol: float = 1e-4  # its relative residual in the scaled norm ||D (K dx + R)|| / ||D R||
+    krylov_rtol: float = 1e-4  # its relative residual in the scaled norm ||D (K dx + R)|| / ||D R||, at least
+    krylov_forcing: float = 1e-2  # ... and up to min(this, 0.1 x the normalised Newton residual) far from convergence
     krylov_maxiter: int = 12  # GMRES iterations before the tangent is factorised after all
 
 
@@ -129,7 +135,7 @@ class _Stats:
     lin: object = None  # last factorisation (_Linear)
     checkpoints: list = field(default_factory=list)  # (load fraction, state) of converged steps
     pardiso: dict = None  # {pattern key: _Pardiso} of the PARDISO backend
-    csc: tuple = None  # (CSR indptr, CSR position of each CSC value, CSC indices, indptr) of the pattern
+    csc: tuple = None  # the pattern's CSC map and its SuperLU order (_csc_map)
 
 
 
@@ -185,23 +191,32 @@ def pardiso_available() -> bool:
 
 
 class _Linear:
-    """Scaled LU factorisation of the free-dof tangent: solve(b) = K^-1 b."""
+    """Scaled LU factorisation of the free-dof tangent: solve(b) = K^-1 b.
+
+    SuperLU in symmetric mode orders the columns (and rows) of the first matrix of a pattern by COLAMD, which
+    depends on the pattern only; every later factorisation of that pattern takes the matrix in that order
+    with the NATURAL ordering (the same permutation without recomputing it: 13-33 % of a factorisation of the
+    tangents of the paper's scene, benchmarks/README.md, "FEM speed (session 7)")."""
 
     def __init__(self, K, n_u_free, stats, symmetric=True, backend="superlu"):
         from ._numba_bulk import scaled_csc
 
         t0 = time.perf_counter()
         K = K.tocsr()
-        if stats.csc is None or stats.csc[0] is not K.indptr:  # the assembler's pattern keeps its indptr array
-            # CSC structure of the fixed pattern, once per pattern: the CSR position of every CSC value
-            P = sp.csr_matrix((np.arange(K.nnz, dtype=float), K.indices, K.indptr), shape=K.shape).tocsc()
-            stats.csc = (K.indptr, P.data.astype(np.int64), P.indices, P.indptr)
-        D, data = scaled_csc(K.data, K.indices, K.indptr, n_u_free, stats.csc[1])
+        csc = stats.csc
+        if csc is None or csc[0] is not K.indptr:  # the assembler's pattern keeps its indptr array
+            csc = _csc_map(K, None)
+        elif csc[4] is None and csc[5] is not None:  # the pattern's second factorisation: the first one's order
+            csc = _csc_map(K, csc[5])
+        stats.csc = csc
+        perm = csc[4]
+        D, data = scaled_csc(K.data, K.indices, K.indptr, n_u_free, csc[1])
         if not np.all(np.isfinite(D[:n_u_free])):
             raise np.linalg.LinAlgError("zero diagonal in the displacement block")
-        # D K D on the fixed pattern (no sparse products), in CSC order
-        Kc = sp.csc_matrix((data, stats.csc[2], stats.csc[3]), shape=K.shape)
+        # D K D on the fixed pattern (no sparse products), in CSC order (permuted by ``perm`` once known)
+        Kc = sp.csc_matrix((data, csc[2], csc[3]), shape=K.shape)
         self._pardiso = None
+        self.perm = None
         if backend == "pardiso":
             Ks = Kc.tocsr()
             key = (Ks.shape, Ks.indptr.tobytes(), Ks.indices.tobytes())
@@ -212,7 +227,13 @@ class _Linear:
             pd.factor(Ks)
             self._pardiso = pd
         elif symmetric:
-            self.lu = spla.splu(Kc, permc_spec="COLAMD", diag_pivot_thresh=0.1, options={"SymmetricMode": True})
+            opts = {"diag_pivot_thresh": 0.1, "options": {"SymmetricMode": True}}
+            if perm is None:
+                self.lu = spla.splu(Kc, permc_spec="COLAMD", **opts)
+                stats.csc = csc[:5] + (np.argsort(self.lu.perm_c),)  # the order of the next factorisations
+            else:
+                self.lu = spla.splu(Kc, permc_spec="NATURAL", **opts)
+                self.perm = perm
         else:
             self.lu = spla.splu(Kc, permc_spec="COLAMD")
         self.D = D
@@ -222,8 +243,7 @@ class _Linear:
 
     def solve(self, b):
         t0 = time.perf_counter()
-        z = self._pardiso.solve(self.D * b) if self._pardiso is not None else self.lu.solve(self.D * b)
-        y = self.D * z
+        y = self.D * self.solve_scaled(self.D * b)
         self._stats.solve += time.perf_counter() - t0
         if not np.all(np.isfinite(y)):
             raise np.linalg.LinAlgError("non-finite solution of the linear system")
@@ -231,11 +251,28 @@ class _Linear:
 
     def solve_scaled(self, b):
         """(D K D)^-1 b with the factorised scaled matrix (no D on either side)."""
-        return self._pardiso.solve(b) if self._pardiso is not None else self.lu.solve(b)
+        if self._pardiso is not None:
+            return self._pardiso.solve(b)
+        if self.perm is None:
+            return self.lu.solve(b)
+        z = np.empty_like(b)
+        z[self.perm] = self.lu.solve(b[self.perm])
+        return z
 
     def merit(self, R, free):
         """||D R_free||: the line-search merit (an energy-like norm of the residual)."""
         return _norm2(self.D * R[free])
+
+
+def _csc_map(K, perm):
+    """(CSR indptr, CSR position of each CSC value, CSC indices, CSC indptr, perm, perm) of the pattern of the
+    CSR matrix ``K``, its rows and columns taken in the order ``perm`` (None: as they are); the last item is
+    the SuperLU order of the pattern once known."""
+    P = sp.csr_matrix((np.arange(K.nnz, dtype=float), K.indices, K.indptr), shape=K.shape)
+    if perm is not None:
+        P = P[perm][:, perm]
+    P = P.tocsc()
+    return K.indptr, P.data.astype(np.int64), P.indices, P.indptr, perm, perm
 
 
 def _krylov(K, lin, b, rtol, maxiter, stats):
@@ -335,7 +372,8 @@ def newton(asm, x0, load, opts: NewtonOptions, stats: _Stats, f_ref, *, merit="s
             if K is None:
                 _, K, _ = asm.evaluate(x, load)
             if opts.krylov and last_lin is not None:  # the new tangent, preconditioned by the last factorisation
-                dx = _krylov(K, last_lin, -R[asm.free], opts.krylov_rtol, opts.krylov_maxiter, stats)
+                tol = max(opts.krylov_rtol, min(opts.krylov_forcing, 0.1 * res))  # an inexact Newton step far off
+                dx = _krylov(K, last_lin, -R[asm.free], tol, opts.krylov_maxiter, stats)
                 krylov = dx is not None
             if dx is None:
                 try:
