@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import glob
+import itertools
 import os
 import sys
 import time
@@ -35,9 +36,7 @@ import scipy.sparse.linalg as spla
 DIR = "/tmp/fem_tangents"
 
 
-def dump(directory):
-    import math
-
+def dump(directory, stretches=(0.75, 1.0, 1.5, 2.0)):
     from softridge import fem
     from softridge.fem import solver
     from softridge.scene import PAPER_SCENE as P
@@ -52,17 +51,20 @@ def dump(directory):
 
     solver.spla.splu = capture
     try:
-        for lam in (1.0, 1.5):
-            for ref in (1, 2, 3):
-                captured.clear()
-                s = P.replace(stretch=lam, gamma_l=2 * 0.8 * P.gamma_s)
-                fem.solve(s, refinement=ref, error_estimate=False)
-                for tag, A in (("first", captured[0]), ("last", captured[-1])):
+        for lam in stretches:
+            captured.clear()
+            r = fem.solve(P.replace(stretch=lam, gamma_l=2 * 0.8 * P.gamma_s))  # the default solve
+            print(f"# lam {lam:g}: {r.timings['n_factor']} factorisations, per level "
+                  + ", ".join(f"{v['level']}: {v['factorisations']}" for v in r.timings["levels"]), flush=True)
+            # the levels come in turn, each with its own size
+            for level, (_, group) in enumerate(itertools.groupby(captured, key=lambda A: A.shape)):
+                group = list(group)
+                for tag, A in (("first", group[0]), ("last", group[-1]))[: 2 if len(group) > 1 else 1]:
                     A = A.tocsc()
-                    name = f"lam{lam:g}_ref{ref}_{tag}"
+                    name = f"lam{lam:g}_level{level}_{tag}"
                     np.savez(os.path.join(directory, name + ".npz"), data=A.data, indices=A.indices,
                              indptr=A.indptr, shape=A.shape)
-                    print(name, A.shape[0], A.nnz, flush=True)
+                    print(name, A.shape[0], A.nnz, f"({len(group)} factorisations of this size)", flush=True)
     finally:
         solver.spla.splu = orig
 
@@ -102,6 +104,77 @@ def _umfpack(A, b):
     return t, lu.L.nnz + lu.U.nnz, np.linalg.norm(A @ x - b) / np.linalg.norm(b)
 
 
+_UMF_CONTROL, _UMF_INFO, _UMF_LNZ, _UMF_UNZ, _UMF_A = 20, 90, 43, 44, 0  # umfpack.h
+
+
+def _libumfpack():
+    """The system's UMFPACK (SuiteSparse, e.g. Debian's libsuitesparse-dev) through ctypes, or None."""
+    import ctypes
+    import ctypes.util
+
+    name = ctypes.util.find_library("umfpack")
+    if name is None:
+        return None
+    lib = ctypes.CDLL(name)
+    ip, dp, vp = (np.ctypeslib.ndpointer(t, flags="C") for t in (np.int32, np.float64, np.float64))
+    pp = ctypes.POINTER(ctypes.c_void_p)
+    lib.umfpack_di_defaults.argtypes = [dp]
+    lib.umfpack_di_symbolic.argtypes = [ctypes.c_int, ctypes.c_int, ip, ip, dp, pp, dp, dp]
+    lib.umfpack_di_numeric.argtypes = [ip, ip, dp, ctypes.c_void_p, pp, dp, dp]
+    lib.umfpack_di_solve.argtypes = [ctypes.c_int, ip, ip, dp, dp, vp, ctypes.c_void_p, dp, dp]
+    lib.umfpack_di_free_symbolic.argtypes = lib.umfpack_di_free_numeric.argtypes = [pp]
+    return lib
+
+
+def _umfpack_ctypes(A, b, reuse=False):
+    """UMFPACK's own analysis + factorisation (default control: AMD/COLAMD, its auto strategy); ``reuse``:
+    the numerical factorisation alone, the symbolic analysis of the fixed pattern reused."""
+    import ctypes
+
+    lib = _libumfpack()
+    A = A.tocsc()
+    A.sort_indices()
+    Ap, Ai = A.indptr.astype(np.int32), A.indices.astype(np.int32)
+    Ax = np.ascontiguousarray(A.data)
+    control, info = np.zeros(_UMF_CONTROL), np.zeros(_UMF_INFO)
+    lib.umfpack_di_defaults(control)
+    n = A.shape[0]
+
+    def symbolic():
+        sym = ctypes.c_void_p()
+        if lib.umfpack_di_symbolic(n, n, Ap, Ai, Ax, ctypes.byref(sym), control, info) != 0:
+            raise RuntimeError(f"umfpack_di_symbolic status {info[0]:g}")
+        return sym
+
+    def numeric(sym):
+        num = ctypes.c_void_p()
+        if lib.umfpack_di_numeric(Ap, Ai, Ax, sym, ctypes.byref(num), control, info) != 0:
+            raise RuntimeError(f"umfpack_di_numeric status {info[0]:g}")
+        return num
+
+    def both():
+        sym = symbolic()
+        num = numeric(sym)
+        lib.umfpack_di_free_symbolic(ctypes.byref(sym))
+        return num
+
+    sym = symbolic()
+    keep = []
+
+    def numeric_only():
+        keep.append(numeric(sym))
+        return keep[-1]
+
+    t, num = _best(numeric_only if reuse else both)
+    fill = int(info[_UMF_LNZ] + info[_UMF_UNZ])  # both with the diagonal, as SuperLU's L.nnz + U.nnz
+    x = np.zeros(n)
+    lib.umfpack_di_solve(_UMF_A, Ap, Ai, Ax, x, np.ascontiguousarray(b), num, control, info)
+    for num_ in keep if reuse else [num]:
+        lib.umfpack_di_free_numeric(ctypes.byref(num_))
+    lib.umfpack_di_free_symbolic(ctypes.byref(sym))
+    return t, fill, np.linalg.norm(A @ x - b) / np.linalg.norm(b)
+
+
 def _pardiso(A, b, reuse=False):
     import pypardiso
 
@@ -132,7 +205,10 @@ def compare(directory):
         import scikits.umfpack  # noqa: F401
         solvers.append(("UMFPACK (scikit-umfpack)", _umfpack))
     except ImportError as exc:
-        print(f"# UMFPACK unavailable: {exc}", file=sys.stderr)
+        print(f"# scikit-umfpack unavailable: {exc}", file=sys.stderr)
+        if _libumfpack() is not None:
+            solvers.append(("UMFPACK (system libumfpack, ctypes)", _umfpack_ctypes))
+            solvers.append(("UMFPACK, analysis reused", lambda A, b: _umfpack_ctypes(A, b, reuse=True)))
     try:
         import pypardiso  # noqa: F401
         solvers.append(("PARDISO (pypardiso)", _pardiso))
