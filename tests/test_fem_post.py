@@ -108,6 +108,28 @@ def test_bctl_residuals(solved):
     assert b["global_z"]["residual_rel"] < 1e-10
 
 
+def test_small_drop_tip_imbalance_is_the_ring_force_on_the_prestretched_contact_line():
+    """A small drop (rho = 20 um on H = 80 um, lam = 1, gamma_l/2gamma_s = 0.2, refinement 1): the contact line
+    moves inward by ~5 %, and BCTL1's residual is the load model's gamma_l (1 - rho'/r_c) (the ring force is a
+    dead load 2 pi rho' gamma_l, the surface forces act on 2 pi r_c; softridge.fem.balance docstring), the
+    tip's own discrete imbalance (``residual_applied``) below 1e-3 gamma_l, as on the paper's scene.
+    Reference: the tip node's discrete vertical equilibrium (Newton's third law at a converged state)."""
+    s = PAPER_SCENE.replace(drop_radius=20e-6, gamma_l=2 * 0.2 * PAPER_SCENE.gamma_s)
+    b = tip_balances(fem.solve(s, refinement=1))["bctl1"]
+    stretch = b["contact_line_stretch"]
+    assert stretch < 0.96
+    assert b["residual_rel"] == pytest.approx(1.0 - 1.0 / stretch, abs=2e-3)
+    assert abs(b["residual_applied"]) < 1e-3 * s.gamma_l
+
+
+def test_tip_equilibrium_with_the_ring_force_as_applied(solved):
+    """Paper's scene (the ``solved`` fixture): the contact line moves by 1e-4, and ``residual_applied`` is,
+    like ``residual_without_eshelby``, below 1e-3 gamma_l."""
+    b = tip_balances(solved)["bctl1"]
+    assert abs(b["contact_line_stretch"] - 1.0) < 1e-3
+    assert abs(b["residual_applied"]) < 1e-3 * solved.scene.gamma_l
+
+
 def test_global_vertical_balance_without_laplace_pressure():
     """Reference: Newton's third law; without the Laplace pressure the base must carry the whole ring force
     2 pi rho gamma_l sin(alpha) (with it the applied total is zero and the check is weak)."""

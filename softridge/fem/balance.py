@@ -23,6 +23,15 @@ force minus f^E_r, i.e. BCTL2 holds only if the field's Eshelby force equals the
 With two solid surfaces or a surface law (``softridge.surface_law``), gamma_s cos/sin theta-+ are the
 tip surface stresses Upsilon-+ of ``FemResult.tip_surface`` instead.
 
+The ring force is applied as a dead load on the prestretched contact line, 2 pi rho' gamma_l (rho' the tip's
+r'), while the surface forces act on the current one, 2 pi r_c (r_c = rho' + u_r at the tip).  Per unit current
+length the applied vertical ring force is therefore gamma_l sin(alpha) rho' / r_c, and R1 (which takes
+gamma_l sin(alpha) per unit current length, as the paper's BCTL1) carries the term gamma_l sin(alpha)
+(1 - rho' / r_c) of the load model on top of the tip's own imbalance: 1e-4 gamma_l on the paper's scene, but
+-15 % of gamma_l for rho = 20 um on H = 80 um at gamma_l/2gamma_s = 0.3, where the contact line has moved
+inward by 13 %.  ``R1_applied`` (f^E_z left out, every term per unit current length with the ring force as
+applied) separates the two: it is the discrete tip equilibrium up to O(h_min).
+
 The global vertical balance is the core's ``FemResult.force_balance`` (base reaction + applied loads).
 """
 
@@ -64,7 +73,8 @@ def tip_balances(result, eshelby: EshelbyForce | None = None) -> dict:
     """Terms and residuals of BCTL2 and BCTL1 (N/m) and the global vertical balance of a FemResult.
 
     Returns a dict with ``bctl2`` and ``bctl1`` (each: the terms, ``residual``, ``residual_rel`` =
-    residual / gamma_l), ``eshelby`` (:meth:`EshelbyForce.as_dict`), ``eshelbyfinal`` (the paper's
+    residual / gamma_l; ``bctl1`` also ``contact_line_stretch`` r_c / rho', ``ring_applied`` and
+    ``residual_applied``, per unit current length with the ring force as applied, module docstring), ``eshelby`` (:meth:`EshelbyForce.as_dict`), ``eshelbyfinal`` (the paper's
     -2 mu (pi - theta)(lam^2 - lam^-4) zeta(R) with the FEM theta and height) and ``global_z``
     (reaction, applied, residual relative to 2 pi rho gamma_l sin(alpha)).
     """
@@ -90,6 +100,9 @@ def tip_balances(result, eshelby: EshelbyForce | None = None) -> dict:
         r2 = ring_r - surf_r - fr
         ring_z, surf_z = gl * math.sin(al), gm * math.sin(tm) + gp * math.sin(tp)
     r1_no = ring_z - surf_z - float(fb[1])
+    # rho' / r_c: prestretched over current contact-line length (1 for the plane model)
+    to_current = 1.0 if plane else float(result.mesh.nodes[result.mesh.tip, 0]
+                                         / (result.mesh.nodes[result.mesh.tip, 0] + result.u[result.mesh.tip, 0]))
     fb_scale = result.force_balance.get("scale") or 1.0
     return {
         "bctl2": {"ring": ring_r, "surface": surf_r, "eshelby_r": fr, "eshelby_r_spread": float(eshelby.spread[0]),
@@ -97,7 +110,9 @@ def tip_balances(result, eshelby: EshelbyForce | None = None) -> dict:
                   "tip_bulk_r": float(fb[0])},
         "bctl1": {"ring": ring_z, "surface": surf_z, "eshelby_z": fz, "eshelby_z_spread": float(eshelby.spread[1]),
                   "tip_bulk_z": float(fb[1]), "residual": r1_no - fz, "residual_rel": (r1_no - fz) / gl if gl else 0.0,
-                  "residual_without_eshelby": r1_no},
+                  "residual_without_eshelby": r1_no, "contact_line_stretch": 1.0 / to_current,
+                  "ring_applied": ring_z * to_current,
+                  "residual_applied": (ring_z - float(fb[1])) * to_current - surf_z},
         "eshelby": eshelby.as_dict(),
         "eshelbyfinal": na.eshelby_force_z(s, result.theta, result.height),
         "global_z": {**result.force_balance, "residual_rel": result.force_balance["residual_z"] / fb_scale},
