@@ -3,7 +3,6 @@
 Usage::
 
     python benchmarks/fem_estimate_effectivity.py [--refinement 1 2]
-    python benchmarks/fem_estimate_effectivity.py --make-reference 5 [--only lam1_r0.8 ...]
     python benchmarks/fem_estimate_effectivity.py --reference-refinement 5 [--refinement default]
 
 Without ``--reference-refinement``: for each scene of tests/data/fem_reference.json (made by
@@ -12,10 +11,9 @@ gamma_l/2gamma_s) solves at each ``--refinement`` (narrow mesh; ``default``: the
 per quantity (theta tip, theta(1 um), height), the estimate, the actual error |value - reference|, the
 reference's own error bound (|level 4 - level 3|) and the effectivity estimate / actual.
 
-``--make-reference N`` solves the same scenes at refinement N on the default mesh family ("wide") and adds
-them to tests/data/fem_reference_wide5.json (resumable: scenes already there at level N are skipped): the
-level-N values, the level-(N-1) values of the same nested run, their difference as the reference's own error
-bound, unknowns, wall time and the per-level cost.  ``--reference-refinement N`` then uses those references.
+``--reference-refinement 5`` uses tests/data/fem_reference_wide5.json instead (made by
+``tests/data/make_fem_reference.py --level 5 --mesh wide --out fem_reference_wide5.json``: the same scenes at
+refinement 5 on the default mesh family, their own error bound |level 5 - level 4|).
 """
 
 from __future__ import annotations
@@ -27,7 +25,6 @@ import time
 from pathlib import Path
 
 from softridge.fem import solve
-from softridge.fem.post import angle_at, height, tip_face_angles
 from softridge.scene import PAPER_SCENE
 
 DATA = Path(__file__).resolve().parents[1] / "tests" / "data"
@@ -46,40 +43,12 @@ def effectivities(result, entry):
     return {q: (result.error[q], abs(value[q] - entry["reference"][q]), entry["ref_error"][q]) for q in QUANTITIES}
 
 
-def make_reference(level, only):
-    """Solve every scene of fem_reference.json at ``level`` on the wide mesh and add it to REF_WIDE."""
-    scenes = json.loads(REF4.read_text())["scenes"]
-    doc = json.loads(REF_WIDE.read_text()) if REF_WIDE.exists() else {"scenes": {}}
-    doc["provenance"] = (f"benchmarks/fem_estimate_effectivity.py --make-reference {level}: softridge.fem.solve("
-                         f"scene, refinement={level}, mesh=\"wide\", max_time=7200) (parent level {level - 1} "
-                         f"from the same nested run); scenes as in tests/data/fem_reference.json")
-    for name, entry in scenes.items():
-        if (only and name not in only) or doc["scenes"].get(name, {}).get("level") == level:
-            continue
-        t0 = time.perf_counter()
-        r = solve(scene_of(entry), refinement=level, mesh="wide", max_time=7200.0)
-        wall = time.perf_counter() - t0
-        pm, pu = r._parent[:2]
-        tm, tp = tip_face_angles(pm, pu)
-        coarse = {"theta": math.pi - tm - tp, "theta_1um": angle_at(pm, pu, 1e-6), "height": height(pm, pu)}
-        fine = {"theta": r.theta, "theta_1um": r.angle_at(1e-6), "height": r.height}
-        doc["scenes"][name] = {
-            "level": level, "mesh": "wide", "scene": entry["scene"], "reference": fine, "parent": coarse,
-            "ref_error": {k: abs(fine[k] - coarse[k]) for k in fine}, "ndofs": r.ndofs, "wall_time": wall,
-            "levels": r.timings["levels"], "notes": r.notes}
-        REF_WIDE.write_text(json.dumps(doc, indent=1))
-        print(name, f"{wall:.1f} s, {r.ndofs} unknowns", fine, r.timings["levels"], flush=True)
-
-
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--refinement", nargs="+", default=["1", "2"], help="levels (narrow mesh) or 'default'")
     ap.add_argument("--reference-refinement", type=int, default=4, choices=(4, 5))
-    ap.add_argument("--make-reference", type=int, metavar="N")
     ap.add_argument("--only", nargs="*")
     args = ap.parse_args(argv)
-    if args.make_reference:
-        return make_reference(args.make_reference, args.only)
     doc = json.loads((REF4 if args.reference_refinement == 4 else REF_WIDE).read_text())
     print(f"# estimate vs {doc['provenance']}")
     print("| scene | refinement | time [s] | quantity | estimate | actual | reference error | effectivity |")

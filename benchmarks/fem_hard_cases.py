@@ -10,7 +10,8 @@ H = 5 um and on H = 80 um; lam = Biot + 0.05, 2 and 3; alpha = 30 deg (at gamma_
 paper's 0.8, gamma_sl = gamma_s - gamma_l cos(alpha) < 0 is refused up front) and 150 deg; the plane-strain
 model at lam = 1.2.  ``--refinement default`` (the default) runs ``fem.solve(scene)`` with its default mesh;
 ``--max-time`` omitted uses the default budget (``FemOptions.max_time``).  Prints one markdown row per scene:
-wall time, unknowns, factorisations, the outcome (theta, height, tip treatment, or the diagnosed reason) and
+wall time (and the process's CPU time, less sensitive to the load of a shared machine), unknowns,
+factorisations, the outcome (theta, height, tip treatment, or the diagnosed reason) and
 the notes (which attempts stalled where, and how long each h_min attempt took).
 """
 
@@ -61,22 +62,22 @@ def run(name, refinement, max_time, verbose=False):
         kw = {**kw, "refinement": int(refinement)}
     if max_time is not None:
         kw = {**kw, "max_time": max_time}
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     try:
         r = fem.solve(s, **kw)
-        wall = time.perf_counter() - t
+        wall = f"{time.perf_counter() - t:.1f} ({time.process_time() - c:.1f})"
         out = (f"converged: theta {math.degrees(r.theta):.3f} deg (est. {math.degrees(r.error['theta']):.2g}), "
                f"height {r.height * 1e6:.4f} um, tip tied {r.tip_tie}")
         notes = "; ".join(r.notes)
-        return (f"| {name} | {wall:.1f} | {r.ndofs} | {r.timings['n_factor']} | {out} | "
+        return (f"| {name} | {wall} | {r.ndofs} | {r.timings['n_factor']} | {out} | "
                 f"{notes if verbose else digest(notes)} |")
     except fem.FemConvergenceError as e:
-        wall = time.perf_counter() - t
+        wall = f"{time.perf_counter() - t:.1f} ({time.process_time() - c:.1f})"
         head = str(e).split(" [")[0]
-        return (f"| {name} | {wall:.1f} | | | FemConvergenceError ({e.reason}): {head} | "
+        return (f"| {name} | {wall} | | | FemConvergenceError ({e.reason}): {head} | "
                 f"{e if verbose else digest(str(e))} |")
     except ValueError as e:
-        return f"| {name} | {time.perf_counter() - t:.1f} | | | ValueError | {e} |"
+        return f"| {name} | {time.perf_counter() - t:.1f} ({time.process_time() - c:.1f}) | | | ValueError | {e} |"
 
 
 def main(argv=None):
@@ -88,7 +89,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     fem.solve(P.replace(gamma_l=1e-3), refinement=1)  # compile / load the Numba cache
     budget = "default" if args.max_time is None else f"{args.max_time:g} s"
-    print(f"| scene (refinement {args.refinement}, max_time {budget}) | time [s] | unknowns | factorisations "
+    print(f"| scene (refinement {args.refinement}, max_time {budget}) | time [s] (CPU [s]) | unknowns | factorisations "
           f"| outcome | notes |")
     print("|---|---:|---:|---:|---|---|")
     for name in CASES:

@@ -15,17 +15,17 @@ refinement-1 estimate of theta(1 um) under-reads (0.8: its parent, solved at 3x 
 the asymptotic range), which is why that pair is not in the refinement-1 list.
 
 The default solve (refinement 3, wide mesh, parent: the narrow refinement 2) is tested against refinement-5
-references instead (tests/data/fem_reference_wide5.json, made by
-``benchmarks/fem_estimate_effectivity.py --make-reference 5``: the same scenes at refinement 5 on the wide
-mesh, 295-350k unknowns; own error bound |level 5 - level 4| of that nested run), as the refinement-4 values
-do not resolve the default's errors (|level 4 - level 3| is of the size of the default's actual error).
-Measured effectivities (benchmarks/README.md, "Evidence for the default solve (session 7)"): tip angle
-5.4-8.0, theta(1 um) 4.7-15.8 (71.6 at lam 1.2, ratio 0.5, where the actual error 4.7e-6 deg is below the
-reference's own 1.4e-5 deg: 18.1 against actual + ref_error), height 8.0-12.4, except lam = 0.75: 117
-(96 against actual + ref_error).  There the estimate |level 3 - level 2| is the narrow refinement 2's own
-height error (0.1 %, a far-end undulation whose phase follows the narrow columns, benchmarks/README.md
-"lam = 0.75: mesh-dependent"), while the wide level 3 is within 0.001 % of refinement 5: an over-estimate of a
-parent from another mesh family, on the safe side; K_EXCEPTION allows 120 for that pair.  K = 20 otherwise.
+references instead: tests/data/fem_reference_wide5.json, made by ``tests/data/make_fem_reference.py --level 5
+--mesh wide --out fem_reference_wide5.json`` (the same scenes at refinement 5 on the wide mesh, 295-350k
+unknowns; own error bound |level 5 - level 4| of that nested run).  The refinement-4 values do not resolve the
+default's errors (|level 4 - level 3| is of the size of the default's actual error).  Measured effectivities
+(benchmarks/README.md, "Evidence for the default solve ... (session 7)"): tip angle 5.4-8.0, theta(1 um)
+4.7-15.8 (71.6 at lam 1.2, ratio 0.5, where the actual error 4.7e-6 deg is below the reference's own 1.4e-5
+deg: 18.1 against actual + ref_error), height 8.0-12.4, except at lam = 0.75: 117 (96 against actual +
+ref_error).  There the estimate |level 3 - level 2| is the refinement-2 parent's own height error (0.1 %, a
+far-end undulation whose phase follows the columns, benchmarks/README.md "lam = 0.75: mesh-dependent"), which
+falls 100x to the wide level 3 instead of the usual 8-20x: an over-estimate, on the safe side; K_EXCEPTION
+allows 120 for that pair, K = 20 otherwise.
 """
 
 from __future__ import annotations

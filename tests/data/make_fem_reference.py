@@ -9,6 +9,10 @@ one; its own error is bounded by |level 4 - level 3| (stored as ``ref_error``; t
 of the height and theta(1 um) is ~8-20, so the level-4 error is a fraction of it).
 
 Run:  PYTHONPATH=. .venv/bin/python tests/data/make_fem_reference.py [--level 4]   (~3-4 min with the nested continuation, resumable)
+
+``--level 5 --mesh wide --out fem_reference_wide5.json`` makes the references of the default solve's error
+estimate (the default mesh family; 295-350k unknowns, 1-1.5 min and ~4 GB each; the per-level cost is stored
+too).
 """
 
 from __future__ import annotations
@@ -39,17 +43,22 @@ def main(argv=None):
     ap = argparse.ArgumentParser()
     ap.add_argument("--level", type=int, default=4)
     ap.add_argument("--only", nargs="*")
+    ap.add_argument("--mesh", default="narrow", choices=("narrow", "wide"))
+    ap.add_argument("--out", default=OUT.name, help="file name in tests/data")
     args = ap.parse_args(argv)
-    doc = json.loads(OUT.read_text()) if OUT.exists() else {"scenes": {}}
-    doc["provenance"] = (f"tests/data/make_fem_reference.py --level {args.level}: softridge.fem.solve(scene, "
-                         f"refinement={args.level}, mesh=\"narrow\") (parent level {args.level - 1} from the same run)")
+    out = OUT.with_name(args.out)
+    doc = json.loads(out.read_text()) if out.exists() else {"scenes": {}}
+    doc["provenance"] = (f"tests/data/make_fem_reference.py --level {args.level}"
+                         + (f" --mesh {args.mesh} --out {args.out}" if out != OUT else "")
+                         + f": softridge.fem.solve(scene, refinement={args.level}, mesh=\"{args.mesh}\") "
+                         f"(parent level {args.level - 1} from the same run)")
     for name, s in SCENES.items():
         if args.only and name not in args.only:
             continue
         if name in doc["scenes"] and doc["scenes"][name].get("level") == args.level:
             continue
         t0 = time.perf_counter()
-        r = solve(s, refinement=args.level, mesh="narrow", max_time=7200.0)
+        r = solve(s, refinement=args.level, mesh=args.mesh, max_time=7200.0)
         wall = time.perf_counter() - t0
         pm, pu = r._parent[:2]
         tm, tp = tip_face_angles(pm, pu)
@@ -63,7 +72,9 @@ def main(argv=None):
             "reference": fine, "parent": coarse,
             "ref_error": {k: abs(fine[k] - coarse[k]) for k in fine},
             "ndofs": r.ndofs, "wall_time": wall, "notes": r.notes}
-        OUT.write_text(json.dumps(doc, indent=1))
+        if out != OUT:
+            doc["scenes"][name].update(mesh=args.mesh, levels=r.timings["levels"])
+        out.write_text(json.dumps(doc, indent=1))
         print(name, f"{wall:.1f} s", fine, flush=True)
 
 
