@@ -5,17 +5,20 @@ Usage::
     python benchmarks/fem_solvers.py dump [--dir DIR]      # with softridge's venv: tangents from real solves
     python benchmarks/fem_solvers.py compare [--dir DIR]   # any venv with numpy/scipy (+ the candidates)
 
-``dump`` runs ``softridge.fem.solve`` on the paper's scene (gamma_l/2gamma_s = 0.8) at lam = 1 and 1.5,
-refinements 1-3, and stores the first and the last scaled free-dof tangent D K D of each solve (exactly the
-matrix ``softridge.fem.solver`` factorises) as DIR/<name>.npz.  ``compare`` factorises every stored matrix
-with each solver available in the running interpreter and prints one markdown row per (matrix, solver):
-factorisation time (best of 3; for PARDISO analysis + factorisation, and the numerical factorisation
-alone with the analysis reused, as the FEM's pattern is fixed and only the values change), fill (nnz(L) + nnz(U), or PARDISO's reported factor size), the relative residual
-||A x - b|| / ||b|| of one solve.  Candidates: SuperLU (scipy.sparse.linalg.splu) with the orderings
-COLAMD (what the FEM uses), MMD_AT_PLUS_A and NATURAL after a reverse Cuthill-McKee permutation; UMFPACK
-(scikit-umfpack, ``scikits.umfpack.splu``); PARDISO (pypardiso, MKL).  Install the candidates in a separate
-venv (they are not dependencies of softridge): ``python3 -m venv /tmp/solvers && /tmp/solvers/bin/pip
-install numpy scipy pypardiso scikit-umfpack``.
+``dump`` runs the default ``softridge.fem.solve`` on the paper's scene (gamma_l/2gamma_s = 0.8) at lam = 0.75,
+1, 1.5 and 2 and stores, for each level of the nested solve, the first and the last scaled free-dof tangent
+D K D that SuperLU factorises there (exactly the matrix ``softridge.fem.solver`` factorises) as
+DIR/lam<lam>_level<k>_<first|last>.npz, and prints how many factorisations each level made.  ``compare``
+factorises every stored matrix with each solver available in the running interpreter and prints one markdown
+row per (matrix, solver): factorisation time (best of 3; for PARDISO and UMFPACK analysis + factorisation, and
+the numerical factorisation alone with the analysis reused, as the FEM's pattern is fixed and only the values
+change), fill (nnz(L) + nnz(U), or PARDISO's reported factor size), the relative residual ||A x - b|| / ||b||
+of one solve.  Candidates: SuperLU (scipy.sparse.linalg.splu) with the orderings COLAMD (what the FEM uses),
+MMD_AT_PLUS_A and NATURAL after a reverse Cuthill-McKee permutation; UMFPACK (scikit-umfpack,
+``scikits.umfpack.splu``, or, without it, the system's libumfpack through ctypes, e.g. Debian's
+libsuitesparse-dev); PARDISO (pypardiso, MKL).  Install the candidates in a separate venv (they are not
+dependencies of softridge): ``python3 -m venv /tmp/solvers && /tmp/solvers/bin/pip install numpy scipy
+pypardiso``.
 
 Timings are wall-clock on a shared machine: compare rows of one run, not runs.
 """
@@ -152,24 +155,21 @@ def _umfpack_ctypes(A, b, reuse=False):
             raise RuntimeError(f"umfpack_di_numeric status {info[0]:g}")
         return num
 
-    def both():
-        sym = symbolic()
-        num = numeric(sym)
-        lib.umfpack_di_free_symbolic(ctypes.byref(sym))
-        return num
-
     sym = symbolic()
     keep = []
 
-    def numeric_only():
-        keep.append(numeric(sym))
+    def factor():
+        s_ = sym if reuse else symbolic()
+        keep.append(numeric(s_))
+        if not reuse:
+            lib.umfpack_di_free_symbolic(ctypes.byref(s_))
         return keep[-1]
 
-    t, num = _best(numeric_only if reuse else both)
+    t, num = _best(factor)
     fill = int(info[_UMF_LNZ] + info[_UMF_UNZ])  # both with the diagonal, as SuperLU's L.nnz + U.nnz
     x = np.zeros(n)
     lib.umfpack_di_solve(_UMF_A, Ap, Ai, Ax, x, np.ascontiguousarray(b), num, control, info)
-    for num_ in keep if reuse else [num]:
+    for num_ in keep:
         lib.umfpack_di_free_numeric(ctypes.byref(num_))
     lib.umfpack_di_free_symbolic(ctypes.byref(sym))
     return t, fill, np.linalg.norm(A @ x - b) / np.linalg.norm(b)
