@@ -63,21 +63,25 @@ def run(name, refinement, max_time, verbose=False):
     if max_time is not None:
         kw = {**kw, "max_time": max_time}
     t, c = time.perf_counter(), time.process_time()
+
+    def elapsed():
+        return f"{time.perf_counter() - t:.1f} ({time.process_time() - c:.1f})"
+
     try:
         r = fem.solve(s, **kw)
-        wall = f"{time.perf_counter() - t:.1f} ({time.process_time() - c:.1f})"
+        wall = elapsed()
         out = (f"converged: theta {math.degrees(r.theta):.3f} deg (est. {math.degrees(r.error['theta']):.2g}), "
                f"height {r.height * 1e6:.4f} um, tip tied {r.tip_tie}")
         notes = "; ".join(r.notes)
         return (f"| {name} | {wall} | {r.ndofs} | {r.timings['n_factor']} | {out} | "
                 f"{notes if verbose else digest(notes)} |")
     except fem.FemConvergenceError as e:
-        wall = f"{time.perf_counter() - t:.1f} ({time.process_time() - c:.1f})"
+        wall = elapsed()
         head = str(e).split(" [")[0]
         return (f"| {name} | {wall} | | | FemConvergenceError ({e.reason}): {head} | "
                 f"{e if verbose else digest(str(e))} |")
     except ValueError as e:
-        return f"| {name} | {time.perf_counter() - t:.1f} ({time.process_time() - c:.1f}) | | | ValueError | {e} |"
+        return f"| {name} | {elapsed()} | | | ValueError | {e} |"
 
 
 def main(argv=None):
