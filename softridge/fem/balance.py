@@ -29,7 +29,7 @@ length the applied vertical ring force is therefore gamma_l sin(alpha) rho' / r_
 gamma_l sin(alpha) per unit current length, as the paper's BCTL1) carries the term gamma_l sin(alpha)
 (1 - rho' / r_c) of the load model on top of the tip's own imbalance: 1e-4 gamma_l on the paper's scene, but
 -15 % of gamma_l for rho = 20 um on H = 80 um at gamma_l/2gamma_s = 0.3, where the contact line has moved
-inward by 13 %.  ``R1_applied`` (f^E_z left out, every term per unit current length with the ring force as
+inward by 13 %.  ``residual_applied`` (f^E_z left out, every term per unit current length with the ring force as
 applied) separates the two: it is the discrete tip equilibrium up to O(h_min).
 
 The global vertical balance is the core's ``FemResult.force_balance`` (base reaction + applied loads).
@@ -74,8 +74,9 @@ def tip_balances(result, eshelby: EshelbyForce | None = None) -> dict:
 
     Returns a dict with ``bctl2`` and ``bctl1`` (each: the terms, ``residual``, ``residual_rel`` =
     residual / gamma_l; ``bctl1`` also ``contact_line_stretch`` r_c / rho', ``ring_applied`` and
-    ``residual_applied``, per unit current length with the ring force as applied, module docstring), ``eshelby`` (:meth:`EshelbyForce.as_dict`), ``eshelbyfinal`` (the paper's
-    -2 mu (pi - theta)(lam^2 - lam^-4) zeta(R) with the FEM theta and height) and ``global_z``
+    ``residual_applied``, per unit current length with the ring force as applied, module docstring),
+    ``eshelby`` (:meth:`EshelbyForce.as_dict`), ``eshelbyfinal`` (the paper's -2 mu (pi - theta)(lam^2 -
+    lam^-4) zeta(R) with the FEM theta and height) and ``global_z``
     (reaction, applied, residual relative to 2 pi rho gamma_l sin(alpha)).
     """
     from .. import nonlinear_approx as na
