@@ -34,13 +34,19 @@ interpolation (the first draw was used to choose them)."""
 N_HELDOUT_3 = 24
 SEED_3 = 3333
 """The third held-out draw (stage 3, after the drop-size planes): fresh scenes, never used to choose anything."""
-STAGE_FILES = ("solves.csv", "solves_2.csv", "solves_3.csv")
+N_HELDOUT_4 = 40
+SEED_4 = 4444
+"""The fourth held-out draw (``solves_4.csv``, ``benchmarks/fast_nonlinear_fresh.py``): drawn after the
+interpolation was chosen on the first three, never used to choose anything."""
+STAGE_FILES = ("solves.csv", "solves_2.csv", "solves_3.csv", "solves_4.csv")
 OLD_TIP_ESTIMATE = {"solves.csv": (403, 2.5)}
 """(n, factor): the first n rows of that file were solved with a FEM whose tip-angle estimate scaled the
 two-level difference by C_theta = 10 (``softridge.fem.estimate``; now 25): their ``theta_err`` is multiplied
 by ``factor`` on reading, which is what the current FEM gives (re-solved: the same values to 1e-11, the tip
 estimate 2.5 times larger; the other estimates unchanged)."""
 LAM_ORDER = (1.0, 1.5, 1.25, 0.75, 2.0)
+DRAWS = ("ho", "ho2", "ho3", "ho4")
+"""The held-out draws (array prefixes of the npz), all of which the stated error is measured on."""
 Q_SPLIT = C.Q_SPLIT
 DEFAULT_OPTIONS = {"refinement": 2, "max_time": 600.0}
 
@@ -181,6 +187,12 @@ def stage3_points() -> list[tuple]:
     return out
 
 
+def stage4_points() -> list[tuple]:
+    """The build's fourth stage: the fourth held-out draw (:data:`N_HELDOUT_4` scenes, seed :data:`SEED_4`), role
+    "heldout4"."""
+    return [("heldout4", p) for p in heldout_points(N_HELDOUT_4, SEED_4)]
+
+
 def _accepted_planes(rows3: dict, grid: dict, planes=None, high: bool = False) -> dict:
     """``grid`` (the node vectors after stages 1-2 as served) with the stage-3 planes added whose every solve up
     to Q_SPLIT (``high``: above it) on that grid has finished (failed ones included), in the order of
@@ -219,7 +231,7 @@ def build(out_dir, *, workers: int | None = None, resume: bool = False, options:
     base = C.scene_of(0.5, 1.0, 5.0, 1.0)
     t0 = time.perf_counter()
     opts = {**DEFAULT_OPTIONS, **(options or {})}
-    stages = (points, stage2_points(), stage3_points())
+    stages = (points, stage2_points(), stage3_points(), stage4_points())
     for name, pts in zip(STAGE_FILES, stages):
         with sweep(base, _fields(pts), [TASK], zip=True, out=out_dir / name, resume=resume,
                    workers=workers, executor="pool", progress=progress, options={"fem": opts}) as run:
@@ -271,14 +283,14 @@ def _added_planes(rows2: dict, lam_ok: list) -> tuple[list, list]:
 
 def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int | None = None,
              target=None, axes: dict | None = None, height_axes: dict | None = None,
-             partial: bool = False, planes=None, next_level=None) -> dict:
+             partial: bool = False, planes=None, next_level=None, stated_draws=DRAWS) -> dict:
     """``out_dir/solves.csv`` (and ``solves_2.csv``, ``solves_3.csv``: stages 2 and 3, if present) -> ``target``
     (default ``out_dir/fast_nonlinear.npz``).
 
     Arrays: ``phi`` [q, lam, H, u, 1 + n_delta] ((pi - theta)/(2 asin q): the tip then each delta), ``hn``
     [q, lam, H, u] (height mu / gamma_l), ``phi_err``, ``hn_err`` (the FEM's estimates, same scaling),
     ``solved`` / ``filled`` (nodes with a converged FEM solve / filled by extrapolation, see
-    ``validate.fill_holes``), the held-out scenes of the three draws (``ho_*``, ``ho2_*``, ``ho3_*``),
+    ``validate.fill_holes``), the held-out scenes of the four draws (``ho_*``, ``ho2_*``, ``ho3_*``, ``ho4_*``),
     the node vectors and ``provenance`` (JSON: package version, git revision, FEM options, date, wall time,
     failures with their reasons, the served domain and the stated error measured on the held-out scenes).
 
@@ -288,10 +300,11 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
     :func:`_accepted_planes`).  The stated error is measured on every held-out draw.
     ``partial``: keep unfinished stage-1 blocks too, their missing nodes filled (a provisional table, said so).
     ``planes``: keep only these (axis, value) planes of stage 3 (to measure what each adds).
-    ``next_level``: a directory of refinement-3 solves of the held-out scenes (any ``*.csv`` of the build's
-    columns; default ``<out_dir>_r3`` next to ``out_dir``, if it exists), kept as ``ho*_phi_r3``,
-    ``ho*_hn_r3`` (NaN where missing): the held-out FEM error of the stated bound is then
-    ``validate.two_level_fem_error`` (the estimate where no refinement-3 solve is there).
+    ``next_level``: a directory of refinement-3 solves of the nodes and the held-out scenes (any ``*.csv`` of the
+    build's columns, found by scene; default ``<out_dir>_r3`` next to ``out_dir``, if it exists).  The FEM error of
+    a node (``phi_err``, ``hn_err``) and of a held-out scene is then ``validate.two_level_fem_error`` (the
+    estimate where no refinement-3 solve is there); the held-out ones are kept as ``ho*_phi_r3``, ``ho*_hn_r3``
+    (NaN where missing).  ``stated_draws``: the held-out draws the stated error is measured on (default all).
     """
     from .. import __version__
     from . import validate as V
@@ -299,10 +312,11 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
 
     out_dir = Path(out_dir)
     meta, rows = _read(out_dir)
-    rows2, rows3 = (_read(out_dir, n)[1] if (out_dir / n).exists() else {} for n in STAGE_FILES[1:])
+    rows2, rows3, rows4 = (_read(out_dir, n)[1] if (out_dir / n).exists() else {} for n in STAGE_FILES[1:])
     points = build_points()
     points2 = stage2_points()
     points3 = stage3_points()
+    points4 = stage4_points()
     finished = {}
     for index, (role, p) in enumerate(points):
         if role == "train":
@@ -336,10 +350,11 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
     phi_err = np.full_like(phi, np.nan)
     hn = np.full((nq, nl, nh, nu), np.nan)
     hn_err = np.full_like(hn, np.nan)
-    failures, ho, ho2, ho3 = [], [], [], []
+    failures, ho, ho2, ho3, ho4 = [], [], [], [], []
+    node_next = 0
     nxt = _next_level(Path(next_level) if next_level is not None else out_dir.with_name(out_dir.name + "_r3"))
     q_max = max(q_nodes)
-    for stage, (pts, rws) in enumerate(((points, rows), (points2, rows2), (points3, rows3)), start=1):
+    for stage, (pts, rws) in enumerate(((points, rows), (points2, rows2), (points3, rows3), (points4, rows4)), start=1):
         for index, (role, p) in enumerate(pts):
             row = rws.get(index)
             if row is None:
@@ -356,11 +371,14 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
                     continue
                 i = (q_nodes.index(p[0]), lam_nodes.index(p[1]), h_nodes.index(p[2]), u_nodes.index(p[3]))
                 phi[i], phi_err[i], hn[i], hn_err[i] = vals
+                v3 = _next_values(nxt, p)
+                if v3 is not None:  # the node's own FEM error: min(estimate, K |FEM(3) - FEM(2)|)
+                    phi_err[i], hn_err[i] = V.two_level_fem_error(vals[0], vals[1], vals[2], vals[3], v3[0], v3[2])
+                    node_next += 1
             elif min(lam_nodes) <= p[1] <= max(lam_nodes) and p[0] <= q_max:
-                r3 = nxt.get(_scene_key(C.scene_of(*p)))
-                v3 = _values(r3, p) if r3 is not None and not r3.get("fem_error") else None
+                v3 = _next_values(nxt, p)
                 v3 = (v3[0], v3[2]) if v3 is not None else (np.full(1 + nd, np.nan), np.nan)
-                {"heldout": ho, "heldout2": ho2, "heldout3": ho3}[role].append((p, vals, v3))
+                {"heldout": ho, "heldout2": ho2, "heldout3": ho3, "heldout4": ho4}[role].append((p, vals, v3))
     solved = np.isfinite(phi).all(axis=-1) & np.isfinite(hn)
     if not solved.any():
         raise ValueError(f"{out_dir / 'solves.csv'}: no converged training solve yet")
@@ -370,7 +388,7 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
     vals, err, interpolated = _interpolate_unfinished(vals, err, solved, nodes, keep, axes, height_axes)
     vals, filled = V.fill_holes(vals, solved | interpolated, nodes)
     phi, hn, phi_err, hn_err = vals[..., :-1], vals[..., -1], err[..., :-1], err[..., -1]
-    fem_seconds = sum(r.get("fem_seconds") or 0.0 for rw in (rows, rows2, rows3) for r in rw.values())
+    fem_seconds = sum(r.get("fem_seconds") or 0.0 for rw in (rows, rows2, rows3, rows4) for r in rw.values())
     prov = {"softridge_version": __version__, "git_rev": _git_rev(), "fem_options": meta["definition"]["options"],
             "sweep_version": meta.get("version"), "date_utc": datetime.datetime.now(datetime.timezone.utc)
             .strftime("%Y-%m-%d %H:%M UTC"), "build_wall_seconds": build_wall_seconds, "workers": workers,
@@ -381,8 +399,11 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
                                    for i in zip(*np.nonzero(interpolated))],
             "added_nodes": {"stretch": add_lam, "H/l_s": add_h, "stage3": added3,
                             "stage3_above_q_split": added3_high},
-            "heldout_solved": len(ho), "heldout2_solved": len(ho2), "heldout3_solved": len(ho3), "failures": failures,
-            "rows_done": len(rows) + len(rows2) + len(rows3), "rows_total": len(points) + len(points2) + len(points3),
+            "heldout_solved": len(ho), "heldout2_solved": len(ho2), "heldout3_solved": len(ho3),
+            "heldout4_solved": len(ho4), "failures": failures,
+            "rows_done": len(rows) + len(rows2) + len(rows3) + len(rows4),
+            "rows_total": len(points) + len(points2) + len(points3) + len(points4),
+            "node_next_level": {"solved": node_next, "k_angle": V.K_ANGLE, "k_height": V.K_HEIGHT},
             "fem_seconds_total": float(fem_seconds),
             "seed": SEED, "n_heldout": N_HELDOUT, "seed_2": SEED_2, "n_heldout_2": N_HELDOUT_2,
             "seed_3": SEED_3, "n_heldout_3": N_HELDOUT_3,
@@ -403,9 +424,9 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
         q_nodes=np.array(q_nodes), lam_nodes=np.array(lam_nodes), h_nodes=np.array(h_nodes),
         u_nodes=np.array(u_nodes), delta_exponents=np.array(C.DELTA_EXPONENTS),
         phi=phi, phi_err=phi_err, hn=hn, hn_err=hn_err, solved=solved, filled=filled,
-        **_set(ho, "ho"), **_set(ho2, "ho2"), **_set(ho3, "ho3"))
+        **_set(ho, "ho"), **_set(ho2, "ho2"), **_set(ho3, "ho3"), **_set(ho4, "ho4"))
     table = Table({**arrays, "provenance": np.array(json.dumps(prov))}, axes=axes, height_axes=height_axes)
-    both = {k: np.concatenate([arrays[f"{d}_{k}"] for d in ("ho", "ho2", "ho3")])
+    both = {k: np.concatenate([arrays[f"{d}_{k}"] for d in stated_draws])
             for k in ("points", "phi", "phi_err", "hn", "hn_err", "phi_r3", "hn_r3")}
     fem_err = V.two_level_fem_error(both["phi"], both["phi_err"], both["hn"], both["hn_err"], both["phi_r3"],
                                     both["hn_r3"])
@@ -420,10 +441,11 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
             C.DELTA_EXPONENTS, both["points"], both["phi"][:, 1:])
         sub = lambda e, sl: {k: (v[sl] if isinstance(v, np.ndarray) else v) for k, v in e.items()}  # noqa: E731
         start = 0
-        for key, draw in (("heldout_worst", ho), ("heldout2_worst", ho2), ("heldout3_worst", ho3)):
-            if draw:
-                prov[key] = _worst(sub(errs, slice(start, start + len(draw))))
-            start += len(draw)
+        for pre, draw in (("ho", ho), ("ho2", ho2), ("ho3", ho3), ("ho4", ho4)):
+            if pre in stated_draws:
+                if draw:
+                    prov[f"heldout{pre[2:]}_worst"] = _worst(sub(errs, slice(start, start + len(draw))))
+                start += len(draw)
     else:  # a first block without held-out scenes: a placeholder bound, said to be one
         prov["stated_error"] = V.placeholder_error(len(C.DELTA_EXPONENTS))
         prov["provisional"] = "no held-out solve inside the finished blocks yet: the stated error is a placeholder"
@@ -434,7 +456,8 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
             "added_stretch": add_lam, "added_H": add_h, "added_stage3": added3,
             "added_stage3_above_q_split": added3_high,
             "training_solved": prov["training_solved"], "filled": int(filled.sum()), "heldout": len(ho),
-            "heldout2": len(ho2), "heldout3": len(ho3), "failures": len(failures)}
+            "heldout2": len(ho2), "heldout3": len(ho3), "heldout4": len(ho4), "node_next_level": node_next,
+            "failures": len(failures)}
 
 
 _KEY = ("gamma_l", "stretch", "thickness", "drop_radius")
@@ -490,6 +513,12 @@ def _interpolate_unfinished(vals, err, solved, nodes, keep, axes=None, height_ax
         if not t.cell_filled(*p):
             vals[i], err[i], interpolated[i] = t.values_at(*p), t.fem_error_at(*p), True
     return vals, err, interpolated
+
+
+def _next_values(nxt: dict, p):
+    """:func:`_values` of the refinement-3 row of the scene at table coordinates ``p`` in ``nxt``, or None."""
+    r3 = nxt.get(_scene_key(C.scene_of(*p)))
+    return _values(r3, p) if r3 is not None and not r3.get("fem_error") else None
 
 
 def _worst(errs) -> dict:

@@ -17,24 +17,30 @@ from pathlib import Path
 
 import numpy as np
 
+from ..material import BIOT_STRETCH
 from .coords import Q_SPLIT
 
 __all__ = ["Table", "load", "axis_weights", "AXES", "DATA_FILE"]
 
 DATA_FILE = Path(__file__).resolve().parent.parent / "data" / "fast_nonlinear.npz"
 
-# axis -> (coordinate, interpolation[, breaks]): the coordinate maps the group to the axis variable.  The angles are
-# interpolated in l_s/H (they level off for thick layers), the height in log(H/l_s) (it grows like log H),
-# both in log(lam); benchmarks/fast_nonlinear_table.py compares the choices on the held-out solves.
-# The H axis is cut at H/l_s = 5 (when it is a node): there the drop-size scale coords.y_max, hence the scene
-# at fixed u, kinks for lam >= 1 (rho = 10 l_s / u below, rho = 2 H / u above).
-AXES = {"q": ("q", "cubic"), "lam": ("loglam", "cubic"), "H": ("inv", "cubic", (5.0,)), "u": ("id", "cubic")}
+# axis -> (coordinate, interpolation[, breaks[, h_min]]): the coordinate maps the group to the axis variable.  The
+# angles are interpolated in l_s/H (they level off for thick layers), the height in log(H/l_s) (it grows like log H),
+# both in log(lam - lam_B) (lam_B the Biot stretch, where the compressed layer softens: material.BIOT_STRETCH);
+# benchmarks/fast_nonlinear_table.py compares the choices on the held-out solves.  The cuts follow the kinks of the
+# drop-size scale coords.y_max = min(1/2, lam^2/2, (H/l_s)/10), hence of the scene at fixed u: the H axis is cut at
+# H/l_s = 5 (when it is a node; for lam >= 1, rho = 10 l_s / u below, rho = 2 H / u above), the lam axis at lam = 1
+# on the lines H/l_s >= 5 only (``h_min``: there y_max = min(1, lam^2)/2 kinks at lam = 1; below, lam^2/2 does not
+# bind near lam = 1).  Not-a-knot ends in q and u (the natural end condition M = 0 is wrong at q = 0.8, where the
+# angles steepen towards Neumann's limit, and at u = 1, the smallest drop).
+AXES = {"q": ("q", "cubic-nak"), "lam": ("loglamb", "cubic", (1.0,), 5.0), "H": ("inv", "cubic", (5.0,)),
+        "u": ("id", "cubic-nak")}
 HEIGHT_AXES = {"H": ("log", "cubic", (5.0,))}
 DELTA_KIND = "cubic-nak"
 """Interpolation in log10(delta) between the tabulated distances: a not-a-knot cubic spline (the natural end
 condition M = 0 is wrong at delta = l_s, where theta(delta) curves most: benchmarks/fast_nonlinear_table.py)."""
-
-_COORD = {"q": lambda v: v, "q2": lambda v: v * v, "lam": lambda v: v, "loglam": np.log, "inv": lambda v: 1.0 / v,
+_COORD = {"q": lambda v: v, "q2": lambda v: v * v, "lam": lambda v: v, "loglam": np.log,
+          "loglamb": lambda v: np.log(np.asarray(v, dtype=float) - BIOT_STRETCH), "inv": lambda v: 1.0 / v,
           "log": np.log, "id": lambda v: v}
 
 
@@ -157,6 +163,12 @@ class Axis:
         return int(self.order[i]), int(self.order[i + 1])
 
 
+def _spec(spec) -> tuple:
+    """An axis spec as (coordinate, interpolation, breaks, h_min or None)."""
+    coord, kind, *rest = spec
+    return (coord, kind, tuple(float(b) for b in (rest[0] if rest else ())), rest[1] if len(rest) > 1 else None)
+
+
 def axis_weights(nodes, value, coord="id", kind="cubic", breaks=()) -> np.ndarray:
     """Interpolation weights of ``value`` on ``nodes`` (see :class:`Axis`)."""
     return Axis(nodes, coord, kind, breaks).weights(value)
@@ -167,13 +179,12 @@ class Table:
 
     def __init__(self, data: dict, axes: dict | None = None, height_axes: dict | None = None):
         self.data = data
-        axes = dict(AXES, **(axes or {}))
-        haxes = {**axes, **HEIGHT_AXES, **(height_axes or {})}
+        axes = {k: _spec(v) for k, v in dict(AXES, **(axes or {})).items()}
+        haxes = {k: _spec(v) for k, v in {**axes, **HEIGHT_AXES, **(height_axes or {})}.items()}
         self.axes_spec, self.height_axes_spec = axes, haxes
-        names = (("q", "q_nodes"), ("lam", "lam_nodes"), ("H", "h_nodes"), ("u", "u_nodes"))
-        split = {"q": Q_SPLIT}  # q <= Q_SPLIT: interpolated on the q nodes up to Q_SPLIT only
-        self.q, self.lam, self.h, self.u = (Axis(data[k], *axes[a], split=split.get(a)) for a, k in names)
-        self.height_axes = [Axis(data[k], *haxes[a], split=split.get(a)) for a, k in names]
+        self.h_nodes = np.asarray(data["h_nodes"], dtype=float)
+        self._angle_axes, self._height_axes = self._axes(data, axes), self._axes(data, haxes)
+        self.q, self.lam, self.h, self.u = self._angle_axes[0]
         self.delta_exponents = np.asarray(data["delta_exponents"], dtype=float)
         self.delta_axis = Axis(self.delta_exponents, "id", DELTA_KIND)
         # values: phi (tip + deltas) and hn stacked on the last axis
@@ -183,18 +194,50 @@ class Table:
         self.provenance = json.loads(str(data["provenance"]))
         self.stated = self.provenance.get("stated_error")
 
+    def _axes(self, data, spec) -> tuple:
+        """([q, lam, H, u] axes, (the lam axis without its cuts, the H/l_s from which the cuts apply) or None)."""
+        names = (("q", "q_nodes"), ("lam", "lam_nodes"), ("H", "h_nodes"), ("u", "u_nodes"))
+        out, plain = [], None
+        for a, k in names:
+            coord, kind, breaks, *rest = spec[a]
+            split = Q_SPLIT if a == "q" else None  # q <= Q_SPLIT: interpolated on the q nodes up to Q_SPLIT only
+            out.append(Axis(data[k], coord, kind, breaks, split=split))
+            if rest and rest[0] is not None:  # cut only on the lines H/l_s >= rest[0]
+                if a != "lam":
+                    raise ValueError(f"axis {a!r}: only the lam axis may be cut on part of its lines")
+                plain = (Axis(data[k], coord, kind), float(rest[0]))
+        return out, plain
+
+    def _interpolate(self, values, axes, weights) -> np.ndarray:
+        """``values`` [q, lam, H, u, k] at the point whose per-axis weights are ``weights`` (lam: (cut, plain))."""
+        (_, _, _, _), plain = axes
+        v = np.tensordot(weights[0], values, 1)
+        w_lam = weights[1]
+        if plain is None:
+            v = np.tensordot(w_lam[0], v, 1)
+        else:
+            cut = self.h_nodes >= plain[1] * (1.0 - 1e-12)
+            v = np.where(cut[:, None, None], np.tensordot(w_lam[0], v, 1), np.tensordot(w_lam[1], v, 1))
+        return np.tensordot(weights[3], np.tensordot(weights[2], v, 1), 1)
+
+    @staticmethod
+    def _weights(axes, point, same=None) -> list:
+        """Per axis the weights at ``point`` (lam: with and without its cuts); ``same``: (flags, weights) to reuse."""
+        (aq, al, ah, au), plain = axes
+        q, lam, h, u = point
+        out = [None if same and same[0][0] else aq.weights(q),
+               None if same and same[0][1] else (al.weights(lam), plain[0].weights(lam) if plain else None),
+               None if same and same[0][2] else ah.weights(h), None if same and same[0][3] else au.weights(u)]
+        return [w if w is not None else same[1][i] for i, w in enumerate(out)]
+
     def values_at(self, q, lam, h, u) -> np.ndarray:
         """[phi_tip, phi(delta_0..delta_16), hn] at table coordinates (q, lam, H/l_s, u)."""
         point = (q, lam, h, u)
-        wa = [a.weights(v) for a, v in zip((self.q, self.lam, self.h, self.u), point)]
-        wh = [w if (b.coord, b.kind, b.breaks) == (a.coord, a.kind, a.breaks) else b.weights(v)
-              for w, a, b, v in zip(wa, (self.q, self.lam, self.h, self.u), self.height_axes, point)]
-        angles = self.values[..., :-1]
-        height = self.values[..., -1]
-        for w in wa:
-            angles = np.tensordot(w, angles, 1)
-        for w in wh:
-            height = np.tensordot(w, height, 1)
+        wa = self._weights(self._angle_axes, point)
+        flags = [self.height_axes_spec[a] == self.axes_spec[a] for a in ("q", "lam", "H", "u")]
+        wh = self._weights(self._height_axes, point, (flags, wa))
+        angles = self._interpolate(self.values[..., :-1], self._angle_axes, wa)
+        height = self._interpolate(self.values[..., -1:], self._height_axes, wh)
         return np.append(angles, height)
 
     def cell_filled(self, q, lam, h, u) -> bool:
