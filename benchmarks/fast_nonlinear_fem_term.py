@@ -25,13 +25,13 @@ from softridge._fast_nonlinear import coords as C
 from softridge._fast_nonlinear import validate as V
 from softridge._fast_nonlinear.table import load
 
-DRAWS = ("ho", "ho2", "ho3")
+DRAWS = B.DRAWS
 
 
 def _bound(t, p):
     """``fast_nonlinear.predict``'s stated error at a held-out scene (rad: tip + each tabulated delta; relative
     height): the held-out bound at its q plus the FEM estimate at the cell's nodes."""
-    ang, h_rel = F._stated(t, p[0])
+    ang, h_rel = F._stated(t, p[0], p[1], p[2])
     fe = t.fem_error_at(*p)
     return ang + C.neumann_deflection(p[0]) * fe[:-1], h_rel + fe[-1] / abs(t.values_at(*p)[-1])
 
@@ -42,9 +42,11 @@ def main():
     a = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         B.assemble(a.dir, target=Path(tmp) / "est.npz", next_level=Path(tmp) / "none")
+        B.assemble(a.dir, target=Path(tmp) / "held.npz", node_next_level=False)
         B.assemble(a.dir, target=Path(tmp) / "two.npz")
+        B.assemble(a.dir, target=Path(tmp) / "two123.npz", stated_draws=DRAWS[:3])
         load.cache_clear()
-        t0, t = load(str(Path(tmp) / "est.npz")), load(str(Path(tmp) / "two.npz"))
+        t0, th, t, t123 = (load(str(Path(tmp) / f"{n}.npz")) for n in ("est", "held", "two", "two123"))
     d = t.data
     print("# held-out scenes, largest tip estimate first: draw q lam H/l_s u | tip [deg]: r2 estimate, "
           "|r3 - r2|, term used; |table - r2| | height [%]: estimate, |r3 - r2|")
@@ -69,23 +71,38 @@ def main():
         print(f"  ({lo}, {hi}]: {s['heldout_n'][k]:3d} | " + " | ".join(
             f"{np.degrees(x['angle'][k][0]):6.3f} {np.degrees(x['angle'][k][1]):6.3f} {100 * x['height_rel'][k]:6.3f}"
             for x in (s0, s)))
+    print(f"# refinement-3 solves of the nodes: {t.provenance['node_next_level']}")
+    print("# the FEM term at the cell's nodes, over the held-out scenes of each q band: median / max of the tip, "
+          "the worst delta [deg] and the height [%]: estimate at the nodes | two-level at the nodes")
+    pts = np.concatenate([d[f"{pre}_points"] for pre in DRAWS])
+    for lo, hi in zip(s["q_edges"][:-1], s["q_edges"][1:]):
+        m = [p for p in pts if lo <= p[0] <= hi and not t.cell_filled(*p)]
+        cols = []
+        for tb in (th, t):
+            fe = np.array([tb.fem_error_at(*p) for p in m])
+            dn = np.array([C.neumann_deflection(p[0]) for p in m])
+            hn = np.array([abs(tb.values_at(*p)[-1]) for p in m])
+            tip, dl, hh = np.degrees(dn * fe[:, 0]), np.degrees(dn * fe[:, 1:-1].max(axis=1)), 100 * fe[:, -1] / hn
+            cols.append(" ".join(f"{np.median(x):.3f}/{x.max():.3f}" for x in (tip, dl, hh)))
+        print(f"  ({lo}, {hi}]: {len(m):3d} | " + " | ".join(cols))
     print("# per draw, largest |table - FEM| / stated error (angles: tip and every delta; height), stated = predict's "
-          "(held-out bound at q + FEM estimate at the cell's nodes): against refinement 2 | against refinement 3")
+          "(held-out bound at q + FEM estimate at the cell's nodes): against refinement 2 | against refinement 3; "
+          "then the same with the bound of the first three draws alone")
     for pre in DRAWS:
         out = []
-        for ref in ("", "_r3"):
-            ra, rh = [], []
-            for i, p in enumerate(d[f"{pre}_points"]):
-                phi, hn = d[f"{pre}_phi{ref}"][i], d[f"{pre}_hn{ref}"][i]
-                if t.cell_filled(*p) or not (np.isfinite(phi).all() and np.isfinite(hn)):
-                    continue
-                v = t.values_at(*p)
-                ba, bh = _bound(t, p)
-                ra.append(np.max(C.neumann_deflection(p[0]) * np.abs(v[:-1] - phi) / ba))
-                rh.append(abs(v[-1] - hn) / abs(hn) / bh)
-            out.append(f"{max(ra):.2f} {max(rh):.2f} ({len(ra)} scenes)")
+        for tb in (t, t123):
+            for ref in ("", "_r3"):
+                ra, rh = [], []
+                for i, p in enumerate(d[f"{pre}_points"]):
+                    phi, hn = d[f"{pre}_phi{ref}"][i], d[f"{pre}_hn{ref}"][i]
+                    if tb.cell_filled(*p) or not (np.isfinite(phi).all() and np.isfinite(hn)):
+                        continue
+                    v = tb.values_at(*p)
+                    ba, bh = _bound(tb, p)
+                    ra.append(np.max(C.neumann_deflection(p[0]) * np.abs(v[:-1] - phi) / ba))
+                    rh.append(abs(v[-1] - hn) / abs(hn) / bh)
+                out.append(f"{max(ra):.2f} {max(rh):.2f} ({len(ra)} scenes)")
         print(f"  {pre:4s} " + " | ".join(out))
-
 
 if __name__ == "__main__":
     main()

@@ -10,12 +10,14 @@ The tabulated groups (alpha = pi/2, gamma_sl = gamma_s, no Shuttleworth effect):
 the stretch lam, H / l_s and rho / H (see ``softridge._fast_nonlinear.coords``).  The stated error of each
 quantity is a bound measured on held-out FEM solves (scenes drawn at random inside the domain, never used
 to build the table): a safety factor times the largest |table - FEM| + E over the held-out scenes of the same q
-band (continuous in q: linear between the band edges, the larger of two bands at an edge), plus the FEM's own
-estimated discretisation error (parent mesh, ``FemResult.error``) at the table nodes around the scene.  E is
-the held-out refinement-2 solve's own error, per quantity: the smaller of its estimate and K times its measured
-change to refinement 3 (``_fast_nonlinear.validate.two_level_fem_error``; K = 3 for the angles, 2 for the
-height: on the paper's scenes |FEM(2) - FEM(4)| is at most 2.5, 1.2 and 1.1 times |FEM(3) - FEM(2)| for the
-tip, theta(1 um) and the height).  Outside the domain :class:`OutOfDomain` (a ValueError naming the parameter,
+band outside the kink zone (continuous in q: linear between the band edges, the larger of two bands at an edge);
+inside the kink zone (``coords.KINK_ZONE``: lam < 1 and 2.5 < H/l_s < 5, where the drop-size scale kinks between
+nodes) the larger of that and the same bound over the held-out scenes inside the zone; plus the FEM's own error at the table nodes around the scene.  E,
+the FEM's own error of a held-out solve or of a node (refinement 2), is per quantity the smaller of its estimate
+(parent mesh, ``FemResult.error``) and K times its measured change to refinement 3, where that solve exists
+(``_fast_nonlinear.validate.two_level_fem_error``; K = 3 for the angles, 2 for the height: on the paper's scenes
+|FEM(2) - FEM(4)| is at most 2.5, 1.2 and 1.1 times |FEM(3) - FEM(2)| for the tip, theta(1 um) and the height).
+Outside the domain :class:`OutOfDomain` (a ValueError naming the parameter,
 its value and the range) is raised: fall back to ``softridge.fem.solve``.  It is also raised inside the ranges
 of :data:`DOMAIN` next to a table node where the FEM itself did not converge (small drops, rho/l_s ~ 10, at
 large q and stretch: ``table_info()["filled_nodes"]`` lists them).
@@ -170,13 +172,8 @@ class Prediction:
         return float(max(self._phi_error[k] for k in cell)) + extra
 
 
-def _stated(table, q: float) -> tuple[np.ndarray, float]:
-    """(held-out bound for [tip, deltas] in rad, relative height bound) at ``q``: piecewise linear in q between
-    the band edges, where it takes the larger bound of the two bands that meet there (the outer edges: their
-    band's), so it is continuous in q and nowhere below the bound of the scene's own q band."""
-    st = table.stated
-    if not st:
-        raise OutOfDomain("the shipped table has no stated error (provisional table); use the FEM there")
+def _band_bound(st: dict, q: float) -> tuple[np.ndarray, float]:
+    """(angle bounds, relative height bound) of the q bands of ``st`` at ``q``, joined continuously in q."""
     edges = st["q_edges"]
     ang = np.asarray(st["angle"], dtype=float)
     hei = np.asarray(st["height_rel"], dtype=float)
@@ -185,6 +182,23 @@ def _stated(table, q: float) -> tuple[np.ndarray, float]:
     k = min(max(int(np.searchsorted(edges, q, side="right")) - 1, 0), len(edges) - 2)
     s = min(max((q - edges[k]) / (edges[k + 1] - edges[k]), 0.0), 1.0)
     return (1.0 - s) * ang_e[k] + s * ang_e[k + 1], float((1.0 - s) * hei_e[k] + s * hei_e[k + 1])
+
+
+def _stated(table, q: float, lam: float | None = None, h_over_ls: float | None = None) -> tuple[np.ndarray, float]:
+    """(held-out bound for [tip, deltas] in rad, relative height bound) at ``q``: piecewise linear in q between
+    the band edges, where it takes the larger bound of the two bands that meet there (the outer edges: their
+    band's), so it is continuous in q and nowhere below the bound of the scene's own q band.  Inside the kink
+    zone (``coords.KINK_ZONE``, given ``lam`` and ``h_over_ls``) the larger of that and the zone's own bound
+    (the same construction on the held-out scenes inside it)."""
+    st = table.stated
+    if not st:
+        raise OutOfDomain("the shipped table has no stated error (provisional table); use the FEM there")
+    ang, hei = _band_bound(st, q)
+    zone = st.get("kink_zone")
+    if zone and lam is not None and _C.in_kink_zone(lam, h_over_ls):
+        za, zh = _band_bound(zone, q)
+        ang, hei = np.maximum(ang, za), max(hei, zh)
+    return ang, hei
 
 
 def predict(scene: Scene) -> Prediction:
@@ -218,7 +232,7 @@ def predict(scene: Scene) -> Prediction:
     v = t.values_at(q, lam, h, u)
     fe = t.fem_error_at(q, lam, h, u)
     dn = _C.neumann_deflection(q)
-    ang_bound, h_rel = _stated(t, q)
+    ang_bound, h_rel = _stated(t, q, lam, h)
     nd = len(t.delta_exponents)
     phi = v[1:1 + nd]
     height = float(v[-1] * scene.gamma_l / scene.shear_modulus)

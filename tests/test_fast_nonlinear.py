@@ -271,3 +271,45 @@ def test_axis_break_allows_a_kink_at_a_node():
         w = axis_weights(t, x, "loglam", "cubic", breaks=(1.0,))
         assert np.dot(w, f(t)) == pytest.approx(f(x), abs=1e-13)
     assert abs(np.dot(axis_weights(t, 1.1, "loglam", "cubic"), f(t)) - f(1.1)) > 1e-3
+
+
+def test_lam_axis_cut_on_the_thick_lines_only():
+    """The lam axis cut at lam = 1 on the lines H/l_s >= 5 only: exact on a function with a kink at lam = 1 on
+    those lines (what y_max does there) and smooth (linear in the axis coordinate) on the others."""
+    from softridge._fast_nonlinear import table as T
+
+    t = T.load()
+    data = dict(t.data)
+    c = np.log(np.asarray(data["lam_nodes"]) - T.BIOT_STRETCH)
+    c1 = math.log(1.0 - T.BIOT_STRETCH)
+    thick = np.asarray(data["h_nodes"]) >= 5.0
+    f = np.where(thick[None, :], np.abs(c - c1)[:, None], c[:, None])  # [lam, H]
+    shape = data["hn"].shape
+    data["hn"] = np.broadcast_to(f[None, :, :, None], shape).copy()
+    data["phi"] = np.broadcast_to(f[None, :, :, None, None], data["phi"].shape).copy()
+    spec = {"lam": ("loglamb", "cubic", (1.0,), 5.0)}
+    cut = T.Table(data, axes=spec, height_axes=spec)
+    plain = T.Table(data, axes={"lam": ("loglamb", "cubic")}, height_axes={"lam": ("loglamb", "cubic")})
+    for lam in (0.8, 0.95, 1.1, 1.6):
+        x = math.log(lam - T.BIOT_STRETCH)
+        for h, want in ((7.0, abs(x - c1)), (12.0, abs(x - c1)), (2.5, x), (1.6, x)):
+            v = cut.values_at(0.3, lam, h, 0.5)
+            assert v[0] == pytest.approx(want, abs=1e-12) and v[-1] == pytest.approx(want, abs=1e-12), (lam, h)
+    assert abs(plain.values_at(0.3, 1.1, 7.0, 0.5)[0] - abs(math.log(1.1 - T.BIOT_STRETCH) - c1)) > 1e-3
+
+
+def test_stated_error_inside_the_kink_zone_takes_its_own_bound():
+    """Inside coords.KINK_ZONE the held-out bound is the larger of the q band's and the zone's own (measured on
+    the held-out scenes drawn there); outside it, the band's alone."""
+    from softridge._fast_nonlinear import coords as C
+
+    t = F._table()
+    zone = t.stated.get("kink_zone")
+    if not zone:
+        pytest.skip("the shipped table has no kink-zone bound")
+    for q in (0.2, 0.6, 0.75, 0.85):
+        band, zb = F._band_bound(t.stated, q), F._band_bound(zone, q)
+        ang, h = F._stated(t, q, 0.85, 3.5)
+        assert C.in_kink_zone(0.85, 3.5) and np.allclose(ang, np.maximum(band[0], zb[0])) and h == max(band[1], zb[1])
+        ang, h = F._stated(t, q, 1.2, 3.5)
+        assert np.allclose(ang, band[0]) and h == band[1]

@@ -1,7 +1,7 @@
 """``softridge tables build``: the shipped table is what the build's solves give (reproducible from the CSV).
 
-Reference: ``benchmarks/fast_nonlinear_build/solves.csv``, ``solves_2.csv`` and ``solves_3.csv`` (every FEM solve
-of the build's three stages that made ``softridge/data/fast_nonlinear.npz``), the refinement-3 solves of its
+Reference: ``benchmarks/fast_nonlinear_build/solves*.csv`` (every FEM solve of the build's three stages and of the
+later held-out draws that made ``softridge/data/fast_nonlinear.npz``), the refinement-3 solves of its nodes and
 held-out scenes (``benchmarks/fast_nonlinear_build_r3/*.csv``) and the shipped npz itself.
 """
 
@@ -26,17 +26,18 @@ SHIPPED = ROOT / "softridge" / "data" / "fast_nonlinear.npz"
 def test_assemble_only_reproduces_the_shipped_table(tmp_path):
     """`tables build --assemble-only` on the build's solves (and the held-out scenes' refinement-3 solves next to
     them, ``DIR_r3``) gives the shipped arrays exactly, and the same stated error."""
+    from softridge._fast_nonlinear import build as B
+
     out = tmp_path / "build"
     out.mkdir()
-    for name in STAGES:
-        if (BUILD / name).exists():
-            shutil.copy(BUILD / name, out / name)
+    for path in BUILD.glob("solves*.csv"):
+        shutil.copy(path, out / path.name)
     shutil.copytree(BUILD_R3, tmp_path / "build_r3")
     result = run("tables", "build", "--out", str(out), "--assemble-only")
     assert result.exit_code == 0, result.output
     with np.load(out / "fast_nonlinear.npz") as new, np.load(SHIPPED) as old:
         for key in ("q_nodes", "lam_nodes", "h_nodes", "u_nodes", "phi", "phi_err", "hn", "hn_err", "solved",
-                    "filled", *(f"{d}_{k}" for d in ("ho", "ho2", "ho3")
+                    "filled", *(f"{d}_{k}" for d in B.DRAWS
                                 for k in ("points", "phi", "hn", "phi_r3", "hn_r3"))):
             assert key in old.files and np.array_equal(new[key], old[key], equal_nan=True), key
         stated = [json.loads(str(z["provenance"]))["stated_error"] for z in (new, old)]
@@ -131,3 +132,46 @@ def test_two_level_fem_error_takes_the_smaller_and_falls_back_on_nan():
     pe, he = V.two_level_fem_error(phi, est, np.array([1.0, 1.0]), np.array([0.1, 0.01]), nxt,
                                    np.array([1.01, np.nan]), k_angle=3.0, k_height=2.0)
     assert np.allclose(pe, [[0.3, 0.6, 0.01]]) and np.allclose(he, [0.02, 0.01])
+
+
+def test_node_fem_error_is_the_two_level_term_where_refinement_3_exists(tmp_path):
+    """At the nodes with a refinement-3 solve in ``DIR_r3`` the table's FEM error is min(estimate, K |FEM(3) -
+    FEM(2)|) (recomputed from the two CSV rows of stage-1 nodes), elsewhere the estimate."""
+    from softridge._fast_nonlinear import build as B
+    from softridge._fast_nonlinear import validate as V
+
+    B.assemble(BUILD, target=tmp_path / "est.npz", node_next_level=False)
+    B.assemble(BUILD, target=tmp_path / "two.npz")
+    nxt = B._next_level(BUILD_R3)
+    rows = B._read(BUILD, "solves.csv")[1]
+    index = {p: k for k, (r, p) in enumerate(B.build_points()) if r == "train"}
+    with np.load(tmp_path / "est.npz") as e, np.load(tmp_path / "two.npz") as t:
+        est, two, solved = e["phi_err"], t["phi_err"], t["solved"]
+        nodes = [t[k] for k in ("q_nodes", "lam_nodes", "h_nodes", "u_nodes")]
+        n_next = json.loads(str(t["provenance"]))["node_next_level"]["solved"]
+    assert 0 < n_next <= solved.sum()
+    checked = 0
+    for i in zip(*np.nonzero(solved)):
+        p = tuple(float(nodes[a][i[a]]) for a in range(4))
+        v3 = B._next_values(nxt, p)
+        if v3 is None:
+            assert np.array_equal(two[i], est[i], equal_nan=True), p
+        elif index.get(p) in rows:
+            v2 = B._values(rows[index[p]], p)
+            pe, _ = V.two_level_fem_error(v2[0], v2[1], v2[2], v2[3], v3[0], v3[2])
+            assert np.allclose(two[i], pe, rtol=1e-12, atol=0, equal_nan=True), p
+            assert np.all(~(two[i] > est[i])), p
+            checked += 1
+    assert checked >= 100
+
+
+def test_kink_draws_lie_inside_the_kink_zone():
+    """The held-out scenes drawn for the kink zone's own bound are inside it, the uniform draws cover the domain."""
+    from softridge._fast_nonlinear import build as B
+    from softridge._fast_nonlinear import coords as C
+
+    for pre, _, n, _, kink in B.LATER_DRAWS:
+        pts = [p for _, p in B.later_points(pre)]
+        assert len(pts) == n
+        inside = [C.in_kink_zone(p[1], p[2]) for p in pts]
+        assert all(inside) if kink else not all(inside)

@@ -34,19 +34,22 @@ interpolation (the first draw was used to choose them)."""
 N_HELDOUT_3 = 24
 SEED_3 = 3333
 """The third held-out draw (stage 3, after the drop-size planes): fresh scenes, never used to choose anything."""
-N_HELDOUT_4 = 40
-SEED_4 = 4444
-"""The fourth held-out draw (``solves_4.csv``, ``benchmarks/fast_nonlinear_fresh.py``): drawn after the
-interpolation was chosen on the first three, never used to choose anything."""
-STAGE_FILES = ("solves.csv", "solves_2.csv", "solves_3.csv", "solves_4.csv")
+LATER_DRAWS = (("ho4", "solves_4.csv", 40, 4444, False), ("hk", "solves_kink.csv", 24, 5555, True),
+               ("ho5", "solves_5.csv", 40, 6666, False), ("hk2", "solves_kink_2.csv", 12, 7777, True))
+"""The held-out draws after the third, one file each: (npz prefix, file, n, seed, inside the kink zone
+``coords.KINK_ZONE`` only).  ``ho4``: drawn after the interpolation was chosen on the first three (it showed the
+kink zone); ``hk``: the kink zone, for its own bound; ``ho5``, ``hk2``: drawn after every choice, the check."""
+DRAWS = ("ho", "ho2", "ho3") + tuple(d[0] for d in LATER_DRAWS)
+"""The held-out draws (array prefixes of the npz), all of which the stated error is measured on."""
+KINK_DRAWS = tuple(d[0] for d in LATER_DRAWS if d[4])
+STAGE_FILES = ("solves.csv", "solves_2.csv", "solves_3.csv")
 OLD_TIP_ESTIMATE = {"solves.csv": (403, 2.5)}
 """(n, factor): the first n rows of that file were solved with a FEM whose tip-angle estimate scaled the
 two-level difference by C_theta = 10 (``softridge.fem.estimate``; now 25): their ``theta_err`` is multiplied
 by ``factor`` on reading, which is what the current FEM gives (re-solved: the same values to 1e-11, the tip
 estimate 2.5 times larger; the other estimates unchanged)."""
 LAM_ORDER = (1.0, 1.5, 1.25, 0.75, 2.0)
-DRAWS = ("ho", "ho2", "ho3", "ho4")
-"""The held-out draws (array prefixes of the npz), all of which the stated error is measured on."""
+
 Q_SPLIT = C.Q_SPLIT
 DEFAULT_OPTIONS = {"refinement": 2, "max_time": 600.0}
 
@@ -91,10 +94,10 @@ def training_points(lam: float, qs=C.Q_NODES) -> list[tuple]:
     return [(q, lam, h, u) for q in qs for h in C.H_NODES for u in C.U_NODES]
 
 
-def heldout_points(n: int = N_HELDOUT, seed: int = SEED) -> list[tuple]:
+def heldout_points(n: int = N_HELDOUT, seed: int = SEED, kink: bool = False) -> list[tuple]:
     """``n`` scenes (q, lam, H/l_s, u) drawn at random inside the domain, stratified in q (the same number in
     each band of ``validate.Q_EDGES``: the error grows steeply with q), uniform within a band and in lam,
-    log(H/l_s) and u."""
+    log(H/l_s) and u; ``kink``: lam and H/l_s inside ``coords.KINK_ZONE`` instead."""
     from .validate import Q_EDGES
 
     rnd = random.Random(seed)
@@ -103,8 +106,9 @@ def heldout_points(n: int = N_HELDOUT, seed: int = SEED) -> list[tuple]:
     for i in range(n):
         lo, hi = bands[i % len(bands)]
         q = rnd.uniform(lo, hi)
-        lam = rnd.uniform(*C.LAM_RANGE)
-        h = math.exp(rnd.uniform(math.log(C.H_RANGE[0]), math.log(C.H_RANGE[1])))
+        lam = rnd.uniform(*(C.KINK_ZONE["stretch"] if kink else C.LAM_RANGE))
+        h_lo, h_hi = C.KINK_ZONE["H/l_s"] if kink else C.H_RANGE
+        h = math.exp(rnd.uniform(math.log(h_lo), math.log(h_hi)))
         u = rnd.uniform(0.0, 1.0)
         out.append((round(q, 6), round(lam, 6), round(h, 6), round(u, 6)))
     return out
@@ -187,10 +191,10 @@ def stage3_points() -> list[tuple]:
     return out
 
 
-def stage4_points() -> list[tuple]:
-    """The build's fourth stage: the fourth held-out draw (:data:`N_HELDOUT_4` scenes, seed :data:`SEED_4`), role
-    "heldout4"."""
-    return [("heldout4", p) for p in heldout_points(N_HELDOUT_4, SEED_4)]
+def later_points(prefix: str) -> list[tuple]:
+    """The points (role "heldout", (q, lam, H/l_s, u)) of the held-out draw ``prefix`` of :data:`LATER_DRAWS`."""
+    _, _, n, seed, kink = next(d for d in LATER_DRAWS if d[0] == prefix)
+    return [("heldout", p) for p in heldout_points(n, seed, kink)]
 
 
 def _accepted_planes(rows3: dict, grid: dict, planes=None, high: bool = False) -> dict:
@@ -216,9 +220,9 @@ def _fields(points):
 
 
 def build(out_dir, *, workers: int | None = None, resume: bool = False, options: dict | None = None,
-          progress=None, assemble_table: bool = True) -> dict:
-    """Run (or resume) the build's FEM solves into ``out_dir/solves.csv`` and write the table
-    ``out_dir/fast_nonlinear.npz`` (:func:`assemble`).  Returns a summary dict (points, failures, seconds)."""
+          progress=None, assemble_table: bool = True, target=None) -> dict:
+    """Run (or resume) the build's FEM solves into ``out_dir/solves*.csv`` and write the table
+    ``target`` (default ``out_dir/fast_nonlinear.npz``, :func:`assemble`).  Returns a summary dict (points, failures, seconds)."""
     import time
 
     from .._sweep import sweep
@@ -231,8 +235,8 @@ def build(out_dir, *, workers: int | None = None, resume: bool = False, options:
     base = C.scene_of(0.5, 1.0, 5.0, 1.0)
     t0 = time.perf_counter()
     opts = {**DEFAULT_OPTIONS, **(options or {})}
-    stages = (points, stage2_points(), stage3_points(), stage4_points())
-    for name, pts in zip(STAGE_FILES, stages):
+    stages = (points, stage2_points(), stage3_points(), *(later_points(d[0]) for d in LATER_DRAWS))
+    for name, pts in zip(STAGE_FILES + tuple(d[1] for d in LATER_DRAWS), stages):
         with sweep(base, _fields(pts), [TASK], zip=True, out=out_dir / name, resume=resume,
                    workers=workers, executor="pool", progress=progress, options={"fem": opts}) as run:
             for _ in run:
@@ -240,7 +244,7 @@ def build(out_dir, *, workers: int | None = None, resume: bool = False, options:
     wall = time.perf_counter() - t0
     summary = {"points": sum(map(len, stages)), "wall_seconds": wall, "workers": workers}
     if assemble_table:
-        summary.update(assemble(out_dir, build_wall_seconds=wall, workers=workers))
+        summary.update(assemble(out_dir, build_wall_seconds=wall, workers=workers, target=target))
     return summary
 
 
@@ -283,14 +287,15 @@ def _added_planes(rows2: dict, lam_ok: list) -> tuple[list, list]:
 
 def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int | None = None,
              target=None, axes: dict | None = None, height_axes: dict | None = None,
-             partial: bool = False, planes=None, next_level=None, stated_draws=DRAWS) -> dict:
+             partial: bool = False, planes=None, next_level=None, stated_draws=DRAWS,
+             node_next_level: bool = True) -> dict:
     """``out_dir/solves.csv`` (and ``solves_2.csv``, ``solves_3.csv``: stages 2 and 3, if present) -> ``target``
     (default ``out_dir/fast_nonlinear.npz``).
 
     Arrays: ``phi`` [q, lam, H, u, 1 + n_delta] ((pi - theta)/(2 asin q): the tip then each delta), ``hn``
     [q, lam, H, u] (height mu / gamma_l), ``phi_err``, ``hn_err`` (the FEM's estimates, same scaling),
     ``solved`` / ``filled`` (nodes with a converged FEM solve / filled by extrapolation, see
-    ``validate.fill_holes``), the held-out scenes of the four draws (``ho_*``, ``ho2_*``, ``ho3_*``, ``ho4_*``),
+    ``validate.fill_holes``), the held-out scenes of every draw (``<prefix>_*``, :data:`DRAWS`),
     the node vectors and ``provenance`` (JSON: package version, git revision, FEM options, date, wall time,
     failures with their reasons, the served domain and the stated error measured on the held-out scenes).
 
@@ -304,7 +309,8 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
     build's columns, found by scene; default ``<out_dir>_r3`` next to ``out_dir``, if it exists).  The FEM error of
     a node (``phi_err``, ``hn_err``) and of a held-out scene is then ``validate.two_level_fem_error`` (the
     estimate where no refinement-3 solve is there); the held-out ones are kept as ``ho*_phi_r3``, ``ho*_hn_r3``
-    (NaN where missing).  ``stated_draws``: the held-out draws the stated error is measured on (default all).
+    (NaN where missing); ``node_next_level=False``: the nodes keep their estimate (to measure what the term does).
+    ``stated_draws``: the held-out draws the stated error is measured on (default all).
     """
     from .. import __version__
     from . import validate as V
@@ -312,11 +318,10 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
 
     out_dir = Path(out_dir)
     meta, rows = _read(out_dir)
-    rows2, rows3, rows4 = (_read(out_dir, n)[1] if (out_dir / n).exists() else {} for n in STAGE_FILES[1:])
+    rows2, rows3 = (_read(out_dir, n)[1] if (out_dir / n).exists() else {} for n in STAGE_FILES[1:])
     points = build_points()
     points2 = stage2_points()
     points3 = stage3_points()
-    points4 = stage4_points()
     finished = {}
     for index, (role, p) in enumerate(points):
         if role == "train":
@@ -350,11 +355,13 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
     phi_err = np.full_like(phi, np.nan)
     hn = np.full((nq, nl, nh, nu), np.nan)
     hn_err = np.full_like(hn, np.nan)
-    failures, ho, ho2, ho3, ho4 = [], [], [], [], []
-    node_next = 0
+    failures, draws, node_next = [], {pre: [] for pre in DRAWS}, 0
+    stages = [(points, rows, {"heldout": "ho"}), (points2, rows2, {"heldout2": "ho2"}), (points3, rows3, {"heldout3": "ho3"})]
+    stages += [(later_points(pre), _read(out_dir, name)[1] if (out_dir / name).exists() else {}, {"heldout": pre})
+               for pre, name, *_ in LATER_DRAWS]
     nxt = _next_level(Path(next_level) if next_level is not None else out_dir.with_name(out_dir.name + "_r3"))
     q_max = max(q_nodes)
-    for stage, (pts, rws) in enumerate(((points, rows), (points2, rows2), (points3, rows3), (points4, rows4)), start=1):
+    for stage, (pts, rws, prefix) in enumerate(stages, start=1):
         for index, (role, p) in enumerate(pts):
             row = rws.get(index)
             if row is None:
@@ -371,14 +378,14 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
                     continue
                 i = (q_nodes.index(p[0]), lam_nodes.index(p[1]), h_nodes.index(p[2]), u_nodes.index(p[3]))
                 phi[i], phi_err[i], hn[i], hn_err[i] = vals
-                v3 = _next_values(nxt, p)
+                v3 = _next_values(nxt, p) if node_next_level else None
                 if v3 is not None:  # the node's own FEM error: min(estimate, K |FEM(3) - FEM(2)|)
                     phi_err[i], hn_err[i] = V.two_level_fem_error(vals[0], vals[1], vals[2], vals[3], v3[0], v3[2])
                     node_next += 1
             elif min(lam_nodes) <= p[1] <= max(lam_nodes) and p[0] <= q_max:
                 v3 = _next_values(nxt, p)
                 v3 = (v3[0], v3[2]) if v3 is not None else (np.full(1 + nd, np.nan), np.nan)
-                {"heldout": ho, "heldout2": ho2, "heldout3": ho3, "heldout4": ho4}[role].append((p, vals, v3))
+                draws[prefix[role]].append((p, vals, v3))
     solved = np.isfinite(phi).all(axis=-1) & np.isfinite(hn)
     if not solved.any():
         raise ValueError(f"{out_dir / 'solves.csv'}: no converged training solve yet")
@@ -388,7 +395,7 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
     vals, err, interpolated = _interpolate_unfinished(vals, err, solved, nodes, keep, axes, height_axes)
     vals, filled = V.fill_holes(vals, solved | interpolated, nodes)
     phi, hn, phi_err, hn_err = vals[..., :-1], vals[..., -1], err[..., :-1], err[..., -1]
-    fem_seconds = sum(r.get("fem_seconds") or 0.0 for rw in (rows, rows2, rows3, rows4) for r in rw.values())
+    fem_seconds = sum(r.get("fem_seconds") or 0.0 for _, rw, _ in stages for r in rw.values())
     prov = {"softridge_version": __version__, "git_rev": _git_rev(), "fem_options": meta["definition"]["options"],
             "sweep_version": meta.get("version"), "date_utc": datetime.datetime.now(datetime.timezone.utc)
             .strftime("%Y-%m-%d %H:%M UTC"), "build_wall_seconds": build_wall_seconds, "workers": workers,
@@ -399,14 +406,13 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
                                    for i in zip(*np.nonzero(interpolated))],
             "added_nodes": {"stretch": add_lam, "H/l_s": add_h, "stage3": added3,
                             "stage3_above_q_split": added3_high},
-            "heldout_solved": len(ho), "heldout2_solved": len(ho2), "heldout3_solved": len(ho3),
-            "heldout4_solved": len(ho4), "failures": failures,
-            "rows_done": len(rows) + len(rows2) + len(rows3) + len(rows4),
-            "rows_total": len(points) + len(points2) + len(points3) + len(points4),
+            "heldout_solved": {pre: len(v) for pre, v in draws.items()}, "failures": failures,
+            "rows_done": sum(len(rw) for _, rw, _ in stages), "rows_total": sum(len(pts) for pts, _, _ in stages),
             "node_next_level": {"solved": node_next, "k_angle": V.K_ANGLE, "k_height": V.K_HEIGHT},
             "fem_seconds_total": float(fem_seconds),
             "seed": SEED, "n_heldout": N_HELDOUT, "seed_2": SEED_2, "n_heldout_2": N_HELDOUT_2,
             "seed_3": SEED_3, "n_heldout_3": N_HELDOUT_3,
+            "later_draws": [{"prefix": pre, "file": f, "n": n, "seed": sd, "kink_zone": k} for pre, f, n, sd, k in LATER_DRAWS],
             "lam_order": list(LAM_ORDER), "domain": V.served_domain(lam_nodes, q_max)}
     if partial:
         prov["provisional"] = "built from an unfinished build: missing nodes filled by extrapolation"
@@ -424,10 +430,11 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
         q_nodes=np.array(q_nodes), lam_nodes=np.array(lam_nodes), h_nodes=np.array(h_nodes),
         u_nodes=np.array(u_nodes), delta_exponents=np.array(C.DELTA_EXPONENTS),
         phi=phi, phi_err=phi_err, hn=hn, hn_err=hn_err, solved=solved, filled=filled,
-        **_set(ho, "ho"), **_set(ho2, "ho2"), **_set(ho3, "ho3"), **_set(ho4, "ho4"))
+        **{k: v for pre, ho in draws.items() for k, v in _set(ho, pre).items()})
     table = Table({**arrays, "provenance": np.array(json.dumps(prov))}, axes=axes, height_axes=height_axes)
-    both = {k: np.concatenate([arrays[f"{d}_{k}"] for d in stated_draws])
+    both = {k: np.concatenate([arrays[f"{d}_{k}"] for d in DRAWS])
             for k in ("points", "phi", "phi_err", "hn", "hn_err", "phi_r3", "hn_r3")}
+    draw_of = np.concatenate([[d] * len(draws[d]) for d in DRAWS]) if len(both["points"]) else np.array([])
     fem_err = V.two_level_fem_error(both["phi"], both["phi_err"], both["hn"], both["hn_err"], both["phi_r3"],
                                     both["hn_r3"])
     errs = V.heldout_errors(table, both["points"], both["phi"], both["hn"], *fem_err)
@@ -436,16 +443,17 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
     prov["axes"] = {k: list(v) for k, v in table.axes_spec.items()}
     prov["height_axes"] = {k: list(v) for k, v in table.height_axes_spec.items()}
     if len(both["points"]):
-        prov["stated_error"] = V.stated_error(errs)
+        # the q bands: the scenes of the uniform draws outside the kink zone; the zone: every scene inside it
+        sub = lambda e, m: {k: (v[m] if isinstance(v, np.ndarray) else v) for k, v in e.items()}  # noqa: E731
+        used = np.isin(draw_of, stated_draws)
+        zone = np.array([C.in_kink_zone(p[1], p[2]) for p in both["points"]])
+        prov["stated_error"] = V.stated_error(sub(errs, used & ~zone & ~np.isin(draw_of, KINK_DRAWS)))
+        if (used & zone).any():
+            prov["stated_error"]["kink_zone"] = {**{k: list(v) for k, v in C.KINK_ZONE.items()},
+                                                 **V.stated_error(sub(errs, used & zone))}
         prov["stated_error"]["delta_interpolation"] = V.delta_interpolation_error(
-            C.DELTA_EXPONENTS, both["points"], both["phi"][:, 1:])
-        sub = lambda e, sl: {k: (v[sl] if isinstance(v, np.ndarray) else v) for k, v in e.items()}  # noqa: E731
-        start = 0
-        for pre, draw in (("ho", ho), ("ho2", ho2), ("ho3", ho3), ("ho4", ho4)):
-            if pre in stated_draws:
-                if draw:
-                    prov[f"heldout{pre[2:]}_worst"] = _worst(sub(errs, slice(start, start + len(draw))))
-                start += len(draw)
+            C.DELTA_EXPONENTS, both["points"][used], both["phi"][used][:, 1:])
+        prov["heldout_worst"] = {pre: _worst(sub(errs, draw_of == pre)) for pre in DRAWS if draws[pre]}
     else:  # a first block without held-out scenes: a placeholder bound, said to be one
         prov["stated_error"] = V.placeholder_error(len(C.DELTA_EXPONENTS))
         prov["provisional"] = "no held-out solve inside the finished blocks yet: the stated error is a placeholder"
@@ -455,8 +463,8 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
     return {"table": str(target), "stretch": f"{min(lam_nodes)}-{max(lam_nodes)}", "q_max": q_max,
             "added_stretch": add_lam, "added_H": add_h, "added_stage3": added3,
             "added_stage3_above_q_split": added3_high,
-            "training_solved": prov["training_solved"], "filled": int(filled.sum()), "heldout": len(ho),
-            "heldout2": len(ho2), "heldout3": len(ho3), "heldout4": len(ho4), "node_next_level": node_next,
+            "training_solved": prov["training_solved"], "filled": int(filled.sum()),
+            "heldout": {pre: len(v) for pre, v in draws.items()}, "node_next_level": node_next,
             "failures": len(failures)}
 
 

@@ -21,7 +21,7 @@ import math
 
 __all__ = ["Q_NODES", "LAM_NODES", "H_NODES", "U_NODES", "DELTA_EXPONENTS", "Q_MAX", "LAM_RANGE", "H_RANGE",
            "Q_SPLIT", "ADDED_LAM_NODES", "ADDED_H_NODES", "STAGE3_PLANES", "RHO_OVER_LS_MIN", "RHO_OVER_H_MIN", "RHO_OVER_PRESTRETCHED_H_MIN", "groups", "y_max", "scene_of",
-           "PLANE_RHO_OVER_H"]
+           "PLANE_RHO_OVER_H", "KINK_ZONE", "in_kink_zone"]
 
 Q_MAX = 0.9
 LAM_RANGE = (0.75, 2.0)
@@ -47,6 +47,18 @@ H/l_s = 5 puts the kinks of :func:`y_max` on nodes (in H at H/l_s = 5 for lam >=
 H/l_s >= 5); 12 halves the log spacing 7-20; lam = 0.875 halves the spacing next to the compressed end, where
 the height changes fastest (benchmarks/fast_nonlinear_denser.py measures what each plane adds)."""
 DELTA_EXPONENTS = tuple(-4.0 + 0.25 * k for k in range(17))  # delta / l_s = 10**e, from h_min to l_s
+
+KINK_ZONE = {"stretch": (0.75, 1.0), "H/l_s": (2.5, 5.0)}
+"""Where the drop-size scale :func:`y_max` kinks between table nodes: for lam < 1 at H/l_s = 5 lam^2, inside the
+H/l_s cell (2.5, 5) of every stretch node below 1 (the interpolation does not see the kink there; the stated error
+has its own bound inside, measured on held-out scenes drawn there)."""
+
+
+def in_kink_zone(lam: float, h_over_ls: float) -> bool:
+    """Whether (lam, H/l_s) is inside :data:`KINK_ZONE` (open: lam < 1, 2.5 < H/l_s < 5)."""
+    (l0, l1), (h0, h1) = KINK_ZONE["stretch"], KINK_ZONE["H/l_s"]
+    return l0 <= lam < l1 and h0 < h_over_ls < h1
+
 
 PLANE_RHO_OVER_H = 1e4
 """A build point with rho / H at least this is the u = 0 face: solved with the plane-strain FEM."""

@@ -1,10 +1,12 @@
 """``softridge tables build``: the FEM table behind ``softridge.fast_nonlinear``, rebuilt from scratch.
 
-``softridge tables build --out DIR [--workers N] [--resume] [--refinement R] [--max-time S] [--assemble-only]``
-runs every FEM solve of the table (training nodes and held-out scenes, ``softridge._fast_nonlinear.build``)
-on a local process pool into ``DIR/solves.csv`` (each solve saved at once; ``--resume`` runs only the missing
-ones), then writes ``DIR/fast_nonlinear.npz`` (copy it to ``softridge/data/`` to ship it).  Prints one line
-per finished solve on stderr unless ``-q``, and a summary.
+``softridge tables build --out DIR [--workers N] [--resume] [--refinement R] [--max-time S] [--assemble-only]
+[--target NPZ]`` runs every FEM solve of the table (training nodes and held-out scenes,
+``softridge._fast_nonlinear.build``) on a local process pool into ``DIR/solves*.csv`` (each solve saved at once;
+``--resume`` runs only the missing ones), then writes ``DIR/fast_nonlinear.npz`` or ``--target`` (e.g.
+``softridge/data/fast_nonlinear.npz``, to ship it).  The refinement-3 solves in ``DIR_r3`` (next to DIR), where
+present, give the FEM-error term of the nodes and held-out scenes.  Prints one line per finished solve on stderr
+unless ``-q``, and a summary.
 """
 
 import sys
@@ -31,7 +33,9 @@ def tables_command(
     refinement: Annotated[Optional[str], typer.Option("--refinement", help="FEM mesh level (default 2).")] = None,
     max_time: Annotated[Optional[str], typer.Option("--max-time", help="FEM time budget per solve, s (default 600: wall time, generous for a shared machine).")] = None,
     assemble_only: Annotated[bool, typer.Option("--assemble-only", help="No solves: write the table from "
-                                                "DIR/solves.csv as it is.")] = False,
+                                                "DIR/solves*.csv (and DIR_r3) as they are.")] = False,
+    target: Annotated[Optional[Path], typer.Option("--target", help="Where to write the table (default "
+                                                   "DIR/fast_nonlinear.npz).")] = None,
     quiet: QuietOpt = False,
 ) -> None:
     """Build the FEM table of softridge.fast_nonlinear: every solve of DIR/solves.csv, then DIR/fast_nonlinear.npz."""
@@ -51,7 +55,7 @@ def tables_command(
     from .._fast_nonlinear import build as B
 
     if assemble_only:
-        summary = B.assemble(out)
+        summary = B.assemble(out, target=target)
     else:
         t0 = time.monotonic()
 
@@ -60,6 +64,6 @@ def tables_command(
                 print(f"[{time.monotonic() - t0:7.0f} s] {done}/{total} solves done, {failed} failed",
                       file=sys.stderr, flush=True)
 
-        summary = B.build(out, workers=n, resume=resume, options=options, progress=progress)
+        summary = B.build(out, workers=n, resume=resume, options=options, progress=progress, target=target)
     if not quiet:
         typer.echo(" ".join(f"{k}={v}" for k, v in summary.items()))
