@@ -209,16 +209,17 @@ class Table:
         return out, plain
 
     def _interpolate(self, values, axes, weights) -> np.ndarray:
-        """``values`` [q, lam, H, u, k] at the point whose per-axis weights are ``weights`` (lam: (cut, plain))."""
-        (_, _, _, _), plain = axes
-        v = np.tensordot(weights[0], values, 1)
-        w_lam = weights[1]
+        """``values`` [q, lam, H, u, k] at the point whose per-axis weights are ``weights`` (lam: (cut, plain)):
+        the lam and H weights joined into one [lam, H] matrix, the lam weights per H line (cut or not)."""
+        plain = axes[1]
+        w_lam, w_h = weights[1], weights[2]
         if plain is None:
-            v = np.tensordot(w_lam[0], v, 1)
+            m = np.outer(w_lam[0], w_h)
         else:
             cut = self.h_nodes >= plain[1] * (1.0 - 1e-12)
-            v = np.where(cut[:, None, None], np.tensordot(w_lam[0], v, 1), np.tensordot(w_lam[1], v, 1))
-        return np.tensordot(weights[3], np.tensordot(weights[2], v, 1), 1)
+            m = np.where(cut[None, :], w_lam[0][:, None], w_lam[1][:, None]) * w_h[None, :]
+        v = np.tensordot(weights[0], values, 1)
+        return np.tensordot(weights[3], np.tensordot(m, v, 2), 1)
 
     @staticmethod
     def _weights(axes, point, same=None) -> list:
