@@ -26,6 +26,8 @@ from softridge._fast_nonlinear import validate as V
 from softridge._fast_nonlinear.table import load
 
 DRAWS = B.DRAWS
+CHECK = ("ho5", "hk2")
+"""The draws never used to choose anything (drawn after every choice): also checked against the bound without them."""
 
 
 def _bound(t, p):
@@ -44,9 +46,9 @@ def main():
         B.assemble(a.dir, target=Path(tmp) / "est.npz", next_level=Path(tmp) / "none")
         B.assemble(a.dir, target=Path(tmp) / "held.npz", node_next_level=False)
         B.assemble(a.dir, target=Path(tmp) / "two.npz")
-        B.assemble(a.dir, target=Path(tmp) / "two123.npz", stated_draws=DRAWS[:3])
+        B.assemble(a.dir, target=Path(tmp) / "chk.npz", stated_draws=[d for d in DRAWS if d not in CHECK])
         load.cache_clear()
-        t0, th, t, t123 = (load(str(Path(tmp) / f"{n}.npz")) for n in ("est", "held", "two", "two123"))
+        t0, th, t, tchk = (load(str(Path(tmp) / f"{n}.npz")) for n in ("est", "held", "two", "chk"))
     d = t.data
     print("# held-out scenes, largest tip estimate first: draw q lam H/l_s u | tip [deg]: r2 estimate, "
           "|r3 - r2|, term used; |table - r2| | height [%]: estimate, |r3 - r2|")
@@ -87,10 +89,12 @@ def main():
         print(f"  ({lo}, {hi}]: {len(m):3d} | " + " | ".join(cols))
     print("# per draw, largest |table - FEM| / stated error (angles: tip and every delta; height), stated = predict's "
           "(held-out bound at q + FEM estimate at the cell's nodes): against refinement 2 | against refinement 3; "
-          "then the same with the bound of the first three draws alone")
+          "then the same with the bound without the draws " + ", ".join(CHECK))
     for pre in DRAWS:
         out = []
-        for tb in (t, t123):
+        if not len(d[f"{pre}_points"]):
+            continue
+        for tb in (t, tchk):
             for ref in ("", "_r3"):
                 ra, rh = [], []
                 for i, p in enumerate(d[f"{pre}_points"]):
@@ -101,7 +105,7 @@ def main():
                     ba, bh = _bound(tb, p)
                     ra.append(np.max(C.neumann_deflection(p[0]) * np.abs(v[:-1] - phi) / ba))
                     rh.append(abs(v[-1] - hn) / abs(hn) / bh)
-                out.append(f"{max(ra):.2f} {max(rh):.2f} ({len(ra)} scenes)")
+                out.append(f"{max(ra):.2f} {max(rh):.2f} ({len(ra)} scenes)" if ra else "-")
         print(f"  {pre:4s} " + " | ".join(out))
 
 if __name__ == "__main__":
