@@ -1,6 +1,7 @@
 """The held-out draws of the fast table after the third (``build.LATER_DRAWS``), solved at refinement 2 and 3.
 
-    OMP_NUM_THREADS=1 PYTHONPATH=$PWD nice -n 10 .venv/bin/python benchmarks/fast_nonlinear_fresh.py [PREFIX ...] [--resume]
+    OMP_NUM_THREADS=1 PYTHONPATH=$PWD nice -n 10 .venv/bin/python benchmarks/fast_nonlinear_fresh.py \
+        [PREFIX ...] [--resume]
 
 For each draw (default: all, in order; its scenes ``build.later_points(prefix)``), ``build.solve_row`` at
 refinement 2 into ``benchmarks/fast_nonlinear_build/<file>`` (read by ``build.assemble``), then at refinement 3

@@ -12,13 +12,13 @@ quantity is a bound measured on held-out FEM solves (scenes drawn at random insi
 to build the table): a safety factor times the largest |table - FEM| + E over the held-out scenes of the same q
 band outside the kink zone (continuous in q: linear between the band edges, the larger of two bands at an edge);
 inside the kink zone (``coords.KINK_ZONE``: lam < 1 and 2.5 < H/l_s < 5, where the drop-size scale kinks between
-nodes) the larger of that and the same bound over the held-out scenes inside the zone; plus the FEM's own error at the table nodes around the scene.  E,
-the FEM's own error of a held-out solve or of a node (refinement 2), is per quantity the smaller of its estimate
-(parent mesh, ``FemResult.error``) and K times its measured change to refinement 3, where that solve exists
-(``_fast_nonlinear.validate.two_level_fem_error``; K = 3 for the angles, 2 for the height: on the paper's scenes
-|FEM(2) - FEM(4)| is at most 2.5, 1.2 and 1.1 times |FEM(3) - FEM(2)| for the tip, theta(1 um) and the height).
-Outside the domain :class:`OutOfDomain` (a ValueError naming the parameter,
-its value and the range) is raised: fall back to ``softridge.fem.solve``.  It is also raised inside the ranges
+nodes) the larger of that and the same bound over the held-out scenes inside the zone; plus the FEM's own error
+at the table nodes around the scene.  E, the FEM's own error of a held-out solve or of a node (refinement 2), is
+per quantity the smaller of its estimate (parent mesh, ``FemResult.error``) and K times its measured change to
+refinement 3, where that solve exists (``_fast_nonlinear.validate.two_level_fem_error``; K = 3 for the angles, 2
+for the height: on the paper's scenes |FEM(2) - FEM(4)| is at most 2.5, 1.2 and 1.1 times |FEM(3) - FEM(2)| for
+the tip, theta(1 um) and the height).  Outside the domain :class:`OutOfDomain` (a ValueError naming the
+parameter, its value and the range) is raised: fall back to ``softridge.fem.solve``.  It is also raised inside the ranges
 of :data:`DOMAIN` next to a table node where the FEM itself did not converge (small drops, rho/l_s ~ 10, at
 large q and stretch: ``table_info()["filled_nodes"]`` lists them).
 

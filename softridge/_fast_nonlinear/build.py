@@ -222,7 +222,8 @@ def _fields(points):
 def build(out_dir, *, workers: int | None = None, resume: bool = False, options: dict | None = None,
           progress=None, assemble_table: bool = True, target=None) -> dict:
     """Run (or resume) the build's FEM solves into ``out_dir/solves*.csv`` and write the table
-    ``target`` (default ``out_dir/fast_nonlinear.npz``, :func:`assemble`).  Returns a summary dict (points, failures, seconds)."""
+    ``target`` (default ``out_dir/fast_nonlinear.npz``, :func:`assemble`).  Returns a summary dict (points,
+    failures, seconds)."""
     import time
 
     from .._sweep import sweep
@@ -356,7 +357,8 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
     hn = np.full((nq, nl, nh, nu), np.nan)
     hn_err = np.full_like(hn, np.nan)
     failures, draws, node_next = [], {pre: [] for pre in DRAWS}, 0
-    stages = [(points, rows, {"heldout": "ho"}), (points2, rows2, {"heldout2": "ho2"}), (points3, rows3, {"heldout3": "ho3"})]
+    stages = [(points, rows, {"heldout": "ho"}), (points2, rows2, {"heldout2": "ho2"}),
+              (points3, rows3, {"heldout3": "ho3"})]
     stages += [(later_points(pre), _read(out_dir, name)[1] if (out_dir / name).exists() else {}, {"heldout": pre})
                for pre, name, *_ in LATER_DRAWS]
     nxt = _next_level(Path(next_level) if next_level is not None else out_dir.with_name(out_dir.name + "_r3"))
@@ -412,7 +414,8 @@ def assemble(out_dir, *, build_wall_seconds: float | None = None, workers: int |
             "fem_seconds_total": float(fem_seconds),
             "seed": SEED, "n_heldout": N_HELDOUT, "seed_2": SEED_2, "n_heldout_2": N_HELDOUT_2,
             "seed_3": SEED_3, "n_heldout_3": N_HELDOUT_3,
-            "later_draws": [{"prefix": pre, "file": f, "n": n, "seed": sd, "kink_zone": k} for pre, f, n, sd, k in LATER_DRAWS],
+            "later_draws": [{"prefix": pre, "file": f, "n": n, "seed": sd, "kink_zone": k}
+                            for pre, f, n, sd, k in LATER_DRAWS],
             "lam_order": list(LAM_ORDER), "domain": V.served_domain(lam_nodes, q_max)}
     if partial:
         prov["provisional"] = "built from an unfinished build: missing nodes filled by extrapolation"

@@ -185,6 +185,7 @@ class Table:
         self.h_nodes = np.asarray(data["h_nodes"], dtype=float)
         self._angle_axes, self._height_axes = self._axes(data, axes), self._axes(data, haxes)
         self.q, self.lam, self.h, self.u = self._angle_axes[0]
+        self._same = [haxes[a] == axes[a] for a in ("q", "lam", "H", "u")]  # the height reuses those weights
         self.delta_exponents = np.asarray(data["delta_exponents"], dtype=float)
         self.delta_axis = Axis(self.delta_exponents, "id", DELTA_KIND)
         # values: phi (tip + deltas) and hn stacked on the last axis
@@ -222,21 +223,19 @@ class Table:
         return np.tensordot(weights[3], np.tensordot(m, v, 2), 1)
 
     @staticmethod
-    def _weights(axes, point, same=None) -> list:
-        """Per axis the weights at ``point`` (lam: with and without its cuts); ``same``: (flags, weights) to reuse."""
+    def _weights(axes, point, known=(None,) * 4) -> list:
+        """Per axis [q, lam, H, u] the weights at ``point`` (lam: with and without its cuts), except the ``known``."""
         (aq, al, ah, au), plain = axes
         q, lam, h, u = point
-        out = [None if same and same[0][0] else aq.weights(q),
-               None if same and same[0][1] else (al.weights(lam), plain[0].weights(lam) if plain else None),
-               None if same and same[0][2] else ah.weights(h), None if same and same[0][3] else au.weights(u)]
-        return [w if w is not None else same[1][i] for i, w in enumerate(out)]
+        make = (lambda: aq.weights(q), lambda: (al.weights(lam), plain[0].weights(lam) if plain else None),
+                lambda: ah.weights(h), lambda: au.weights(u))
+        return [k if k is not None else f() for k, f in zip(known, make)]
 
     def values_at(self, q, lam, h, u) -> np.ndarray:
         """[phi_tip, phi(delta_0..delta_16), hn] at table coordinates (q, lam, H/l_s, u)."""
         point = (q, lam, h, u)
         wa = self._weights(self._angle_axes, point)
-        flags = [self.height_axes_spec[a] == self.axes_spec[a] for a in ("q", "lam", "H", "u")]
-        wh = self._weights(self._height_axes, point, (flags, wa))
+        wh = self._weights(self._height_axes, point, [w if same else None for w, same in zip(wa, self._same)])
         angles = self._interpolate(self.values[..., :-1], self._angle_axes, wa)
         height = self._interpolate(self.values[..., -1:], self._height_axes, wh)
         return np.append(angles, height)
