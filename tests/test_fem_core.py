@@ -219,6 +219,8 @@ def test_time_budget_and_diagnosed_failures():
         solve(PAPER_SCENE.replace(stretch=1.5), refinement=1, max_time=0.05)
     assert info.value.reason == "time"
     assert "max_time 0.05 s" in str(info.value)
+    res = solve(PAPER_SCENE, refinement=1)  # the default budget: 120 s + 1 ms per unknown of the finest mesh
+    assert res.timings["max_time"] == pytest.approx(120.0 + 1e-3 * res.ndofs, rel=1e-12)
     with pytest.raises(FemConvergenceError) as info:
         solve(PAPER_SCENE, refinement=1, max_iter=1, initial_step=0.5, min_step=0.5, h_min=1e-9)
     kinds = {h["kind"] for h in info.value.history}

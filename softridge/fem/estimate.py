@@ -38,25 +38,34 @@ C_THETA_TIP = 25.0
 """Scale of the two-level difference of the tip angle (module docstring)."""
 
 
-def _locate(mesh, points, k=24):
+def _locate(mesh, points, k=24, k_first=6):
     """Element index and reference coordinates (n, 2) of ``points`` (n, 2) in ``mesh`` (nearest element by
-    barycentric distance among the ``k`` nearest centroids)."""
+    barycentric distance among the ``k`` nearest centroids).  The ``k_first`` nearest are tried first; only
+    the points inside none of them (to 1e-12) are searched among ``k``."""
     from scipy.spatial import cKDTree
 
     tri = mesh.triangles
     emap = affine_map(mesh.nodes[tri])
     v0 = emap.nodes[:, 0]
-    cent = emap.nodes[:, :3].mean(axis=1)
-    k = min(k, len(tri))
-    _, cand = cKDTree(cent).query(points, k=k)
-    cand = cand.reshape(len(points), k)
-    d = points[:, None, :] - v0[cand]  # (n, k, 2)
-    xi = np.einsum("nkij,nkj->nki", emap.inv[cand], d)
-    lam3 = np.stack([1.0 - xi[..., 0] - xi[..., 1], xi[..., 0], xi[..., 1]], axis=-1)
-    outside = np.maximum(-lam3, 0.0).sum(-1)  # 0 inside
-    best = np.argmin(outside, axis=1)
-    rows = np.arange(len(points))
-    return cand[rows, best], xi[rows, best], outside[rows, best]
+    tree = cKDTree(emap.nodes[:, :3].mean(axis=1))
+
+    def nearest(pts, kk):
+        kk = min(kk, len(tri))
+        _, cand = tree.query(pts, k=kk)
+        cand = cand.reshape(len(pts), kk)
+        d = pts[:, None, :] - v0[cand]  # (n, kk, 2)
+        xi = np.einsum("nkij,nkj->nki", emap.inv[cand], d)
+        lam3 = np.stack([1.0 - xi[..., 0] - xi[..., 1], xi[..., 0], xi[..., 1]], axis=-1)
+        outside = np.maximum(-lam3, 0.0).sum(-1)  # 0 inside
+        best = np.argmin(outside, axis=1)
+        rows = np.arange(len(pts))
+        return cand[rows, best], xi[rows, best], outside[rows, best]
+
+    el, xi, out = nearest(points, k_first)
+    again = out > 1e-12  # rounding: a point on an edge may read 1e-16 outside its element
+    if again.any() and k > k_first:
+        el[again], xi[again], out[again] = nearest(points[again], k)
+    return el, xi, out
 
 
 def transfer(fine_mesh, u, p, coarse_mesh) -> np.ndarray:

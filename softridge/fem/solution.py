@@ -153,8 +153,8 @@ class FemOptions:
         is built on the narrow refinement 2.
     max_time : float or None
         Time budget of the solve (s); beyond it :class:`FemConvergenceError` (reason "time") is raised.
-        Default (None): 60 s at refinement 1, times 4 per refinement level (reported in
-        ``FemResult.timings["max_time"]``).
+        Default (None): 120 s plus 1 ms per unknown of the finest mesh (147 s at the default refinement 3,
+        213 s at 4; reported in ``FemResult.timings["max_time"]``).
     """
 
     refinement: int = DEFAULT_REFINEMENT
@@ -378,9 +378,10 @@ def _options(kwargs) -> FemOptions:
     return o
 
 
-def _max_time(o) -> float:
-    """The time budget (s): ``max_time`` or, by default, 60 s at refinement 1, times 4 per level."""
-    return o.max_time if o.max_time is not None else 60.0 * 4.0 ** (o.refinement - 1)
+def _max_time(o, n_unknowns: int) -> float:
+    """The time budget (s): ``max_time`` or, by default, 120 s plus 1 ms per unknown of the finest mesh
+    (1.5 times the slowest converging scene of benchmarks/fem_hard_cases.py, q = 0.99, at refinement 3)."""
+    return o.max_time if o.max_time is not None else 120.0 + 1e-3 * n_unknowns
 
 
 def _assembler(scene, mesh, o, tie) -> Assembler:
@@ -572,8 +573,9 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
                 break
             except FemConvergenceError as exc:
                 account(exc.stats, exc.asm_timings, level, t0, exc.load_fraction, time.perf_counter() - t_level)
-                if last and exc.reason != "time" and x0 is not None:
+                if last and exc.reason != "time" and not exc.reason.startswith("tip mode") and x0 is not None:
                     # the coarse levels' path led the finest level into a stall: its own continuation from zero
+                    # (not after a tip mode: both tip treatments stall there, from zero too, at this h_min)
                     notes.append(f"level {level} stalled at gamma_l fraction {exc.load_fraction:.4g} from the "
                                  f"coarser level's state ({exc.reason}); continued from zero on level {level}")
                     x0, t0, state, tie, lopts = None, 0.0, None, tie0, nopts
@@ -658,7 +660,21 @@ def solve(scene, *, progress=None, **options) -> FemResult:
     far_gap = o.far_gap if o.far_gap is not None else 40.0 * h
     plane = o.geometry == "plane"
     m_tip = 1.0 if plane else 2.0 * math.pi * rho  # contact-line length (plane: per unit length)
-    max_time = _max_time(o)
+    if not scene.gamma_sl > 0.0:
+        raise ValueError(f"gamma_sl must be > 0 for the FEM, got {1e3 * scene.gamma_sl:.4g} mN/m (Young's gamma_sv - "
+                         f"gamma_l cos(alpha))")
+    meshes = {}
+
+    def build(level, h_min):
+        if (level, h_min) not in meshes:
+            meshes[(level, h_min)] = build_mesh(far_gap if plane else rho, h, (far_gap if plane else rho) + far_gap,
+                                                refinement=level, h_min=h_min, **level_options(o.mesh, level))
+        return meshes[(level, h_min)]
+
+    t_mesh = time.perf_counter()
+    finest = build(o.refinement, sizes[0])
+    t_mesh = time.perf_counter() - t_mesh
+    max_time = _max_time(o, 2 * len(finest.nodes) + finest.n_vertices)
     notes = []
     backend = o.linear_solver
     if backend == "pardiso" and not pardiso_available():
@@ -667,18 +683,13 @@ def solve(scene, *, progress=None, **options) -> FemResult:
     nopts = NewtonOptions(rtol=o.rtol, max_iter=o.max_iter, initial_step=o.initial_step, min_step=o.min_step,
                           max_step=o.max_step, deadline=t_start + max_time, linear_solver=backend)
     f_ref = m_tip * scene.gamma_s
-    if not scene.gamma_sl > 0.0:
-        raise ValueError(f"gamma_sl must be > 0 for the FEM, got {1e3 * scene.gamma_sl:.4g} mN/m (Young's gamma_sv - "
-                         f"gamma_l cos(alpha))")
-    t_mesh = 0.0
     for i, h_min in enumerate(sizes):
         t_try = time.perf_counter()
 
         def mesh_of(level, h_min=h_min):
             nonlocal t_mesh
             t_m = time.perf_counter()
-            m = build_mesh(far_gap if plane else rho, h, (far_gap if plane else rho) + far_gap,
-                           refinement=level, h_min=h_min, **level_options(o.mesh, level))
+            m = build(level, h_min)
             t_mesh += time.perf_counter() - t_m
             return m
         try:
