@@ -518,7 +518,8 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
     that makes no step past the coarser level's stall switches the tip treatment itself (``FemOptions.tip_tie``,
     ``OTHER_TIE_FIRST``), or, should that state invert its elements, starts from the coarser level's converged
     state before it (``EARLIER_STATE``).  Should the finest level stall from the
-    coarser level's state, it runs its own continuation from zero (the plain, unnested solve).  Returns
+    coarser level's state other than in a tip mode, it runs its own continuation from zero (the plain,
+    unnested solve); after a tip mode (both tip treatments stall) :func:`solve` goes on to the next h_min.  Returns
     (x, assembler, totals, steps, levels) with ``levels`` = {level: (mesh, u, p)} of the
     levels solved to the full load.
     """
