@@ -58,7 +58,7 @@ TIE_STIFFNESS = 10.0  # tip-tie penalty, in units of gamma_s * (contact-line len
 def fixed_dofs(mesh: Mesh) -> np.ndarray:
     """Dirichlet mask of the state vector (u_r, u_z per node, then p per vertex): the base clamped, u_r = 0
     on the axis and at the far end."""
-    fixed = np.zeros(2 * mesh.n_nodes + mesh.n_vertices, dtype=bool)
+    fixed = np.zeros(mesh.n_dofs, dtype=bool)
     base = np.nonzero(mesh.tags & BASE)[0]
     fixed[2 * base] = fixed[2 * base + 1] = True
     fixed[2 * np.nonzero(mesh.tags & (AXIS | FAR))[0]] = True

@@ -118,6 +118,11 @@ class Mesh:
         return len(self.nodes)
 
     @property
+    def n_dofs(self) -> int:
+        """Unknowns of the Taylor-Hood field on this mesh: 2 per P2 node, 1 per vertex (P1 pressure)."""
+        return 2 * self.n_nodes + self.n_vertices
+
+    @property
     def n_elements(self) -> int:
         return len(self.triangles)
 

@@ -534,7 +534,7 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
     steps_all, levels = [], {}
 
     def account(stats, asm_timings, level, t_from, t_to, t_wall):
-        totals["levels"].append({"level": level, "ndofs": 2 * mesh.n_nodes + mesh.n_vertices, "from": t_from,
+        totals["levels"].append({"level": level, "ndofs": mesh.n_dofs, "from": t_from,
                                  "to": t_to, "factorisations": stats.factor_count,
                                  "newton_iterations": stats.newton_iterations,
                                  "krylov_iterations": stats.krylov_iterations, "time": t_wall})
@@ -664,18 +664,18 @@ def solve(scene, *, progress=None, **options) -> FemResult:
     if not scene.gamma_sl > 0.0:
         raise ValueError(f"gamma_sl must be > 0 for the FEM, got {1e3 * scene.gamma_sl:.4g} mN/m (Young's gamma_sv - "
                          f"gamma_l cos(alpha))")
-    meshes = {}
+    meshes, t_mesh = {}, 0.0
 
-    def build(level, h_min):
+    def mesh_of(level, h_min):
+        nonlocal t_mesh
         if (level, h_min) not in meshes:
+            t_m = time.perf_counter()
             meshes[(level, h_min)] = build_mesh(far_gap if plane else rho, h, (far_gap if plane else rho) + far_gap,
                                                 refinement=level, h_min=h_min, **level_options(o.mesh, level))
+            t_mesh += time.perf_counter() - t_m
         return meshes[(level, h_min)]
 
-    t_mesh = time.perf_counter()
-    finest = build(o.refinement, sizes[0])
-    t_mesh = time.perf_counter() - t_mesh
-    max_time = _max_time(o, 2 * len(finest.nodes) + finest.n_vertices)
+    max_time = _max_time(o, mesh_of(o.refinement, sizes[0]).n_dofs)
     notes = []
     backend = o.linear_solver
     if backend == "pardiso" and not pardiso_available():
@@ -686,15 +686,9 @@ def solve(scene, *, progress=None, **options) -> FemResult:
     f_ref = m_tip * scene.gamma_s
     for i, h_min in enumerate(sizes):
         t_try = time.perf_counter()
-
-        def mesh_of(level, h_min=h_min):
-            nonlocal t_mesh
-            t_m = time.perf_counter()
-            m = build(level, h_min)
-            t_mesh += time.perf_counter() - t_m
-            return m
         try:
-            x, asm, totals, steps, levels = _nested(scene, o, mesh_of, nopts, f_ref, progress, notes)
+            x, asm, totals, steps, levels = _nested(scene, o, lambda level, h_min=h_min: mesh_of(level, h_min), nopts,
+                                                    f_ref, progress, notes)
             break
         except FemConvergenceError as exc:
             if i == len(sizes) - 1 or exc.reason == "time":

@@ -46,6 +46,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 import scipy.sparse as sp
@@ -135,7 +136,7 @@ class _Stats:
     lin: object = None  # last factorisation (_Linear)
     checkpoints: list = field(default_factory=list)  # (load fraction, state) of converged steps
     pardiso: dict = None  # {pattern key: _Pardiso} of the PARDISO backend
-    csc: tuple = None  # the pattern's CSC map and its SuperLU order (_csc_map)
+    csc: _CscMap = None  # the pattern's CSC map and its SuperLU order (_csc_map)
 
 
 
@@ -204,17 +205,17 @@ class _Linear:
         t0 = time.perf_counter()
         K = K.tocsr()
         csc = stats.csc
-        if csc is None or csc[0] is not K.indptr:  # the assembler's pattern keeps its indptr array
+        if csc is None or csc.csr_indptr is not K.indptr:  # the assembler's pattern keeps its indptr array
             csc = _csc_map(K, None)
-        elif csc[4] is None and csc[5] is not None:  # the pattern's second factorisation: the first one's order
-            csc = _csc_map(K, csc[5])
+        elif csc.perm is None and csc.order is not None:  # the pattern's second factorisation: the first one's order
+            csc = _csc_map(K, csc.order)
         stats.csc = csc
-        perm = csc[4]
-        D, data = scaled_csc(K.data, K.indices, K.indptr, n_u_free, csc[1])
+        perm = csc.perm
+        D, data = scaled_csc(K.data, K.indices, K.indptr, n_u_free, csc.to_csc)
         if not np.all(np.isfinite(D[:n_u_free])):
             raise np.linalg.LinAlgError("zero diagonal in the displacement block")
         # D K D on the fixed pattern (no sparse products), in CSC order (permuted by ``perm`` once known)
-        Kc = sp.csc_matrix((data, csc[2], csc[3]), shape=K.shape)
+        Kc = sp.csc_matrix((data, csc.indices, csc.indptr), shape=K.shape)
         self._pardiso = None
         self.perm = None
         if backend == "pardiso":
@@ -230,7 +231,7 @@ class _Linear:
             opts = {"diag_pivot_thresh": 0.1, "options": {"SymmetricMode": True}}
             if perm is None:
                 self.lu = spla.splu(Kc, permc_spec="COLAMD", **opts)
-                stats.csc = csc[:5] + (np.argsort(self.lu.perm_c),)  # the order of the next factorisations
+                stats.csc = csc._replace(order=np.argsort(self.lu.perm_c))  # the order of the next factorisations
             else:
                 self.lu = spla.splu(Kc, permc_spec="NATURAL", **opts)
                 self.perm = perm
@@ -264,15 +265,25 @@ class _Linear:
         return _norm2(self.D * R[free])
 
 
-def _csc_map(K, perm):
-    """(CSR indptr, CSR position of each CSC value, CSC indices, CSC indptr, perm, perm) of the pattern of the
-    CSR matrix ``K``, its rows and columns taken in the order ``perm`` (None: as they are); the last item is
-    the SuperLU order of the pattern once known."""
+class _CscMap(NamedTuple):
+    """The CSC layout of a CSR pattern (:func:`_csc_map`)."""
+
+    csr_indptr: np.ndarray  # the CSR pattern's indptr (identifies the pattern)
+    to_csc: np.ndarray  # CSR position of each CSC value
+    indices: np.ndarray  # CSC row indices
+    indptr: np.ndarray  # CSC indptr
+    perm: np.ndarray | None  # the order the rows and columns are taken in (None: as they are)
+    order: np.ndarray | None  # the SuperLU order of the pattern, once known
+
+
+def _csc_map(K, perm) -> _CscMap:
+    """The CSC layout of the pattern of the CSR matrix ``K``, its rows and columns taken in the order ``perm``
+    (None: as they are)."""
     P = sp.csr_matrix((np.arange(K.nnz, dtype=float), K.indices, K.indptr), shape=K.shape)
     if perm is not None:
         P = P[perm][:, perm]
     P = P.tocsc()
-    return K.indptr, P.data.astype(np.int64), P.indices, P.indptr, perm, perm
+    return _CscMap(K.indptr, P.data.astype(np.int64), P.indices, P.indptr, perm, perm)
 
 
 def _krylov(K, lin, b, rtol, maxiter, stats):
