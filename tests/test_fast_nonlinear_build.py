@@ -25,7 +25,8 @@ SHIPPED = ROOT / "softridge" / "data" / "fast_nonlinear.npz"
 
 def test_assemble_only_reproduces_the_shipped_table(tmp_path):
     """`tables build --assemble-only` on the build's solves (and the held-out scenes' refinement-3 solves next to
-    them, ``DIR_r3``) gives the shipped arrays exactly, and the same stated error."""
+    them, ``DIR_r3``) gives the shipped arrays exactly, and the same stated error (to 1e-9 relative: the stated error is a reduction
+    whose last bits follow the numpy version, 1e-14 between 2.x releases)."""
     from softridge._fast_nonlinear import build as B
 
     out = tmp_path / "build"
@@ -41,7 +42,18 @@ def test_assemble_only_reproduces_the_shipped_table(tmp_path):
                                 for k in ("points", "phi", "hn", "phi_r3", "hn_r3"))):
             assert key in old.files and np.array_equal(new[key], old[key], equal_nan=True), key
         stated = [json.loads(str(z["provenance"]))["stated_error"] for z in (new, old)]
-        assert stated[0] == stated[1]
+        assert _close(*stated)  # reductions over the held-out errors: equal to rounding (numpy's summation order)
+
+
+def _close(a, b):
+    """Nested dicts / lists of numbers and strings equal, the numbers to 1e-9 relative."""
+    if isinstance(a, dict):
+        return isinstance(b, dict) and a.keys() == b.keys() and all(_close(a[k], b[k]) for k in a)
+    if isinstance(a, (list, tuple)):
+        return isinstance(b, (list, tuple)) and len(a) == len(b) and all(_close(x, y) for x, y in zip(a, b))
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)):
+        return bool(np.isclose(a, b, rtol=1e-9, atol=0.0, equal_nan=True))
+    return a == b
 
 
 def test_unknown_action_and_bad_workers_are_one_line_errors(tmp_path):
