@@ -353,7 +353,8 @@ def _print_rows(lam, ref, new, prev, deg):
 
 
 def _stored_reference(path, lam, ratio):
-    """The reference values of tests/data/fem_reference.json for (lam, ratio), or None."""
+    """The reference values of tests/data/fem_reference.json for (lam, ratio), or None; the tip angle's is the
+    converged one (h_min -> 0, ``tip_limit``) where the file has it."""
     if not path:
         return None
     doc = json.loads(open(path).read())
@@ -361,7 +362,8 @@ def _stored_reference(path, lam, ratio):
         sc = entry["scene"]
         if math.isclose(sc["stretch"], lam) and math.isclose(sc["gamma_l"], 2 * ratio * sc["gamma_s"]) and all(
                 math.isclose(sc[k], getattr(PAPER_SCENE, k)) for k in ("shear_modulus", "thickness", "drop_radius")):
-            return {**entry["reference"], "refinement": entry["level"], "source": path}
+            tip = {"theta": entry["tip_limit"]["theta"]} if "tip_limit" in entry else {}
+            return {**entry["reference"], **tip, "refinement": entry["level"], "source": path}
     return None
 
 

@@ -52,3 +52,26 @@ def test_default_smallest_element_holds_under_prestretch():
     assert all("h_min = 3e-04" not in n for n in res.notes)
     assert abs(math.degrees(res.angle_at(1e-6)) - 82.743) < 0.1
     assert abs(res.force_balance["residual_z"]) <= 1e-8 * res.force_balance["scale"]
+
+
+@pytest.mark.parametrize("lam, ratio", [(1.0, 0.8), (0.75, 0.9)])
+def test_tip_angle_converges_in_h_min_to_the_neumann_angle_of_the_tip_balance(lam, ratio):
+    """The tip angle converges to first order in the smallest edge h_min (refinement 2 at h_min = 1e-4, 1e-4/3,
+    1e-4/9 l_s), and its limit h_min -> 0 (Richardson with the observed order) is the Neumann angle at which the
+    surface tensions alone balance the applied ring force.  Reference: that closed form, pi - theta- - theta+
+    with gamma_s (sin theta- + sin theta+) = gamma_l rho'/r_c (``FemResult.tip_balance_gap``; r_c the FEM's
+    current contact-line radius), within 0.003 deg (measured: 2e-3 deg at 1e-4 l_s, 4e-4 deg at 1e-4/9 l_s, over
+    27 scene and level pairs of benchmarks/fem_tip_limit.py).
+    The tip estimate bounds the error against the limit at every h_min, and by at most 5x."""
+    scene = PAPER_SCENE.replace(stretch=lam, gamma_l=2 * ratio * PAPER_SCENE.gamma_s)
+    ls = scene.elastocapillary_length
+    res = [solve(scene, refinement=2, h_min=f * ls) for f in (1e-4, 1e-4 / 3, 1e-4 / 9)]
+    theta = [r.theta for r in res]
+    d1, d2 = theta[0] - theta[1], theta[1] - theta[2]
+    order = math.log(d1 / d2) / math.log(3.0)
+    limit = theta[2] - d2 / (3.0 ** order - 1.0)
+    assert 0.8 < order < 1.3
+    for r in res:
+        neumann = r.theta + r.tip_balance_gap()
+        assert abs(neumann - limit) < math.radians(3e-3)
+        assert abs(r.theta - limit) <= r.error["theta"] <= 5.0 * abs(r.theta - limit)

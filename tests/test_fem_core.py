@@ -60,7 +60,9 @@ def test_mesh_tags_quality_and_exact_boundaries(refinement):
 
 @pytest.mark.parametrize("lam", [0.8, 1.0, 1.5])
 def test_base_state_is_exact_equilibrium(lam):
-    """gamma_l = 0: residual at round-off, u = 0 and P = mu/lam^4 exactly (PHYSICS.md)."""
+    """gamma_l = 0: residual at round-off, u = 0 and P = mu/lam^4 (PHYSICS.md): the assembled residual of the
+    base state is at round-off, and solve returns it to round-off (with the default 5e-10 m tip elements the
+    normalised round-off residual, 1.2e-11, takes one Newton step of 3e-19 m)."""
     scene = PAPER_SCENE.replace(stretch=lam, gamma_l=0.0)
     m = _small_mesh(lam)
     asm = Assembler(m, scene.shear_modulus, lam, scene.gamma_s, scene.contact_angle)
@@ -69,9 +71,9 @@ def test_base_state_is_exact_equilibrium(lam):
     assert np.max(np.abs(R[: asm.n_u][~asm.fixed[: asm.n_u]])) <= 1e-13 * f_ref
     assert np.max(np.abs(R[asm.n_u:] / asm.p_volume)) <= 1e-13
     res = solve(scene, refinement=1)
-    assert np.all(res.u == 0.0)
-    assert np.all(res.p == scene.shear_modulus / lam**4)
-    assert res.height == 0.0 and res.theta == pytest.approx(math.pi, abs=1e-15)
+    assert np.max(np.abs(res.u)) <= 1e-9 * res.h_min
+    assert np.allclose(res.p, scene.shear_modulus / lam**4, rtol=1e-10, atol=0.0)
+    assert abs(res.height) <= 1e-9 * res.h_min and res.theta == pytest.approx(math.pi, abs=1e-12)
 
 
 @pytest.mark.parametrize("tip, tie", [("sliding", False), ("sliding", True), ("material", False)])

@@ -50,9 +50,14 @@ def test_estimate_of_the_tip_angle_and_the_cost_fields(pair):
     assert all(math.isnan(v) for v in f.error.values())
 
 
-def test_estimate_is_a_number_where_the_level0_parent_inverts():
-    """lam = 2, refinement 1: the level-0 parent inverts at the fine mesh's h_min; the parent is then solved
-    with a larger h_min and the estimate is a number (the note says so), never a silent NaN."""
-    r = solve(PAPER_SCENE.replace(stretch=2.0, gamma_l=2 * 0.8 * PAPER_SCENE.gamma_s), refinement=1)
+def test_estimate_is_a_number_where_the_level0_tip_elements_invert():
+    """lam = 2, refinement 1: level 0 stalls near the full load (its tip elements invert) and level 1 continues
+    from there.  With h_min / 3 (FemOptions.h_min) the level-1 tip elements cannot follow that continuation (a
+    tip mode): level 1 goes on with the coarser levels' h_min, and says so, and the estimate's parent is solved
+    separately with 3x that.  The estimate is a number, never a silent NaN."""
+    s = PAPER_SCENE.replace(stretch=2.0, gamma_l=2 * 0.8 * PAPER_SCENE.gamma_s)
+    r = solve(s, refinement=1)
     assert all(math.isfinite(v) and v > 0 for v in r.error.values())
-    assert any("parent mesh solved with h_min x" in n for n in r.notes)
+    assert any("with the coarser levels' h_min" in n for n in r.notes)
+    assert math.isclose(r.h_min, 1e-4 * s.elastocapillary_length, rel_tol=1e-6)
+    assert r._parent[0].h_min > 2.0 * r.h_min

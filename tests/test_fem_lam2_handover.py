@@ -24,7 +24,9 @@ def test_a_coarse_inversion_near_the_full_load_hands_over_at_once(monkeypatch):
     monkeypatch.setattr(solution, "HAND_OVER_NEAR", 1.1)
     late = solve(SCENE, refinement=2, error_estimate=False)
     lv_d, lv_l = default.timings["levels"], late.timings["levels"]
-    assert [lv["level"] for lv in lv_d] == [0, 1, 2] and lv_d[2]["from"] == lv_d[1]["to"]
+    # level 2 continues from level 1's stall (first with h_min / 3, whose tip elements invert there, then with
+    # the coarser levels' h_min: solution._nested)
+    assert [lv["level"] for lv in lv_d][:3] == [0, 1, 2] and all(lv["from"] == lv_d[1]["to"] for lv in lv_d[2:])
     assert 0.98 <= lv_d[1]["to"] < lv_l[1]["to"] < 1.0
     assert lv_d[1]["factorisations"] < lv_l[1]["factorisations"]
     assert default.theta == pytest.approx(late.theta, rel=1e-8)

@@ -61,7 +61,7 @@ def test_wide_mesh_changes_values_within_the_discretisation_error():
     assert abs(w.height - d.height) <= d.error["height"]
     assert abs(w.angle_at(1e-6) - d.angle_at(1e-6)) <= d.error["theta_1um"]
     assert abs(w.theta - d.theta) <= d.error["theta"]
-    pm, pu, _ = d._parent
+    pm, pu = d._parent
     assert w.error["height"] == pytest.approx(abs(w.height - height(pm, pu)), rel=1e-9)
 
 

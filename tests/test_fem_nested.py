@@ -40,7 +40,7 @@ def test_levels_are_reported_and_the_finest_needs_few_factorisations(pair):
     assert levels[-1]["factorisations"] <= 6
     assert nested.timings["n_factor"] == sum(lv["factorisations"] for lv in levels)
     assert [lv["level"] for lv in plain.timings["levels"]] == [1]
-    assert nested._parent[0].divisions == 4 and nested._parent[2] == 1.0  # the level-0 solution of the chain
+    assert nested._parent[0].divisions == 4 and nested._parent[0].h_min > nested.h_min  # the level-0 solution of the chain
     assert {s["level"] for s in nested.steps} == {0, 1}
 
 

@@ -2,7 +2,10 @@
 
 No reference values: each default solve is checked against the solve with the rule switched off (the same
 discrete problem on the finest level, so the two must agree to the Newton tolerance), and its bookkeeping
-(where each level started and ended, its factorisations) directly.
+(where each level started and ended, its factorisations) directly.  The rules were measured on levels of one
+smallest edge (main before session 8): the ``uniform_levels`` fixture restores those (COARSE_H_MIN = LEVEL0_H_MIN
+= 1, no COARSE_RESTART), on which the paths below are known; the default levels' own hand-overs are in
+tests/test_fem_levels.py.
 """
 
 from __future__ import annotations
@@ -17,13 +20,20 @@ def _scene(lam):
     return PAPER_SCENE.replace(stretch=lam, gamma_l=2 * 0.9 * PAPER_SCENE.gamma_s)
 
 
+@pytest.fixture
+def uniform_levels(monkeypatch):
+    for name in ("COARSE_H_MIN", "LEVEL0_H_MIN"):
+        monkeypatch.setattr(solution, name, 1.0)
+    monkeypatch.setattr(solution, "COARSE_RESTART", False)
+
+
 def _same_values(a, b):
     assert a.theta == pytest.approx(b.theta, rel=1e-8)
     assert a.angle_at(1e-6) == pytest.approx(b.angle_at(1e-6), rel=1e-8)
     assert a.height == pytest.approx(b.height, rel=1e-8)
 
 
-def test_a_level_whose_start_inverts_starts_from_the_state_before(monkeypatch):
+def test_a_level_whose_start_inverts_starts_from_the_state_before(monkeypatch, uniform_levels):
     """lam = 1.625, gamma_l/2gamma_s = 0.9, refinement 2: level 0 (tied) stalls near 0.953 (measured); its last
     state inverts elements of level 1, which then starts from level 0's state before it and reaches the full
     load, instead of handing the continuation to level 2."""
@@ -39,7 +49,7 @@ def test_a_level_whose_start_inverts_starts_from_the_state_before(monkeypatch):
     _same_values(r, off)
 
 
-def test_a_tied_level_without_a_step_retries_untied_first(monkeypatch):
+def test_a_tied_level_without_a_step_retries_untied_first(monkeypatch, uniform_levels):
     """lam = 1.125, gamma_l/2gamma_s = 0.9, refinement 2: level 0 (tied) stalls near 0.890 (measured), level 1's
     tied tip makes no step from there; its retry starts untied instead of repeating the tied attempt."""
     r = solve(_scene(1.125), refinement=2, error_estimate=False)

@@ -49,7 +49,33 @@ from ..surface_law import law_of
 __all__ = ["solve", "FemResult", "FemOptions", "DEFAULT_REFINEMENT"]
 
 DEFAULT_REFINEMENT = 3
-_H_MIN_FALLBACK = (1e-4, 3e-4, 1e-3)  # default smallest edges tried, in units of l_s = gamma_s / (2 mu)
+COARSE_H_MIN = 3.0
+"""Ratio of the smallest edges of two consecutive levels of the nested continuation: level k of a solve whose finest
+level r has ``h_min`` has h_min COARSE_H_MIN^(r - k) (level 0 a further ``LEVEL0_H_MIN``); the parent mesh of the
+error estimate is level r - 1.  The tip angle's discretisation error is first order in the smallest edge
+(benchmarks/fem_tip_limit.py) and the finest level alone sets it, so only that level needs the small tip
+elements, and one Newton solve at the full load from the coarser level's state costs about as much with them;
+the coarser levels carry the continuation, and larger tip elements invert less often there (benchmarks/README.md,
+"The tip angle and the tip sizes of the levels (session 8)")."""
+LEVEL0_H_MIN = 3.0
+"""Extra factor on level 0's smallest edge (one row of 4 divisions; the load continuation runs on it) where level 0
+is not the error estimate's parent (refinement >= 2)."""
+COARSE_RESTART = True
+"""A coarser level that makes no step past the stall of the level below it in either tip treatment runs its own
+continuation from zero (once) instead of handing that stall on: handed on, the same state met a tip mode on every
+finer level and the solve fell back to a 3x larger h_min (benchmarks/README.md, session 8)."""
+_H_MIN_FALLBACK = (1e-4, 3e-4, 1e-3)
+"""Default smallest edges tried, in units of l_s = gamma_s / (2 mu), times 1 / COARSE_H_MIN (the finest level's;
+the next coarser level has these)."""
+
+
+def _level_h_min(h_min, level, finest, small_tip=True):
+    """Smallest edge of mesh level ``level`` of a nested solve whose finest level ``finest`` has ``h_min``
+    (``COARSE_H_MIN``); ``small_tip=False``: the finest level with the next coarser level's."""
+    if level == finest and small_tip:
+        return h_min
+    extra = LEVEL0_H_MIN if level == 0 and finest >= 2 else 1.0  # not on the estimate's parent (finest - 1)
+    return h_min * COARSE_H_MIN ** max(finest - level, 1) * extra
 FULL_LOAD_CHORD = True
 """Newton at the full load from a coarser level's state (the finer levels of the nested continuation) runs
 with chord steps also for the untied tip, whose continuation runs without them (``solver.CAUTIOUS``):
@@ -104,10 +130,11 @@ class FemOptions:
         Mesh level >= 1: n = 4 * 2**refinement divisions per half-ring around the tip, ring ratio
         ~ 1 + 4/n, n/4 rows over the thickness far from the tip.
     h_min : float or None
-        Smallest edge (m).  Default (None): 1e-4 * gamma_s / (2 mu); should every tip variant stall there
-        (see ``tip_tie``), the solve is repeated with 3e-4 and then 1e-3 gamma_s / (2 mu) and the result
-        says so in ``notes`` (theta seen at >= 10 nm and the height do not depend on h_min, see
-        benchmarks/fem_convergence.py).
+        Smallest edge of the finest mesh (m); the coarser levels have ``COARSE_H_MIN`` (3) times it.  Default
+        (None): gamma_s / (2 mu) / 3e4 (the coarser levels 1e-4 gamma_s / (2 mu)); should every tip variant
+        stall there (see ``tip_tie``), the solve is repeated with 3 and then 10 times it and the result says
+        so in ``notes``.  theta seen at >= 10 nm and the height do not depend on h_min
+        (benchmarks/fem_convergence.py); the tip angle converges to first order in it (``FemResult.theta``).
     tip_tie : bool or None
         Sliding tip only: tie the tip node's horizontal displacement to its two surface neighbours
         (``softridge.fem.assembly``).  Default (None): start tied for lam > 1.1, untied otherwise, and,
@@ -197,7 +224,9 @@ class FemResult:
         Their current positions (m), in the same frame (``mesh.nodes`` of the plane model are not shifted).
     theta, theta_minus, theta_plus : float
         Opening angle at the tip pi - theta_minus - theta_plus and the two face angles from the horizontal
-        (rad), from the P2 tangents at the tip (scale: the smallest element, ``h_min``).
+        (rad), from the P2 tangents at the tip (scale: the smallest element, ``h_min``).  The converged tip
+        angle is the limit h_min -> 0; theta approaches it to first order in h_min, and that limit is the
+        Neumann angle of the tip's force balance (``softridge.fem.estimate``, "The tip angle").
     height : float
         zeta(tip) - zeta(L), m.
     kink_force : float
@@ -287,21 +316,32 @@ class FemResult:
     def _errors(self) -> dict:
         if self._parent is None:
             return {"theta": math.nan, "height": math.nan, "theta_1um": math.nan}
-        from .estimate import C_THETA_TIP
+        from .estimate import C_TIP_BALANCE
 
-        pm, pu, factor = self._parent
+        pm, pu = self._parent
         tm, tp = tip_face_angles(pm, pu)
-        # a parent at a larger h_min: its tip-angle difference carries the h_min change, used unscaled
-        c_theta = C_THETA_TIP if factor == 1.0 else 1.0
-        return {"theta": c_theta * abs(math.pi - tm - tp - self.theta),
+        return {"theta": C_TIP_BALANCE * abs(self.tip_balance_gap()) + abs(math.pi - tm - tp - self.theta),
                 "height": abs(_height(pm, pu) - self.height), "theta_1um": self.angle_error(1e-6)}
+
+    def tip_balance_gap(self) -> float:
+        """theta_N - theta (rad): the change of the tip angle that makes the surface stresses alone balance the
+        applied vertical ring force (Neumann; ``softridge.fem.estimate.tip_balance_gap``).  The ring force is a
+        dead load on the prestretched contact line, so per unit current length it is gamma_l sin(alpha)
+        rho' / r_c (1 in the plane model)."""
+        from .estimate import tip_balance_gap
+
+        m, s, ts = self.mesh, self.scene, self.tip_surface
+        r0 = m.nodes[m.tip, 0]
+        to_current = 1.0 if getattr(self.options, "geometry", "axi") == "plane" else r0 / (r0 + self.u[m.tip, 0])
+        return tip_balance_gap(self.theta_minus, self.theta_plus, ts["stress_minus"], ts["stress_plus"],
+                               s.gamma_l * math.sin(s.contact_angle) * to_current)
 
     def angle_error(self, delta: float) -> float:
         """Estimated discretisation error (rad) of :meth:`angle_at` ``(delta)``: the difference to the same
         angle on the parent mesh (``softridge.fem.estimate``); NaN without an estimate."""
         if self._parent is None:
             return math.nan
-        pm, pu = self._parent[:2]
+        pm, pu = self._parent
         return abs(_angle_at(pm, pu, delta) - self.angle_at(delta))
 
     @property
@@ -507,8 +547,10 @@ def _continuation_with_tip_treatment(scene, mesh, o, nopts, f_ref, progress, not
 def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
     """Continuation on the coarsest level first, then each finer level from the coarser level's solution.
 
-    Levels 0, 1, ..., ``o.refinement`` (``nested``; only the last otherwise) on meshes of the same smallest
-    edge.  Level k + 1 starts from level k's solution transferred to its nodes (``estimate.transfer``) and
+    Levels 0, 1, ..., ``o.refinement`` (``nested``; only the last otherwise) on the meshes ``mesh_of(level,
+    small_tip)``: the coarser levels' smallest edge is ``COARSE_H_MIN`` times the finest one's, and should the
+    finest level meet a tip mode on a continuation from a coarser level's stall, it goes on with the coarser
+    levels' smallest edge (``small_tip=False``).  Level k + 1 starts from level k's solution transferred to its nodes (``estimate.transfer``) and
     needs one Newton solve at the full load (1-4 factorisations on the paper's scene).  A coarse level that
     stalls (the level-0 tip elements invert near the full load at lam = 2) hands its last converged state and
     load fraction on after ``COARSE_CUTS`` consecutive step cuts (an untied tip first switches to the tied
@@ -549,6 +591,7 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
         totals["history"] += stats.history
 
     earlier = None  # a stalled tied coarse level's converged (t, x) before the one it handed over
+    back = None  # a stalled coarse level's converged (t, x) at or below 0.8 times its stall (COARSE_RESTART)
 
     def transferred(pmesh, px):
         n_u = 2 * pmesh.n_nodes
@@ -556,16 +599,17 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
         x0[fixed_dofs(mesh)] = 0.0
         return x0
 
+    small_tip = True
     for level in range(first, o.refinement + 1):
         t_level = time.perf_counter()
-        mesh = mesh_of(level)
+        mesh = mesh_of(level, small_tip=small_tip)
         x0, t0, lopts = None, 0.0, nopts
         if state is not None:
             pmesh, px, t0 = state
             x0 = transferred(pmesh, px)
             if t0 < 1.0:
                 lopts = dataclasses.replace(nopts, initial_step=step0)
-        last, coarse, fail, tried = level == o.refinement, level < o.refinement, None, False
+        last, coarse, fail, tried, restarted = level == o.refinement, level < o.refinement, None, False, False
         while True:
             try:
                 x, asm, stats, steps = _continuation_with_tip_treatment(scene, mesh, o, lopts, f_ref, progress,
@@ -574,6 +618,15 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
                 break
             except FemConvergenceError as exc:
                 account(exc.stats, exc.asm_timings, level, t0, exc.load_fraction, time.perf_counter() - t_level)
+                if (last and exc.reason.startswith("tip mode") and state is not None and small_tip
+                        and mesh_of(level, small_tip=False) is not mesh):
+                    # the small tip elements of the finest level cannot follow the coarser level's path (a
+                    # continuation, not a full-load Newton): the finest level with the coarser levels' h_min
+                    small_tip, mesh = False, mesh_of(level, small_tip=False)
+                    notes.append(f"level {level}: {exc.reason} with h_min / {COARSE_H_MIN:g}; continued from "
+                                 f"gamma_l fraction {t0:.4g} with the coarser levels' h_min")
+                    x0 = transferred(state[0], state[1])
+                    continue
                 if last and exc.reason != "time" and not exc.reason.startswith("tip mode") and x0 is not None:
                     # the coarse levels' path led the finest level into a stall: its own continuation from zero
                     # (not after a tip mode: both tip treatments stall there, from zero too, at this h_min)
@@ -600,6 +653,20 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
                     coarse = False
                     tried = OTHER_TIE_FIRST and tie and t0 < HAND_OVER_NEAR
                     continue
+                if COARSE_RESTART and not last and state is not None and exc.load_fraction <= t0 and not restarted:
+                    # no step past the stall below in either tip treatment: handed on, that stall would meet the
+                    # same tip mode on every finer level; this level continues from the level below's converged
+                    # state well before its stall (as a tip-treatment switch does), or from zero
+                    restarted, earlier, coarse, tried, lopts, t_stall = True, None, True, False, nopts, t0
+                    if back is not None:
+                        (t0, px), state = back, (pmesh, back[1], back[0])
+                        x0 = transferred(pmesh, px)
+                    else:
+                        x0, t0, state, tie = None, 0.0, None, tie0
+                    notes.append(f"level {level}: no step past gamma_l fraction {t_stall:.4g} ({exc.reason}); "
+                                 + (f"continued from level {level - 1}'s state at {t0:.4g}" if back is not None
+                                    else "continued from zero"))
+                    continue
                 fail = exc
                 break
         earlier = None
@@ -611,6 +678,7 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
                 if tie and fail.tip_tie:  # a tied coarse level hands its stall over at once, without a switch
                     before = [c for c in fail.stats.checkpoints if t0 < c[0] < fail.load_fraction]
                     earlier = before[-1] if before else None
+                back = ([c for c in fail.stats.checkpoints if c[0] <= 0.8 * fail.load_fraction] or [None])[-1]
                 state, tie = (mesh, fail.state, fail.load_fraction), fail.tip_tie
                 done = [t for t, _ in fail.stats.checkpoints]
                 if len(done) >= 2 and done[-1] > done[-2]:
@@ -657,7 +725,7 @@ def solve(scene, *, progress=None, **options) -> FemResult:
     h = scene.prestretched_thickness
     rho = scene.drop_radius
     ls = scene.elastocapillary_length
-    sizes = [o.h_min] if o.h_min is not None else [f * ls for f in _H_MIN_FALLBACK]
+    sizes = [o.h_min] if o.h_min is not None else [f * ls / COARSE_H_MIN for f in _H_MIN_FALLBACK]
     far_gap = o.far_gap if o.far_gap is not None else 40.0 * h
     plane = o.geometry == "plane"
     m_tip = 1.0 if plane else 2.0 * math.pi * rho  # contact-line length (plane: per unit length)
@@ -687,8 +755,10 @@ def solve(scene, *, progress=None, **options) -> FemResult:
     for i, h_min in enumerate(sizes):
         t_try = time.perf_counter()
         try:
-            x, asm, totals, steps, levels = _nested(scene, o, lambda level, h_min=h_min: mesh_of(level, h_min), nopts,
-                                                    f_ref, progress, notes)
+            def levels_mesh(level, small_tip=True, h=h_min):
+                return mesh_of(level, _level_h_min(h, level, o.refinement, small_tip))
+
+            x, asm, totals, steps, levels = _nested(scene, o, levels_mesh, nopts, f_ref, progress, notes)
             break
         except FemConvergenceError as exc:
             if i == len(sizes) - 1 or exc.reason == "time":
@@ -726,8 +796,7 @@ def solve(scene, *, progress=None, **options) -> FemResult:
     parent = None
     if o.error_estimate:
         if o.refinement - 1 in levels:  # the nested continuation solved the parent level already
-            pm, pu, _ = levels[o.refinement - 1]
-            parent = (pm, pu, 1.0)
+            parent = levels[o.refinement - 1][:2]
         else:
             parent = _parent_solve(scene, o, mesh, u, p, asm.tip_tie, rho if not plane else far_gap, h, far_gap,
                                    nopts, f_ref, notes)
@@ -754,14 +823,15 @@ def solve(scene, *, progress=None, **options) -> FemResult:
 
 
 _PARENT_H_MIN = (1.0, 3.0, 10.0)
-"""Smallest edges of the parent mesh tried, in units of the fine mesh's (softridge.fem.estimate)."""
+"""Smallest edges of the parent mesh tried, in units of that level's own in the nested continuation
+(``_level_h_min``; softridge.fem.estimate)."""
 
 
 def _parent_solve(scene, o, mesh, u, p, tie, tip_r, h, far_gap, nopts, f_ref, notes):
     """The solution on the parent mesh (level - 1) by Newton at full load from the transferred fine state,
-    else by a continuation from zero (``softridge.fem.estimate``); first with the fine mesh's h_min, then,
-    should the parent's tip elements invert (the level-0 parent at lam = 2), with 3x and 10x that h_min.
-    Returns (mesh, u, h_min factor) or None with a note saying why the estimate is unavailable."""
+    else by a continuation from zero (``softridge.fem.estimate``); first with that level's h_min in the nested
+    continuation (``_level_h_min``), then, should the parent's tip elements invert, with 3x and 10x that.
+    Returns (mesh, u) or None with a note saying why the estimate is unavailable."""
     from .estimate import transfer
 
     if not tie:
@@ -769,7 +839,8 @@ def _parent_solve(scene, o, mesh, u, p, tie, tip_r, h, far_gap, nopts, f_ref, no
     t0 = time.perf_counter()
     failures = []
     for factor in _PARENT_H_MIN:
-        pmesh = build_mesh(tip_r, h, tip_r + far_gap, refinement=o.refinement - 1, h_min=factor * mesh.h_min,
+        h_parent = factor * _level_h_min(mesh.h_min, o.refinement - 1, o.refinement)
+        pmesh = build_mesh(tip_r, h, tip_r + far_gap, refinement=o.refinement - 1, h_min=h_parent,
                            **level_options(o.mesh, o.refinement - 1))
         pasm = _assembler(scene, pmesh, o, tie)
         x0 = transfer(mesh, u, p, pmesh)
@@ -783,8 +854,7 @@ def _parent_solve(scene, o, mesh, u, p, tie, tip_r, h, far_gap, nopts, f_ref, no
                 continue
             if failures:
                 notes.append(f"error estimate: parent mesh solved with h_min x {factor:g} by {start} in "
-                             f"{time.perf_counter() - t0:.2f} s after: {'; '.join(failures)}"
-                             + ("; the tip-angle estimate then includes the h_min change" if factor != 1 else ""))
-            return pmesh, x[: pasm.n_u].reshape(-1, 2).copy(), factor
+                             f"{time.perf_counter() - t0:.2f} s after: {'; '.join(failures)}")
+            return pmesh, x[: pasm.n_u].reshape(-1, 2).copy()
     notes.append(f"error estimate unavailable: the parent mesh did not converge ({'; '.join(failures)})")
     return None
