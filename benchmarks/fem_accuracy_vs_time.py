@@ -387,10 +387,14 @@ def compare_figure(path, rows, rev):
                 err = [abs(f(r[q] - ref[q])) if f else abs(100 * (r[q] / ref[q] - 1)) for _, r in pts]
                 ax.loglog([p[0] for p in pts], err, marker=marker, ls=ls, color=c,
                           label=f"lam {lam:g} {'this tree' if code == 'new' else rev}")
+    from matplotlib.ticker import NullFormatter, ScalarFormatter
+
     for ax, (q, label, _) in zip(axes, quantities):
         ax.set_xlabel("wall time [s]")
         ax.set_ylabel(f"|error| of {label}")
         ax.grid(True, which="both", alpha=0.3)
+        ax.xaxis.set_major_formatter(ScalarFormatter())
+        ax.xaxis.set_minor_formatter(NullFormatter())  # the labels of a narrow decade overlap
     axes[0].legend(fontsize=7)
     fig.suptitle("FEM error vs wall time (paper scene, gamma_l/2gamma_s = 0.8; points: the compared refinements)")
     fig.tight_layout()

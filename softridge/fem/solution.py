@@ -548,22 +548,21 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
     """Continuation on the coarsest level first, then each finer level from the coarser level's solution.
 
     Levels 0, 1, ..., ``o.refinement`` (``nested``; only the last otherwise) on the meshes ``mesh_of(level,
-    small_tip)``: the coarser levels' smallest edge is ``COARSE_H_MIN`` times the finest one's, and should the
-    finest level meet a tip mode on a continuation from a coarser level's stall, it goes on with the coarser
-    levels' smallest edge (``small_tip=False``).  Level k + 1 starts from level k's solution transferred to its nodes (``estimate.transfer``) and
-    needs one Newton solve at the full load (1-4 factorisations on the paper's scene).  A coarse level that
-    stalls (the level-0 tip elements invert near the full load at lam = 2) hands its last converged state and
-    load fraction on after ``COARSE_CUTS`` consecutive step cuts (an untied tip first switches to the tied
-    one and back, :func:`_continuation_with_tip_treatment`), and the next level continues from there, its first
-    load step the stalled level's last converged one (at lam = 2: 7 factorisations on level 1, against 15 with
-    ``FemOptions.initial_step``; benchmarks/README.md, "Level-0 continuation (session 6)"); a level
-    that makes no step past the coarser level's stall switches the tip treatment itself (``FemOptions.tip_tie``,
-    ``OTHER_TIE_FIRST``), or, should that state invert its elements, starts from the coarser level's converged
-    state before it (``EARLIER_STATE``).  Should the finest level stall from the
-    coarser level's state other than in a tip mode, it runs its own continuation from zero (the plain,
-    unnested solve); after a tip mode (both tip treatments stall) :func:`solve` goes on to the next h_min.  Returns
-    (x, assembler, totals, steps, levels) with ``levels`` = {level: (mesh, u, p)} of the
-    levels solved to the full load.
+    small_tip)`` (smallest edges ``_level_h_min``: 3x per level coarser).  Level k + 1 starts from level k's
+    solution transferred to its nodes (``estimate.transfer``) and needs one Newton solve at the full load (1-4
+    factorisations on the paper's scene).  A coarse level that stalls (its tip elements invert near the full
+    load) hands its last converged state and load fraction on after ``COARSE_CUTS`` consecutive step cuts (an
+    untied tip first switches to the tied one and back, :func:`_continuation_with_tip_treatment`), and the next
+    level continues from there, its first load step the stalled level's last converged one (benchmarks/README.md,
+    "Level-0 continuation (session 6)").  A level that makes no step past the coarser level's stall switches the
+    tip treatment itself (``FemOptions.tip_tie``, ``OTHER_TIE_FIRST``), or, should that state invert its
+    elements, starts from the coarser level's converged state before it (``EARLIER_STATE``); should it still
+    make no step, it continues from the coarser level's converged state at or below 0.8 times the stall
+    (``COARSE_RESTART``).  Should the finest level meet a tip mode on a continuation from a coarser level's
+    stall, it goes on with the next coarser level's smallest edge (``small_tip=False``); should it stall there
+    other than in a tip mode, it runs its own continuation from zero (the plain, unnested solve); after a tip mode
+    (both tip treatments stall) :func:`solve` goes on to the next h_min.  Returns (x, assembler, totals, steps,
+    levels) with ``levels`` = {level: (mesh, u, p)} of the levels solved to the full load.
     """
     first = 0 if o.nested and scene.gamma_l != 0.0 else o.refinement  # no load: the exact base state
     # up front: tied under tension (lam > 1.1), untied otherwise (the default sliding tip)
@@ -653,7 +652,8 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
                     coarse = False
                     tried = OTHER_TIE_FIRST and tie and t0 < HAND_OVER_NEAR
                     continue
-                if COARSE_RESTART and not last and state is not None and exc.load_fraction <= t0 and not restarted:
+                if (COARSE_RESTART and not last and state is not None and exc.load_fraction <= t0 < 1.0
+                        and not restarted):
                     # no step past the stall below in either tip treatment: handed on, that stall would meet the
                     # same tip mode on every finer level; this level continues from the level below's converged
                     # state well before its stall (as a tip-treatment switch does), or from zero
@@ -688,7 +688,7 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
             continue
         account(stats, asm.timings, level, t0, 1.0, time.perf_counter() - t_level)
         steps_all += [{**s_, "level": level} for s_ in steps]
-        tie = asm.tip_tie
+        tie, back = asm.tip_tie, None
         state = (mesh, x, 1.0)
         levels[level] = (mesh, x[: asm.n_u].reshape(-1, 2).copy(), x[asm.n_u:].copy())
     return x, asm, totals, steps_all, levels
@@ -756,7 +756,14 @@ def solve(scene, *, progress=None, **options) -> FemResult:
         t_try = time.perf_counter()
         try:
             def levels_mesh(level, small_tip=True, h=h_min):
-                return mesh_of(level, _level_h_min(h, level, o.refinement, small_tip))
+                h_level = _level_h_min(h, level, o.refinement, small_tip)
+                while True:
+                    try:
+                        return mesh_of(level, h_level)
+                    except ValueError:  # a coarse level's innermost rings must fit in a thin layer or small drop
+                        if h_level <= h:
+                            raise
+                        h_level = max(h, h_level / COARSE_H_MIN)
 
             x, asm, totals, steps, levels = _nested(scene, o, levels_mesh, nopts, f_ref, progress, notes)
             break
@@ -840,8 +847,12 @@ def _parent_solve(scene, o, mesh, u, p, tie, tip_r, h, far_gap, nopts, f_ref, no
     failures = []
     for factor in _PARENT_H_MIN:
         h_parent = factor * _level_h_min(mesh.h_min, o.refinement - 1, o.refinement)
-        pmesh = build_mesh(tip_r, h, tip_r + far_gap, refinement=o.refinement - 1, h_min=h_parent,
-                           **level_options(o.mesh, o.refinement - 1))
+        try:
+            pmesh = build_mesh(tip_r, h, tip_r + far_gap, refinement=o.refinement - 1, h_min=h_parent,
+                               **level_options(o.mesh, o.refinement - 1))
+        except ValueError as exc:  # too large for a thin layer or a small drop
+            failures.append(f"h_min x {factor:g}: {exc}")
+            continue
         pasm = _assembler(scene, pmesh, o, tie)
         x0 = transfer(mesh, u, p, pmesh)
         x0[pasm.fixed] = 0.0
