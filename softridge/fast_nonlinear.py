@@ -125,7 +125,10 @@ class Prediction:
     scene : Scene
     theta : float
         Tip angle (rad), the definition of ``FemResult.theta`` (P2 tangents at the tip on the smallest
-        element, 1e-4 l_s).
+        element) as the table's solves had it: 1e-4 l_s, the FEM default before session 8 (now l_s / 3e4).  Its
+        first-order h_min error (<= 0.135 deg against the h_min -> 0 limit) is inside the stated error: its FEM
+        term at a node is min(the FEM estimate, 3 |r3 - r2|), and that error is 1.4-1.8 |r3 - r2| at a fixed
+        h_min (softridge.fem.estimate, "The tip angle").
     height : float
         Ridge height zeta(tip) - zeta(far) (m), the definition of ``FemResult.height``.
     error : dict

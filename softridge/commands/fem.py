@@ -129,7 +129,7 @@ def fem_command(
     refinement: Annotated[Optional[str], typer.Option(
         "--refinement", metavar="1..6", help=f"Mesh level.  [default: {DEFAULT_REFINEMENT}]")] = None,
     h_min: Annotated[Optional[str], typer.Option(
-        "--h-min", metavar="LENGTH", help="Smallest element at the tip.  [default: 1e-4 l_s]")] = None,
+        "--h-min", metavar="LENGTH", help="Smallest element at the tip, finest level.  [default: l_s / 3e4]")] = None,
     far_gap: Annotated[Optional[str], typer.Option(
         "--far-gap", metavar="LENGTH", help="Distance L - rho from the contact line to the outer edge.  "
                                             "[default: 40 times the prestretched thickness]")] = None,

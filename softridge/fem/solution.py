@@ -56,14 +56,15 @@ error estimate is level r - 1.  The tip angle's discretisation error is first or
 (benchmarks/fem_tip_limit.py) and the finest level alone sets it, so only that level needs the small tip
 elements, and one Newton solve at the full load from the coarser level's state costs about as much with them;
 the coarser levels carry the continuation, and larger tip elements invert less often there (benchmarks/README.md,
-"The tip angle and the tip sizes of the levels (session 8)")."""
+"The tip angle converges in h_min; the smallest edges of the levels (session 8)")."""
 LEVEL0_H_MIN = 3.0
 """Extra factor on level 0's smallest edge (one row of 4 divisions; the load continuation runs on it) where level 0
 is not the error estimate's parent (refinement >= 2)."""
 COARSE_RESTART = True
-"""A coarser level that makes no step past the stall of the level below it in either tip treatment runs its own
-continuation from zero (once) instead of handing that stall on: handed on, the same state met a tip mode on every
-finer level and the solve fell back to a 3x larger h_min (benchmarks/README.md, session 8)."""
+"""A coarser level that makes no step past the stall of the level below it in either tip treatment continues (once)
+from that level's converged state at or below 0.8 times the stall (from zero without one) instead of handing the
+stall on: handed on, the same state met a tip mode on every finer level and the solve fell back to a 3x larger
+h_min (benchmarks/README.md, session 8)."""
 _H_MIN_FALLBACK = (1e-4, 3e-4, 1e-3)
 """Default smallest edges tried, in units of l_s = gamma_s / (2 mu), times 1 / COARSE_H_MIN (the finest level's;
 the next coarser level has these)."""
@@ -76,6 +77,8 @@ def _level_h_min(h_min, level, finest, small_tip=True):
         return h_min
     extra = LEVEL0_H_MIN if level == 0 and finest >= 2 else 1.0  # not on the estimate's parent (finest - 1)
     return h_min * COARSE_H_MIN ** max(finest - level, 1) * extra
+
+
 FULL_LOAD_CHORD = True
 """Newton at the full load from a coarser level's state (the finer levels of the nested continuation) runs
 with chord steps also for the untied tip, whose continuation runs without them (``solver.CAUTIOUS``):
@@ -130,8 +133,8 @@ class FemOptions:
         Mesh level >= 1: n = 4 * 2**refinement divisions per half-ring around the tip, ring ratio
         ~ 1 + 4/n, n/4 rows over the thickness far from the tip.
     h_min : float or None
-        Smallest edge of the finest mesh (m); the coarser levels have ``COARSE_H_MIN`` (3) times it.  Default
-        (None): gamma_s / (2 mu) / 3e4 (the coarser levels 1e-4 gamma_s / (2 mu)); should every tip variant
+        Smallest edge of the finest mesh (m); each coarser level of the nested continuation has ``COARSE_H_MIN``
+        (3) times the next finer one's.  Default (None): gamma_s / (2 mu) / 3e4; should every tip variant
         stall there (see ``tip_tie``), the solve is repeated with 3 and then 10 times it and the result says
         so in ``notes``.  theta seen at >= 10 nm and the height do not depend on h_min
         (benchmarks/fem_convergence.py); the tip angle converges to first order in it (``FemResult.theta``).
@@ -558,8 +561,8 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
     tip treatment itself (``FemOptions.tip_tie``, ``OTHER_TIE_FIRST``), or, should that state invert its
     elements, starts from the coarser level's converged state before it (``EARLIER_STATE``); should it still
     make no step, it continues from the coarser level's converged state at or below 0.8 times the stall
-    (``COARSE_RESTART``).  Should the finest level meet a tip mode on a continuation from a coarser level's
-    stall, it goes on with the next coarser level's smallest edge (``small_tip=False``); should it stall there
+    (``COARSE_RESTART``).  Should the finest level meet a tip mode from a coarser level's state, it goes on with
+    the next coarser level's smallest edge (``small_tip=False``); should it stall there
     other than in a tip mode, it runs its own continuation from zero (the plain, unnested solve); after a tip mode
     (both tip treatments stall) :func:`solve` goes on to the next h_min.  Returns (x, assembler, totals, steps,
     levels) with ``levels`` = {level: (mesh, u, p)} of the levels solved to the full load.
@@ -619,8 +622,8 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
                 account(exc.stats, exc.asm_timings, level, t0, exc.load_fraction, time.perf_counter() - t_level)
                 if (last and exc.reason.startswith("tip mode") and state is not None and small_tip
                         and mesh_of(level, small_tip=False) is not mesh):
-                    # the small tip elements of the finest level cannot follow the coarser level's path (a
-                    # continuation, not a full-load Newton): the finest level with the coarser levels' h_min
+                    # the small tip elements of the finest level cannot start from the coarser level's state
+                    # (it carries that level's 3x coarser tip): the finest level with the next coarser h_min
                     small_tip, mesh = False, mesh_of(level, small_tip=False)
                     notes.append(f"level {level}: {exc.reason} with h_min / {COARSE_H_MIN:g}; continued from "
                                  f"gamma_l fraction {t0:.4g} with the coarser levels' h_min")
