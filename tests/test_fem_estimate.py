@@ -61,3 +61,19 @@ def test_estimate_is_a_number_where_the_level0_tip_elements_invert():
     assert any("with the coarser levels' h_min" in n for n in r.notes)
     assert math.isclose(r.h_min, 1e-4 * s.elastocapillary_length, rel_tol=1e-6)
     assert r._parent[0].h_min > 2.0 * r.h_min
+
+
+def test_tip_balance_gap_is_the_neumann_angle_change():
+    """Symmetric faces steeper than Neumann's by eps (gamma_s sin(theta) = gamma_l / 2 at Neumann, the closed
+    form): the gap theta_N - theta is 2 eps to O(eps^2); at Neumann it is 0 to round-off; vertical faces (the
+    linearisation fails): pi, never more."""
+    from softridge.fem.estimate import tip_balance_gap
+
+    gs, gl = 0.03, 0.048
+    tn = math.asin(gl / (2.0 * gs))
+    assert abs(tip_balance_gap(tn, tn, gs, gs, gl)) < 1e-15
+    for eps in (1e-3, 1e-4):
+        gap = tip_balance_gap(tn + eps, tn + eps, gs, gs, gl)
+        assert abs(gap - 2.0 * eps) <= 2.0 * math.tan(tn) * eps**2
+    assert abs(tip_balance_gap(math.pi / 2, math.pi / 2, gs, gs, gl)) == math.pi
+    assert tip_balance_gap(2.0, 2.0, gs, gs, gl) == math.pi

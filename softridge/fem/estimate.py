@@ -57,13 +57,14 @@ def tip_balance_gap(theta_minus, theta_plus, stress_minus, stress_plus, ring_z) 
     ``ring_z`` is the applied vertical ring force per unit current length of contact line (N/m);
     ``stress_minus``, ``stress_plus`` the surface stresses (N/m) of the wet and dry faces at the tip.  Where
     the faces are vertical or overhang (Upsilon- cos theta- + Upsilon+ cos theta+ <= 0) the linearisation
-    does not hold and the gap is pi (no bound).
+    does not hold and the gap is pi (no bound); it is never larger than pi in size (an opening angle).
     """
     residual = ring_z - stress_minus * np.sin(theta_minus) - stress_plus * np.sin(theta_plus)
     slope = stress_minus * np.cos(theta_minus) + stress_plus * np.cos(theta_plus)
     if not slope > 0.0:
         return float(np.pi)
-    return float(-2.0 * residual / slope)  # both faces steepen by residual / slope: the opening closes by twice that
+    # both faces steepen by residual / slope: the opening closes by twice that
+    return float(np.clip(-2.0 * residual / slope, -np.pi, np.pi))
 
 
 def _locate(mesh, points, k=24, k_first=6):
