@@ -30,7 +30,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "data"))
 
-from make_fem_reference import TIP_H_MIN  # noqa: E402
+from make_fem_reference import TIP_H_MIN, richardson  # noqa: E402
 
 from softridge.fem import solve  # noqa: E402
 from softridge.fem.balance import tip_bulk_force  # noqa: E402
@@ -38,13 +38,6 @@ from softridge.scene import PAPER_SCENE as P  # noqa: E402
 
 SCENES = ("0.75:0.8", "1:0.8", "1.5:0.8", "2:0.8", "1.2:0.5", "1:0.9", "0.75:0.9", "0.875:0.9", "1.125:0.9",
           "1.25:0.9", "1.5:0.9", "1.75:0.9", "2:0.9", "0.75:0.5", "2:0.5")
-
-
-def richardson(values):
-    """(limit, order) from three values at h, h/3, h/9."""
-    d1, d2 = values[0] - values[1], values[1] - values[2]
-    order = math.log(abs(d1 / d2)) / math.log(3.0)
-    return values[2] - d2 / (3.0 ** order - 1.0), order
 
 
 def tip_row(scene, level, f):

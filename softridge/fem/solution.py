@@ -620,11 +620,12 @@ def _nested(scene, o, mesh_of, nopts, f_ref, progress, notes):
                 break
             except FemConvergenceError as exc:
                 account(exc.stats, exc.asm_timings, level, t0, exc.load_fraction, time.perf_counter() - t_level)
-                if (last and exc.reason.startswith("tip mode") and state is not None and small_tip
-                        and mesh_of(level, small_tip=False) is not mesh):
+                small_tip_failed = last and small_tip and state is not None and exc.reason.startswith("tip mode")
+                coarser_tip = mesh_of(level, small_tip=False) if small_tip_failed else mesh
+                if coarser_tip is not mesh:
                     # the small tip elements of the finest level cannot start from the coarser level's state
                     # (it carries that level's 3x coarser tip): the finest level with the next coarser h_min
-                    small_tip, mesh = False, mesh_of(level, small_tip=False)
+                    small_tip, mesh = False, coarser_tip
                     notes.append(f"level {level}: {exc.reason} with h_min / {COARSE_H_MIN:g}; continued from "
                                  f"gamma_l fraction {t0:.4g} with the coarser levels' h_min")
                     x0 = transferred(state[0], state[1])

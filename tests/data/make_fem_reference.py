@@ -50,6 +50,13 @@ TIP_H_MIN = (1e-4, 1e-4 / 3, 1e-4 / 9)
 """Smallest edges of the tip-limit solves, in l_s."""
 
 
+def richardson(values):
+    """(limit, observed order) from three values at h, h/3, h/9 (first-order-like convergence)."""
+    d1, d2 = values[0] - values[1], values[1] - values[2]
+    order = math.log(abs(d1 / d2)) / math.log(3.0)
+    return values[2] - d2 / (3.0 ** order - 1.0), order
+
+
 def tip_limit(scene, **options):
     """The h_min -> 0 limit of the tip angle (rad) by Richardson extrapolation from TIP_H_MIN: a dict with
     ``theta``, ``ref_error`` (the extrapolation step), ``order`` and the three ``values``."""
@@ -60,10 +67,8 @@ def tip_limit(scene, **options):
         raise RuntimeError(f"tip limit: the solves' h_min / l_s {[r.h_min / ls for r in runs]} or tip ties "
                            f"{[r.tip_tie for r in runs]} differ from one another")
     v = [r.theta for r in runs]
-    d1, d2 = v[0] - v[1], v[1] - v[2]
-    order = math.log(abs(d1 / d2)) / math.log(3.0)
-    step = d2 / (3.0 ** order - 1.0)
-    return {"theta": v[2] - step, "ref_error": abs(step), "order": order, "values": v,
+    limit, order = richardson(v)
+    return {"theta": limit, "ref_error": abs(v[2] - limit), "order": order, "values": v,
             "h_min_over_ls": list(TIP_H_MIN), "tip_tie": runs[0].tip_tie}
 
 
